@@ -1,0 +1,619 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine, written once.
+
+use crate::log::{Category, Logger};
+use crate::vars::{Causality, Values, VarType};
+use crate::{Context, ErrorKind, Model, ModelError, ModelInfo};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// States of the FMI 2.0 Co-Simulation state machine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    InitializationMode,
+    /// Ready for fmi2DoStep.
+    StepComplete,
+    /// A step returned fmi2Discard.
+    StepFailed,
+    /// After fmi2Terminate.
+    Terminated,
+    /// A call returned fmi2Error: only get, reset, set-state and free remain.
+    Error,
+    /// A call returned fmi2Fatal (a panic): only free remains.
+    Fatal,
+}
+
+/// The time base: t = base + n·h, never accumulated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    base: f64,
+    h: f64,
+    n: u64,
+}
+
+impl Clock {
+    fn new(start: f64) -> Clock {
+        Clock {
+            base: start,
+            h: 0.0,
+            n: 0,
+        }
+    }
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.base + self.n as f64 * self.h
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Setup {
+    start: f64,
+    stop: Option<f64>,
+}
+
+/// What FMU state get/set/serialize saves.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Snapshot<M: Model> {
+    mode: Mode,
+    values: Values,
+    state: Option<M::State>,
+    clock: Clock,
+    setup: Setup,
+    init_dirty: bool,
+    last_status: i32,
+}
+
+const MAGIC: &str = "fmi2-export state v1";
+
+/// Which FMI call is being made (for the state machine and log messages).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    /// fmi2SetupExperiment.
+    SetupExperiment,
+    /// fmi2EnterInitializationMode.
+    EnterInitializationMode,
+    /// fmi2ExitInitializationMode.
+    ExitInitializationMode,
+    /// fmi2Terminate.
+    Terminate,
+    /// fmi2Get*.
+    Get,
+    /// fmi2Set*.
+    Set,
+    /// fmi2DoStep.
+    DoStep,
+    /// fmi2GetFMUstate and serialization.
+    GetState,
+    /// fmi2SetFMUstate.
+    SetState,
+    /// fmi2Get*Status.
+    GetStatus,
+}
+
+impl Call {
+    fn name(self) -> &'static str {
+        match self {
+            Call::SetupExperiment => "fmi2SetupExperiment",
+            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Call::Terminate => "fmi2Terminate",
+            Call::Get => "fmi2Get*",
+            Call::Set => "fmi2Set*",
+            Call::DoStep => "fmi2DoStep",
+            Call::GetState => "fmi2GetFMUstate",
+            Call::SetState => "fmi2SetFMUstate",
+            Call::GetStatus => "fmi2Get*Status",
+        }
+    }
+    /// The states in which the call is legal (FMI 2.0 CS, section 4.2.4).
+    fn allowed(self, m: Mode) -> bool {
+        use Mode::*;
+        match self {
+            Call::SetupExperiment | Call::EnterInitializationMode => m == Instantiated,
+            Call::ExitInitializationMode => m == InitializationMode,
+            Call::Terminate => matches!(m, StepComplete | StepFailed),
+            Call::Get => matches!(
+                m,
+                InitializationMode | StepComplete | StepFailed | Terminated | Error
+            ),
+            Call::Set => matches!(m, Instantiated | InitializationMode | StepComplete),
+            Call::DoStep => m == StepComplete,
+            Call::GetState => !matches!(m, Fatal),
+            Call::SetState => !matches!(m, Fatal),
+            Call::GetStatus => matches!(m, StepComplete | StepFailed | Terminated),
+        }
+    }
+}
+
+/// Result of an instance operation: Ok, or a status with its message
+/// (already logged).
+pub type CallResult<T> = Result<T, Status>;
+
+/// A non-OK status returned by an instance operation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// fmi2Warning.
+    Warning,
+    /// fmi2Discard.
+    Discard,
+    /// fmi2Error.
+    Error,
+    /// fmi2Fatal.
+    Fatal,
+}
+
+/// An FMU instance of model `M`.
+pub struct Instance<M: Model> {
+    info: &'static ModelInfo,
+    /// The importer's logger.
+    pub log: Logger,
+    mode: Mode,
+    model: M,
+    values: Values,
+    state: Option<M::State>,
+    clock: Clock,
+    setup: Setup,
+    init_dirty: bool,
+    resources: Option<PathBuf>,
+    last_status: i32,
+    /// Strings handed out by fmi2GetString, valid until the next call.
+    pub(crate) string_cache: Vec<std::ffi::CString>,
+}
+
+impl<M: Model> Instance<M> {
+    /// Create an instance (fmi2Instantiate after argument checks).
+    pub fn new(log: Logger, resources: Option<PathBuf>) -> Result<Self, String> {
+        let info = M::info();
+        let model = {
+            let ctx = Context {
+                resources: resources.as_deref(),
+                log: &log,
+            };
+            M::instantiate(&ctx).map_err(|e| e.message)?
+        };
+        Ok(Instance {
+            info,
+            log,
+            mode: Mode::Instantiated,
+            model,
+            values: Values::from_table(info.variables),
+            state: None,
+            clock: Clock::new(0.0),
+            setup: Setup {
+                start: 0.0,
+                stop: None,
+            },
+            init_dirty: true,
+            resources,
+            last_status: 0,
+            string_cache: Vec::new(),
+        })
+    }
+
+    /// The model description data.
+    pub fn info(&self) -> &'static ModelInfo {
+        self.info
+    }
+    /// The current state-machine state.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+    /// Current communication time.
+    pub fn time(&self) -> f64 {
+        self.clock.t()
+    }
+    /// The model (read-only).
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    /// The model state, once initialized.
+    pub fn state(&self) -> Option<&M::State> {
+        self.state.as_ref()
+    }
+    /// Direct read access to all values.
+    pub fn values(&self) -> &Values {
+        &self.values
+    }
+
+    /// Log an error, enter the error state, return Error.
+    pub(crate) fn fail(&mut self, msg: &str) -> Status {
+        self.log.log(Category::Error, msg);
+        self.mode = Mode::Error;
+        Status::Error
+    }
+
+    /// Enter the fatal state after a panic.
+    pub(crate) fn fatal(&mut self, msg: &str) {
+        self.log.log(Category::Fatal, msg);
+        self.mode = Mode::Fatal;
+    }
+
+    fn check(&mut self, call: Call) -> CallResult<()> {
+        if self.log.enabled(Category::Calls) {
+            self.log.log(
+                Category::Calls,
+                &format!("{} in state {:?}", call.name(), self.mode),
+            );
+        }
+        if call.allowed(self.mode) {
+            Ok(())
+        } else {
+            let msg = format!(
+                "{}: illegal call {} in state {:?}{}",
+                self.info.model_identifier,
+                call.name(),
+                self.mode,
+                if self.mode == Mode::Error {
+                    " (an earlier call failed; only fmi2Get*, fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance are allowed)"
+                } else {
+                    ""
+                }
+            );
+            // A call in the fatal state stays fatal.
+            if self.mode == Mode::Fatal {
+                self.log.log(Category::Fatal, &msg);
+                return Err(Status::Fatal);
+            }
+            Err(self.fail(&msg))
+        }
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> CallResult<()> {
+        if categories.is_empty() {
+            self.log.set_all(on);
+            return Ok(());
+        }
+        for c in categories {
+            if let Err(e) = self.log.set_category(c, on) {
+                self.log
+                    .log(Category::Error, &format!("fmi2SetDebugLogging: {e}"));
+                return Err(Status::Error);
+            }
+        }
+        Ok(())
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult<()> {
+        self.check(Call::SetupExperiment)?;
+        if !start.is_finite() {
+            return Err(self.fail(&format!(
+                "fmi2SetupExperiment: startTime = {start} is not finite"
+            )));
+        }
+        if let Some(s) = stop {
+            if !s.is_finite() || s < start {
+                return Err(self.fail(&format!(
+                    "fmi2SetupExperiment: stopTime = {s} must be finite and not before startTime = {start}"
+                )));
+            }
+        }
+        self.setup = Setup { start, stop };
+        self.clock = Clock::new(start);
+        Ok(())
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> CallResult<()> {
+        self.check(Call::EnterInitializationMode)?;
+        self.mode = Mode::InitializationMode;
+        self.init_dirty = true;
+        Ok(())
+    }
+
+    /// Validate every settable value against the table and run the model's
+    /// initialization.
+    fn initialize(&mut self) -> CallResult<()> {
+        for (i, v) in self.info.variables.iter().enumerate() {
+            if v.ty != VarType::String && v.settable_before_init() {
+                if let Err(e) = v.check_value(self.values.num[i]) {
+                    return Err(self.fail(&format!("{}: {e}", self.info.model_identifier)));
+                }
+            }
+        }
+        let ctx = Context {
+            resources: self.resources.as_deref(),
+            log: &self.log,
+        };
+        match self
+            .model
+            .initialize(&mut self.values, self.setup.start, &ctx)
+        {
+            Ok(s) => {
+                self.state = Some(s);
+                self.init_dirty = false;
+                Ok(())
+            }
+            Err(e) => Err(self.fail(&format!(
+                "{}: initialization failed: {}",
+                self.info.model_identifier, e.message
+            ))),
+        }
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization_mode(&mut self) -> CallResult<()> {
+        self.check(Call::ExitInitializationMode)?;
+        if self.init_dirty {
+            self.initialize()?;
+        }
+        self.mode = Mode::StepComplete;
+        Ok(())
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> CallResult<()> {
+        self.check(Call::Terminate)?;
+        self.mode = Mode::Terminated;
+        Ok(())
+    }
+
+    /// fmi2Reset: back to the instantiated state with start values.
+    pub fn reset(&mut self) -> CallResult<()> {
+        if self.mode == Mode::Fatal {
+            self.log.log(
+                Category::Fatal,
+                "fmi2Reset: the instance is in the fatal state; free it",
+            );
+            return Err(Status::Fatal);
+        }
+        let ctx = Context {
+            resources: self.resources.as_deref(),
+            log: &self.log,
+        };
+        match M::instantiate(&ctx) {
+            Ok(m) => self.model = m,
+            Err(e) => return Err(self.fail(&format!("fmi2Reset: {}", e.message))),
+        }
+        self.values = Values::from_table(self.info.variables);
+        self.state = None;
+        self.setup = Setup {
+            start: 0.0,
+            stop: None,
+        };
+        self.clock = Clock::new(0.0);
+        self.init_dirty = true;
+        self.mode = Mode::Instantiated;
+        self.last_status = 0;
+        Ok(())
+    }
+
+    fn lookup(&mut self, vr: u32, ty: VarType, what: &str) -> CallResult<usize> {
+        let i = vr as usize;
+        match self.info.variables.get(i) {
+            Some(v) if v.ty == ty => Ok(i),
+            Some(v) => Err(self.fail(&format!(
+                "{what}: value reference {vr} is the {:?} variable {}, not a {:?}",
+                v.ty, v.name, ty
+            ))),
+            None => Err(self.fail(&format!(
+                "{what}: value reference {vr} does not exist ({} has {} variables)",
+                self.info.model_identifier,
+                self.info.variables.len()
+            ))),
+        }
+    }
+
+    fn prepare_get(&mut self) -> CallResult<()> {
+        self.check(Call::Get)?;
+        if self.mode == Mode::InitializationMode && self.init_dirty {
+            self.initialize()?;
+        }
+        Ok(())
+    }
+
+    /// fmi2GetReal / Integer / Boolean (numeric values as f64).
+    pub fn get_num(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> CallResult<()> {
+        self.prepare_get()?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let i = self.lookup(vr, ty, "fmi2Get")?;
+            out[k] = self.values.num[i];
+        }
+        Ok(())
+    }
+
+    /// fmi2GetString.
+    pub fn get_str(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
+        self.prepare_get()?;
+        let mut out = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let i = self.lookup(vr, VarType::String, "fmi2GetString")?;
+            out.push(self.values.strings[i].clone());
+        }
+        Ok(out)
+    }
+
+    fn check_settable(&mut self, i: usize) -> CallResult<()> {
+        let v = &self.info.variables[i];
+        let ok = match self.mode {
+            Mode::Instantiated | Mode::InitializationMode => v.settable_before_init(),
+            _ => v.settable_while_stepping(),
+        };
+        if ok {
+            Ok(())
+        } else {
+            let why = match v.causality {
+                Causality::Output | Causality::Local | Causality::CalculatedParameter => {
+                    format!(
+                        "it is a {} variable, computed by the model",
+                        v.causality.xml_name()
+                    )
+                }
+                _ => format!(
+                    "it is {} and the instance is in state {:?}",
+                    v.variability.xml_name(),
+                    self.mode
+                ),
+            };
+            let msg = format!(
+                "fmi2Set: cannot set {} (value reference {i}): {why}",
+                v.name
+            );
+            Err(self.fail(&msg))
+        }
+    }
+
+    /// fmi2SetReal / Integer / Boolean (numeric values as f64).
+    pub fn set_num(&mut self, ty: VarType, vrs: &[u32], vals: &[f64]) -> CallResult<()> {
+        self.check(Call::Set)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let i = self.lookup(vr, ty, "fmi2Set")?;
+            self.check_settable(i)?;
+            if let Err(e) = self.info.variables[i].check_value(vals[k]) {
+                return Err(self.fail(&format!("{}: {e}", self.info.model_identifier)));
+            }
+            self.values.num[i] = vals[k];
+        }
+        if self.mode != Mode::StepComplete {
+            self.init_dirty = true;
+        }
+        Ok(())
+    }
+
+    /// fmi2SetString.
+    pub fn set_str(&mut self, vrs: &[u32], vals: &[String]) -> CallResult<()> {
+        self.check(Call::Set)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let i = self.lookup(vr, VarType::String, "fmi2SetString")?;
+            self.check_settable(i)?;
+            self.values.strings[i] = vals[k].clone();
+        }
+        if self.mode != Mode::StepComplete {
+            self.init_dirty = true;
+        }
+        Ok(())
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<()> {
+        self.check(Call::DoStep)?;
+        let now = self.clock.t();
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(self.fail(&format!(
+                "fmi2DoStep: communicationStepSize = {h}; it must be > 0 and finite"
+            )));
+        }
+        let tol = 1e-9 * now.abs().max(1.0) + 1e-6 * h;
+        if !t.is_finite() || (t - now).abs() > tol {
+            return Err(self.fail(&format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} but the last step ended at {now} (tolerance {tol:.3e})"
+            )));
+        }
+        if let Some(stop) = self.setup.stop {
+            if now + h > stop + tol {
+                return Err(self.fail(&format!(
+                    "fmi2DoStep: step from {now} by {h} would pass the stop time {stop}"
+                )));
+            }
+        }
+        // Keep t = base + n·h: a new step size starts a new base at the
+        // current grid point.
+        let mut clock = self.clock;
+        if clock.n == 0 || (h - clock.h).abs() > 1e-12 * h {
+            clock = Clock { base: now, h, n: 0 };
+        }
+        let h = clock.h;
+        let ctx = Context {
+            resources: self.resources.as_deref(),
+            log: &self.log,
+        };
+        let Some(state) = self.state.as_mut() else {
+            return Err(self.fail("fmi2DoStep: the model was not initialized"));
+        };
+        match self.model.step(state, &mut self.values, now, h, &ctx) {
+            Ok(()) => {
+                clock.n += 1;
+                self.clock = clock;
+                self.last_status = 0;
+                Ok(())
+            }
+            Err(ModelError {
+                kind: ErrorKind::Discard,
+                message,
+            }) => {
+                self.log.log(
+                    Category::Discard,
+                    &format!("fmi2DoStep at t = {now}: {message}"),
+                );
+                self.mode = Mode::StepFailed;
+                self.last_status = 2;
+                Err(Status::Discard)
+            }
+            Err(ModelError {
+                kind: ErrorKind::Error,
+                message,
+            }) => {
+                self.last_status = 3;
+                Err(self.fail(&format!("fmi2DoStep at t = {now}: {message}")))
+            }
+        }
+    }
+
+    /// fmi2GetFMUstate.
+    pub fn get_state(&mut self) -> CallResult<Snapshot<M>> {
+        self.check(Call::GetState)?;
+        Ok(Snapshot {
+            mode: self.mode,
+            values: self.values.clone(),
+            state: self.state.clone(),
+            clock: self.clock,
+            setup: self.setup,
+            init_dirty: self.init_dirty,
+            last_status: self.last_status,
+        })
+    }
+
+    /// fmi2SetFMUstate.
+    pub fn set_state(&mut self, s: &Snapshot<M>) -> CallResult<()> {
+        self.check(Call::SetState)?;
+        self.mode = s.mode;
+        self.values = s.values.clone();
+        self.state = s.state.clone();
+        self.clock = s.clock;
+        self.setup = s.setup;
+        self.init_dirty = s.init_dirty;
+        self.last_status = s.last_status;
+        Ok(())
+    }
+
+    /// Serialize an FMU state (bit-exact: bincode of the snapshot, after a
+    /// header naming the model and its GUID).
+    pub fn serialize_state(&mut self, s: &Snapshot<M>) -> CallResult<Vec<u8>> {
+        let header = (MAGIC, self.info.guid());
+        match bincode::serialize(&(header, s)) {
+            Ok(b) => Ok(b),
+            Err(e) => Err(self.fail(&format!("fmi2SerializeFMUstate: {e}"))),
+        }
+    }
+
+    /// Deserialize an FMU state written by [`Instance::serialize_state`].
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
+        type Wire<M> = ((String, String), Snapshot<M>);
+        match bincode::deserialize::<Wire<M>>(bytes) {
+            Ok(((magic, guid), s)) if magic == MAGIC && guid == self.info.guid() => Ok(s),
+            Ok(_) => Err(self.fail(&format!(
+                "fmi2DeSerializeFMUstate: the bytes are a state of another model or version (expected {} {})",
+                self.info.model_identifier,
+                self.info.guid()
+            ))),
+            Err(e) => Err(self.fail(&format!(
+                "fmi2DeSerializeFMUstate: {} bytes are not a serialized state of {}: {e}",
+                bytes.len(),
+                self.info.model_identifier
+            ))),
+        }
+    }
+
+    /// fmi2GetStatus(fmi2DoStepStatus) and the other status queries.
+    pub fn status_check(&mut self) -> CallResult<()> {
+        self.check(Call::GetStatus)
+    }
+    /// Status of the last step (0 OK, 2 Discard, 3 Error).
+    pub fn last_status(&self) -> i32 {
+        self.last_status
+    }
+}

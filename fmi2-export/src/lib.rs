@@ -1,0 +1,474 @@
+//! # fmi2-export
+//!
+//! The FMI 2.0 Co-Simulation export layer shared by every FMU of this
+//! project. A model implements [`Model`] (plain Rust: a variable table, an
+//! initialization and a step) and invokes [`export_fmu!`]; this crate then
+//! provides the 34 `fmi2*` C functions, the FMI state machine, logging
+//! through the importer's callback, panic containment, parameter
+//! validation, integer-step time keeping, FMU state get/set/serialize and
+//! the generated `modelDescription.xml`.
+//!
+//! The same [`Instance`] that the C functions drive can be used in-process
+//! (tests, benchmarks), with identical behaviour.
+
+pub mod api;
+pub mod ffi;
+mod instance;
+pub mod log;
+pub mod resources;
+mod vars;
+pub mod xml;
+
+pub use instance::{Instance, Mode};
+pub use log::{Category, Logger, LOG_CATEGORIES};
+pub use vars::*;
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// The default experiment written into the model description.
+#[derive(Clone, Copy, Debug)]
+pub struct DefaultExperiment {
+    /// Start time, s.
+    pub start_time: f64,
+    /// Stop time, s.
+    pub stop_time: f64,
+    /// Communication step, s.
+    pub step_size: f64,
+}
+
+/// Everything the model description says about a model.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    /// Model name.
+    pub model_name: &'static str,
+    /// modelIdentifier: the binary's file name without `.so`.
+    pub model_identifier: &'static str,
+    /// One-line description.
+    pub description: &'static str,
+    /// Author.
+    pub author: &'static str,
+    /// Model version.
+    pub version: &'static str,
+    /// The variable table.
+    pub variables: &'static [Var],
+    /// The unit table (only the units used are written).
+    pub units: &'static [Unit],
+    /// Default experiment.
+    pub default_experiment: DefaultExperiment,
+}
+
+impl ModelInfo {
+    /// Index of a variable by name.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.variables.iter().position(|v| v.name == name)
+    }
+    /// The model description XML.
+    pub fn model_description(&self) -> String {
+        xml::model_description(self)
+    }
+    /// The GUID (a hash of the description).
+    pub fn guid(&self) -> String {
+        xml::guid(self)
+    }
+}
+
+/// Kind of a model failure, mapped to an FMI status.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// The step cannot be done as asked (fmi2Discard): a master may retry
+    /// with a shorter step from a saved state.
+    Discard,
+    /// The instance cannot go on (fmi2Error).
+    Error,
+}
+
+/// A failure inside a model, with a message for the importer's log.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct ModelError {
+    /// Status it maps to.
+    pub kind: ErrorKind,
+    /// Human-readable message naming file, variable, value and expectation.
+    pub message: String,
+}
+
+impl ModelError {
+    /// An error (fmi2Error).
+    pub fn error(message: impl Into<String>) -> ModelError {
+        ModelError {
+            kind: ErrorKind::Error,
+            message: message.into(),
+        }
+    }
+    /// A discarded step (fmi2Discard).
+    pub fn discard(message: impl Into<String>) -> ModelError {
+        ModelError {
+            kind: ErrorKind::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+/// What a model gets besides its values: where its resources are and the
+/// importer's logger.
+pub struct Context<'a> {
+    /// The unpacked `resources/` folder, if the importer gave one.
+    pub resources: Option<&'a Path>,
+    /// Logger of this instance.
+    pub log: &'a Logger,
+}
+
+impl Context<'_> {
+    /// Resolve a data file: an absolute path as is, a relative one inside
+    /// the resources folder.
+    pub fn resource_path(&self, rel: &str) -> Result<PathBuf, ModelError> {
+        let p = Path::new(rel);
+        if p.is_absolute() {
+            return Ok(p.to_path_buf());
+        }
+        match self.resources {
+            Some(r) => Ok(r.join(p)),
+            None => Err(ModelError::error(format!(
+                "cannot open {rel:?}: the importer gave no fmuResourceLocation"
+            ))),
+        }
+    }
+}
+
+/// A model that can be exported as an FMI 2.0 Co-Simulation FMU.
+///
+/// Call order (enforced by the export layer): `instantiate` once per
+/// instance (and again on reset); `initialize` when initialization mode
+/// needs outputs or ends, after every parameter has passed the range checks
+/// of the table; `step` for each communication step.
+pub trait Model: Sized + Send + 'static {
+    /// The dynamic state: everything `step` changes. It is what FMU state
+    /// get/set/serialize saves, so it must hold every bit that matters.
+    type State: Clone + Send + Serialize + DeserializeOwned;
+
+    /// The model's description and variable table.
+    fn info() -> &'static ModelInfo;
+
+    /// Create the model (read static resources).
+    fn instantiate(ctx: &Context) -> Result<Self, ModelError>;
+
+    /// Compute the initial state and the initial values of all calculated
+    /// variables from the parameters and inputs in `values`.
+    fn initialize(
+        &mut self,
+        values: &mut Values,
+        start_time: f64,
+        ctx: &Context,
+    ) -> Result<Self::State, ModelError>;
+
+    /// Advance from `t` to `t + h`: read inputs from `values`, update the
+    /// state, write the outputs. `t` is on the importer's step grid.
+    fn step(
+        &self,
+        state: &mut Self::State,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        ctx: &Context,
+    ) -> Result<(), ModelError>;
+}
+
+/// Export the 34 FMI 2.0 Co-Simulation functions for a [`Model`].
+///
+/// Invoke once in a `cdylib` crate: `fmi2_export::export_fmu!(MyModel);`.
+/// Every function is a one-line call into the generic [`api`] module.
+#[macro_export]
+macro_rules! export_fmu {
+    ($m:ty) => {
+        mod __fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use super::*;
+            use $crate::api;
+            use $crate::ffi::*;
+            type M = $m;
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const fmi2Char {
+                api::get_types_platform()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const fmi2Char {
+                api::get_version()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component,
+                on: fmi2Boolean,
+                n: usize,
+                cats: *const fmi2String,
+            ) -> fmi2Status {
+                api::set_debug_logging::<M>(c, on, n, cats)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: fmi2String,
+                ty: fmi2Type,
+                guid: fmi2String,
+                res: fmi2String,
+                cb: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging_on: fmi2Boolean,
+            ) -> fmi2Component {
+                api::instantiate::<M>(name, ty, guid, res, cb, visible, logging_on)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                api::free_instance::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: fmi2Component,
+                tol_defined: fmi2Boolean,
+                tol: fmi2Real,
+                start: fmi2Real,
+                stop_defined: fmi2Boolean,
+                stop: fmi2Real,
+            ) -> fmi2Status {
+                api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                api::enter_initialization_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                api::exit_initialization_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                api::terminate::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                api::reset::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                api::get_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                api::get_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                api::get_boolean::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
+                api::get_string::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Real,
+            ) -> fmi2Status {
+                api::set_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Integer,
+            ) -> fmi2Status {
+                api::set_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Boolean,
+            ) -> fmi2Status {
+                api::set_boolean::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2String,
+            ) -> fmi2Status {
+                api::set_string::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                api::get_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+            ) -> fmi2Status {
+                api::set_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                api::free_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                size: *mut usize,
+            ) -> fmi2Status {
+                api::serialized_fmu_state_size::<M>(c, s, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                bytes: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status {
+                api::serialize_fmu_state::<M>(c, s, bytes, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                bytes: *const fmi2Byte,
+                size: usize,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                api::deserialize_fmu_state::<M>(c, bytes, size, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: fmi2Component,
+                _u: *const fmi2ValueReference,
+                _nu: usize,
+                _k: *const fmi2ValueReference,
+                _nk: usize,
+                _dk: *const fmi2Real,
+                _du: *mut fmi2Real,
+            ) -> fmi2Status {
+                api::unsupported::<M>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    "providesDirectionalDerivative is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *const fmi2Real,
+            ) -> fmi2Status {
+                api::unsupported::<M>(
+                    c,
+                    "fmi2SetRealInputDerivatives",
+                    "canInterpolateInputs is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *mut fmi2Real,
+            ) -> fmi2Status {
+                api::unsupported::<M>(
+                    c,
+                    "fmi2GetRealOutputDerivatives",
+                    "maxOutputDerivativeOrder is 0",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_prior: fmi2Boolean,
+            ) -> fmi2Status {
+                api::do_step::<M>(c, t, h, no_prior)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                api::unsupported::<M>(
+                    c,
+                    "fmi2CancelStep",
+                    "steps are never asynchronous (canRunAsynchronuously is false)",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Status,
+            ) -> fmi2Status {
+                api::get_status::<M>(c, k, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                api::get_real_status::<M>(c, k, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                api::get_integer_status::<M>(c, k, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                api::get_boolean_status::<M>(c, k, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
+                api::get_string_status::<M>(c, k, v)
+            }
+        }
+    };
+}

@@ -1,0 +1,281 @@
+//! `modelDescription.xml` generated from the variable table.
+
+use crate::vars::{Causality, Initial, Start, VarType, Variability};
+use crate::{ModelInfo, LOG_CATEGORIES};
+use std::fmt::Write;
+
+fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            _ => o.push(c),
+        }
+    }
+    o
+}
+
+fn num(x: f64) -> String {
+    // Rust's shortest round-trip representation; valid xs:double.
+    format!("{x:?}").replace("inf", "INF")
+}
+
+/// 64-bit FNV-1a, used to derive a stable GUID from the description text.
+fn fnv1a(data: &[u8], seed: u64) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64 ^ seed;
+    for b in data {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The GUID: a hash of everything in the description but the GUID, so any
+/// change of interface changes it and the binary rejects a stale XML.
+pub fn guid(info: &ModelInfo) -> String {
+    let body = render(info, "");
+    let a = fnv1a(body.as_bytes(), 0);
+    let b = fnv1a(body.as_bytes(), 0x9e37_79b9_7f4a_7c15);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// The complete model description.
+pub fn model_description(info: &ModelInfo) -> String {
+    render(info, &guid(info))
+}
+
+fn render(info: &ModelInfo, guid: &str) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" generationTool="fmi2-export {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        esc(info.model_name),
+        guid,
+        esc(info.description),
+        esc(info.author),
+        esc(info.version),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        info.model_identifier
+    );
+    // Only the units that variables use, in table order.
+    let used: Vec<_> = info
+        .units
+        .iter()
+        .filter(|u| info.variables.iter().any(|v| v.unit == Some(u.name)))
+        .collect();
+    if !used.is_empty() {
+        let _ = writeln!(w, "  <UnitDefinitions>");
+        const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+        for u in used {
+            let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(u.name));
+            let mut b = String::from("      <BaseUnit");
+            for (k, e) in BASE.iter().zip(u.base.iter()) {
+                if *e != 0 {
+                    let _ = write!(b, r#" {k}="{e}""#);
+                }
+            }
+            b.push_str("/>");
+            let _ = writeln!(w, "{b}");
+            for (d, f) in u.display {
+                let _ = writeln!(
+                    w,
+                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
+                    esc(d),
+                    num(*f)
+                );
+            }
+            let _ = writeln!(w, "    </Unit>");
+        }
+        let _ = writeln!(w, "  </UnitDefinitions>");
+    }
+    let _ = writeln!(w, "  <LogCategories>");
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            esc(desc)
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+    let d = &info.default_experiment;
+    let _ = writeln!(
+        w,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        num(d.start_time),
+        num(d.stop_time),
+        num(d.step_size)
+    );
+    let _ = writeln!(w, "  <ModelVariables>");
+    for (i, v) in info.variables.iter().enumerate() {
+        let _ = write!(
+            w,
+            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+            esc(v.name),
+            i,
+            esc(v.description),
+            v.causality.xml_name(),
+            v.variability.xml_name()
+        );
+        if let Some(ini) = v.initial {
+            // `calculated` is the default for outputs and locals; write it
+            // only where it is not the default to keep the file plain.
+            if !(ini == Initial::Calculated
+                && matches!(v.causality, Causality::Output | Causality::Local))
+            {
+                let _ = write!(w, r#" initial="{}""#, ini.xml_name());
+            }
+        }
+        let _ = writeln!(w, ">");
+        let mut e = format!("      <{}", v.ty.xml_name());
+        match v.start {
+            Start::Num(s) => {
+                let s = match v.ty {
+                    VarType::Boolean => (if s != 0.0 { "true" } else { "false" }).to_string(),
+                    VarType::Integer => format!("{}", s as i64),
+                    _ => num(s),
+                };
+                let _ = write!(e, r#" start="{s}""#);
+            }
+            Start::Str(s) => {
+                let _ = write!(e, r#" start="{}""#, esc(s));
+            }
+            Start::None => {}
+        }
+        if matches!(v.ty, VarType::Real) {
+            if let Some(u) = v.unit {
+                let _ = write!(e, r#" unit="{}""#, esc(u));
+            }
+            if let Some(u) = v.display_unit {
+                let _ = write!(e, r#" displayUnit="{}""#, esc(u));
+            }
+        }
+        if matches!(v.ty, VarType::Real | VarType::Integer) {
+            let fmt = |x: f64| {
+                if v.ty == VarType::Integer {
+                    format!("{}", x as i64)
+                } else {
+                    num(x)
+                }
+            };
+            if let Some(m) = v.min {
+                let _ = write!(e, r#" min="{}""#, fmt(m));
+            }
+            if let Some(m) = v.max {
+                let _ = write!(e, r#" max="{}""#, fmt(m));
+            }
+        }
+        e.push_str("/>");
+        let _ = writeln!(w, "{e}");
+        let _ = writeln!(w, "    </ScalarVariable>");
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+    let _ = writeln!(w, "  <ModelStructure>");
+    let outputs: Vec<usize> = info
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    if !outputs.is_empty() {
+        let _ = writeln!(w, "    <Outputs>");
+        for i in &outputs {
+            let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+        }
+        let _ = writeln!(w, "    </Outputs>");
+    }
+    let initial: Vec<usize> = info
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            (v.causality == Causality::Output
+                && matches!(
+                    v.initial,
+                    None | Some(Initial::Calculated) | Some(Initial::Approx)
+                ))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .map(|(i, _)| i + 1)
+        .collect();
+    if !initial.is_empty() {
+        let _ = writeln!(w, "    <InitialUnknowns>");
+        for i in &initial {
+            let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+        }
+        let _ = writeln!(w, "    </InitialUnknowns>");
+    }
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
+
+/// Check the table against the FMI 2.0 rules that fmpy enforces, so a bad
+/// table fails a unit test instead of an importer.
+pub fn check_table(info: &ModelInfo) -> Result<(), String> {
+    let mut names = std::collections::HashSet::new();
+    for v in info.variables {
+        let ctx = |m: &str| format!("{}: variable {}: {m}", info.model_identifier, v.name);
+        if !names.insert(v.name) {
+            return Err(ctx("duplicate name"));
+        }
+        if v.description.is_empty() {
+            return Err(ctx("no description"));
+        }
+        match v.causality {
+            Causality::Parameter => {
+                if !matches!(v.variability, Variability::Fixed | Variability::Tunable) {
+                    return Err(ctx("a parameter must be fixed or tunable"));
+                }
+                if v.start == Start::None {
+                    return Err(ctx("a parameter needs a start value"));
+                }
+            }
+            Causality::Input => {
+                if v.start == Start::None || v.initial.is_some() {
+                    return Err(ctx("an input needs a start value and no initial"));
+                }
+            }
+            Causality::Output | Causality::Local => {
+                if v.initial.is_none_or(|i| i == Initial::Calculated) && v.start != Start::None {
+                    return Err(ctx("a calculated variable must not have a start value"));
+                }
+            }
+            Causality::CalculatedParameter => {}
+        }
+        if v.ty != VarType::Real && v.variability == Variability::Continuous {
+            return Err(ctx("only Real variables can be continuous"));
+        }
+        if let Some(u) = v.unit {
+            let Some(unit) = info.units.iter().find(|x| x.name == u) else {
+                return Err(ctx(&format!("unit {u} is not in the unit table")));
+            };
+            if let Some(d) = v.display_unit {
+                if !unit.display.iter().any(|(n, _)| *n == d) {
+                    return Err(ctx(&format!("display unit {d} is not declared for {u}")));
+                }
+            }
+        }
+        if let Start::Num(s) = v.start {
+            v.check_value(s)
+                .map_err(|e| ctx(&format!("start value: {e}")))?;
+        }
+    }
+    Ok(())
+}

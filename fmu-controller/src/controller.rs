@@ -1,0 +1,301 @@
+//! The digital controller of the paper (section 2.5, figure 8): error
+//! computation, filters, zoned PID per channel, wind feed-forward, thrust
+//! allocation with heading priority, pitch commands. Plain Rust: no FMI.
+
+use crate::alloc::{allocate, pitch_for, Allocation};
+use crate::data::{interp, ControllerData};
+use crate::filter::{FilterState, ZFilter};
+use crate::pid::{Gains, Pid};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Tuning of one position channel with zones A, B, C.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZonedGains {
+    /// Zone A gain.
+    pub k_a: f64,
+    /// Zone A integral time (B too; C keeps K/τ_i).
+    pub ti_a: f64,
+    /// Zone A derivative time.
+    pub td_a: f64,
+    /// Zone B derivative time.
+    pub td_b: f64,
+    /// Zone C gain.
+    pub k_c: f64,
+    /// Zone C derivative time.
+    pub td_c: f64,
+    /// Zone A boundary |e| ≤ a, m.
+    pub a: f64,
+    /// Zone B boundary |e| ≤ b, m.
+    pub b: f64,
+}
+
+impl ZonedGains {
+    /// Zone (1 = A, 2 = B, 3 = C) for an error magnitude.
+    pub fn zone(&self, e: f64) -> u8 {
+        let e = e.abs();
+        if e <= self.a {
+            1
+        } else if e <= self.b {
+            2
+        } else {
+            3
+        }
+    }
+    /// Gains in use in a zone: in B only τ_d grows; in C K and τ_d, with
+    /// τ_i scaled so that K/τ_i is the same in all zones.
+    pub fn gains(&self, zone: u8) -> Gains {
+        match zone {
+            1 => Gains {
+                k: self.k_a,
+                ti: self.ti_a,
+                td: self.td_a,
+            },
+            2 => Gains {
+                k: self.k_a,
+                ti: self.ti_a,
+                td: self.td_b,
+            },
+            _ => Gains {
+                k: self.k_c,
+                ti: self.ti_a * self.k_c / self.k_a,
+                td: self.td_c,
+            },
+        }
+    }
+}
+
+/// Parameters (all may change between samples except the period).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Sampling period T, s.
+    pub period: f64,
+    /// x channel.
+    pub x: ZonedGains,
+    /// y channel.
+    pub y: ZonedGains,
+    /// Heading channel.
+    pub psi: Gains,
+    /// Wave filters bypassed.
+    pub filter_bypass: bool,
+    /// Feed-forward on.
+    pub ff_on: bool,
+    /// Feed-forward gain H_w.
+    pub ff_gain: f64,
+    /// Wind filter on.
+    pub ff_filter: bool,
+    /// Heading priority on.
+    pub hp_on: bool,
+    /// Transponder relative to the well-head (north, east), m.
+    pub transponder: [f64; 2],
+    /// Unit availability.
+    pub avail: [bool; 7],
+}
+
+/// Inputs at a sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Acoustic position relative to the transponder, ship axes, m.
+    pub pos: [f64; 2],
+    /// Heading, rad.
+    pub heading: f64,
+    /// Relative wind speed, m/s.
+    pub wind_speed: f64,
+    /// Relative wind direction (travel, off the bow), rad.
+    pub wind_dir: f64,
+    /// Reference north, east (m) and heading (rad).
+    pub reference: [f64; 3],
+}
+
+/// Outputs, held between samples.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// Pitch commands.
+    pub pitch: [f64; 7],
+    /// Total demand (X, Y, N), PID plus feed-forward, before allocation.
+    pub demand: [f64; 3],
+    /// Feed-forward part.
+    pub ff: [f64; 3],
+    /// Raw errors (x, y in ship axes, heading), m, m, rad.
+    pub err: [f64; 3],
+    /// Filtered errors.
+    pub err_filt: [f64; 3],
+    /// Zone per axis (1 = A, 2 = B, 3 = C).
+    pub zone: [u8; 2],
+    /// Gains in use (K, τ_i, τ_d) for x and y.
+    pub gains: [[f64; 3]; 2],
+    /// Heading priority active.
+    pub hp_active: bool,
+    /// Saturated: propellers, bow, stern.
+    pub saturated: [bool; 3],
+    /// Thrust per unit requested, N.
+    pub thrust: [f64; 7],
+    /// Achieved (X, Y, N) after limits.
+    pub achieved: [f64; 3],
+}
+
+/// The controller's dynamic state.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    filt: [FilterState; 3],
+    wind_filt: [FilterState; 2],
+    pid: [Pid; 3],
+    /// Held outputs.
+    pub out: Outputs,
+    /// Samples taken.
+    pub samples: u64,
+    wind_started: bool,
+}
+
+/// The controller: its data and filters.
+pub struct Controller {
+    /// Data set.
+    pub data: ControllerData,
+    pos_filter: ZFilter,
+    head_filter: ZFilter,
+    wind_filter: ZFilter,
+}
+
+/// Wrap an angle to (−π, π].
+pub fn wrap(a: f64) -> f64 {
+    let mut x = a % (2.0 * PI);
+    if x <= -PI {
+        x += 2.0 * PI;
+    } else if x > PI {
+        x -= 2.0 * PI;
+    }
+    x
+}
+
+impl Controller {
+    /// Build from the data set.
+    pub fn new(data: ControllerData) -> Controller {
+        Controller {
+            pos_filter: data.filter("position"),
+            head_filter: data.filter("heading"),
+            wind_filter: data.filter("wind"),
+            data,
+        }
+    }
+
+    /// The filter on position errors.
+    pub fn position_filter(&self) -> &ZFilter {
+        &self.pos_filter
+    }
+
+    /// Wind force and moment from the controller's coefficient tables, for
+    /// a relative wind of speed `v` travelling at `dir` off the bow.
+    pub fn wind_estimate(&self, v: f64, dir: f64) -> [f64; 3] {
+        let w = &self.data.wind_loads;
+        // Ship velocity relative to the air is −v(cos dir, sin dir);
+        // Fossen's angle γ = −atan2(v_rw, u_rw).
+        let gamma = -((-v * dir.sin()).atan2(-v * dir.cos())).to_degrees();
+        let s = gamma.signum();
+        let g = gamma.abs();
+        let q = 0.5 * w.rho_air * v * v;
+        [
+            q * w.frontal_area * interp(&w.gamma_deg, &w.cx, g),
+            q * w.lateral_area * s * interp(&w.gamma_deg, &w.cy, g),
+            q * w.lateral_area * w.length * s * interp(&w.gamma_deg, &w.cn, g),
+        ]
+    }
+
+    /// The position and heading errors (reference minus actual), x and y in
+    /// ship axes.
+    pub fn errors(&self, p: &Params, i: &Inputs) -> [f64; 3] {
+        let (s, c) = i.heading.sin_cos();
+        let (tn, te) = (p.transponder[0], p.transponder[1]);
+        // Ship position relative to the well-head, ship axes.
+        let px = i.pos[0] + c * tn + s * te;
+        let py = i.pos[1] - s * tn + c * te;
+        let (rn, re) = (i.reference[0], i.reference[1]);
+        let rx = c * rn + s * re;
+        let ry = -s * rn + c * re;
+        [rx - px, ry - py, wrap(i.reference[2] - i.heading)]
+    }
+
+    /// One sample: inputs in, held outputs updated.
+    pub fn sample(&self, st: &mut State, p: &Params, i: &Inputs) {
+        let t = p.period;
+        let err = self.errors(p, i);
+        let mut ef = [0.0; 3];
+        let identity = ZFilter::identity();
+        for k in 0..3 {
+            let f = if p.filter_bypass {
+                &identity
+            } else if k < 2 {
+                &self.pos_filter
+            } else {
+                &self.head_filter
+            };
+            ef[k] = st.filt[k].step(f, err[k]);
+        }
+        let zx = p.x.zone(ef[0]);
+        let zy = p.y.zone(ef[1]);
+        let gx = p.x.gains(zx);
+        let gy = p.y.gains(zy);
+        let u = [
+            st.pid[0].step(gx, t, ef[0]),
+            st.pid[1].step(gy, t, ef[1]),
+            st.pid[2].step(p.psi, t, ef[2]),
+        ];
+
+        // Wind feed-forward on the (optionally filtered) relative wind vector.
+        let (wx, wy) = (
+            i.wind_speed * i.wind_dir.cos(),
+            i.wind_speed * i.wind_dir.sin(),
+        );
+        let (fx, fy) = if p.ff_filter {
+            if !st.wind_started {
+                st.wind_filt[0].settle(&self.wind_filter, wx);
+                st.wind_filt[1].settle(&self.wind_filter, wy);
+                st.wind_started = true;
+            }
+            (
+                st.wind_filt[0].step(&self.wind_filter, wx),
+                st.wind_filt[1].step(&self.wind_filter, wy),
+            )
+        } else {
+            (wx, wy)
+        };
+        let ff = if p.ff_on {
+            let est = self.wind_estimate((fx * fx + fy * fy).sqrt(), fy.atan2(fx));
+            est.map(|f| p.ff_gain * f)
+        } else {
+            [0.0; 3]
+        };
+        let demand = [u[0] + ff[0], u[1] + ff[1], u[2] + ff[2]];
+        let a: Allocation = allocate(&self.data.unit, &p.avail, demand, p.hp_on);
+        // Anti-windup: where the propulsors could not give the demand, the
+        // PID output is set to what they gave (less the feed-forward part).
+        for k in 0..3 {
+            let scale = demand[k].abs().max(1.0);
+            if (a.achieved[k] - demand[k]).abs() > 1e-9 * scale {
+                st.pid[k].condition(a.achieved[k] - ff[k]);
+            }
+        }
+        let tp = &self.data.thrust_pitch;
+        let mut pitch = [0.0; 7];
+        for (k, un) in self.data.unit.iter().enumerate() {
+            pitch[k] = if p.avail[k] {
+                pitch_for(un, &tp.pd, &tp.thrust_fraction, a.thrust[k])
+            } else {
+                0.0
+            };
+        }
+        st.out = Outputs {
+            pitch,
+            demand,
+            ff,
+            err,
+            err_filt: ef,
+            zone: [zx, zy],
+            gains: [[gx.k, gx.ti, gx.td], [gy.k, gy.ti, gy.td]],
+            hp_active: a.heading_priority,
+            saturated: a.saturated,
+            thrust: a.thrust,
+            achieved: a.achieved,
+        };
+        st.samples += 1;
+    }
+}

@@ -1,0 +1,171 @@
+//! The controller's data set (resources/controller.toml).
+
+use crate::filter::{ZFilter, C};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A filter as the data file gives it.
+#[derive(Clone, Debug, Deserialize)]
+pub struct FilterSpec {
+    /// K_f.
+    pub gain: f64,
+    /// Zeros z_k.
+    pub zeros: Vec<C>,
+    /// Poles p_k.
+    pub poles: Vec<C>,
+}
+
+/// Wind coefficients (the controller's own "wind tunnel data").
+#[derive(Clone, Debug, Deserialize)]
+pub struct WindLoads {
+    /// Air density.
+    pub rho_air: f64,
+    /// Frontal area, m².
+    pub frontal_area: f64,
+    /// Lateral area, m².
+    pub lateral_area: f64,
+    /// Length, m.
+    pub length: f64,
+    /// Angle the wind comes from off the bow, deg, 0..180.
+    pub gamma_deg: Vec<f64>,
+    /// Coefficients.
+    pub cx: Vec<f64>,
+    /// Coefficients.
+    pub cy: Vec<f64>,
+    /// Coefficients.
+    pub cn: Vec<f64>,
+}
+
+/// Thrust–pitch relation.
+#[derive(Clone, Debug, Deserialize)]
+pub struct ThrustPitch {
+    /// Pitch ratio grid (fraction of pd_max).
+    pub pd: Vec<f64>,
+    /// Thrust fraction.
+    pub thrust_fraction: Vec<f64>,
+}
+
+/// Group of a unit.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Group {
+    /// Main propeller.
+    Main,
+    /// Bow tunnel.
+    Bow,
+    /// Stern tunnel.
+    Stern,
+}
+
+/// A propulsor as the controller knows it.
+#[derive(Clone, Debug, Deserialize)]
+pub struct Unit {
+    /// Name.
+    pub name: String,
+    /// Group.
+    pub group: Group,
+    /// Position x, m.
+    pub x: f64,
+    /// Position y, m.
+    pub y: f64,
+    /// Rated thrust, N.
+    pub max_thrust: f64,
+    /// Reverse/forward thrust.
+    pub reverse_ratio: f64,
+    /// Largest pitch ratio.
+    pub pd_max: f64,
+}
+
+/// The data set.
+#[derive(Clone, Debug, Deserialize)]
+pub struct ControllerData {
+    /// Filters: position, heading, wind.
+    pub filters: BTreeMap<String, FilterSpec>,
+    /// Wind coefficients.
+    pub wind_loads: WindLoads,
+    /// Thrust–pitch relation.
+    pub thrust_pitch: ThrustPitch,
+    /// Units in the order prop_1, prop_2, bow_1..3, stern_1..2.
+    pub unit: Vec<Unit>,
+}
+
+/// Unit names and order of the interface.
+pub const UNIT_NAMES: [&str; 7] = [
+    "prop_1", "prop_2", "bow_1", "bow_2", "bow_3", "stern_1", "stern_2",
+];
+
+impl ControllerData {
+    /// Read and check.
+    pub fn load(path: &Path) -> Result<ControllerData, String> {
+        let f = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{f}: cannot read the controller data: {e}"))?;
+        let d: ControllerData = toml::from_str(&text).map_err(|e| format!("{f}: {e}"))?;
+        let names: Vec<&str> = d.unit.iter().map(|u| u.name.as_str()).collect();
+        if names != UNIT_NAMES {
+            return Err(format!(
+                "{f}: [[unit]] names are {names:?}; expected {UNIT_NAMES:?} in that order"
+            ));
+        }
+        for (i, u) in d.unit.iter().enumerate() {
+            let want = match i {
+                0 | 1 => Group::Main,
+                2..=4 => Group::Bow,
+                _ => Group::Stern,
+            };
+            if u.group != want
+                || !(u.max_thrust > 0.0)
+                || !(u.pd_max > 0.0)
+                || !(u.reverse_ratio > 0.0)
+            {
+                return Err(format!("{f}: unit {}: group must be {want:?} and max_thrust, pd_max, reverse_ratio positive", u.name));
+            }
+        }
+        for name in ["position", "heading", "wind"] {
+            let s = d
+                .filters
+                .get(name)
+                .ok_or_else(|| format!("{f}: [filters.{name}] is missing"))?;
+            ZFilter::new(s.gain, &s.zeros, &s.poles)
+                .map_err(|e| format!("{f}: [filters.{name}]: {e}"))?;
+        }
+        let tp = &d.thrust_pitch;
+        if tp.pd.len() != tp.thrust_fraction.len()
+            || tp.pd.len() < 2
+            || tp.thrust_fraction.windows(2).any(|w| w[1] <= w[0])
+        {
+            return Err(format!("{f}: thrust_pitch: pd and thrust_fraction must have the same length and thrust_fraction must increase strictly (it is inverted)"));
+        }
+        let w = &d.wind_loads;
+        if [w.cx.len(), w.cy.len(), w.cn.len()]
+            .iter()
+            .any(|n| *n != w.gamma_deg.len())
+        {
+            return Err(format!(
+                "{f}: wind_loads: cx, cy, cn must have as many values as gamma_deg ({})",
+                w.gamma_deg.len()
+            ));
+        }
+        Ok(d)
+    }
+
+    /// A filter by name.
+    pub fn filter(&self, name: &str) -> ZFilter {
+        let s = &self.filters[name];
+        ZFilter::new(s.gain, &s.zeros, &s.poles).expect("checked at load")
+    }
+}
+
+/// Linear interpolation, clamped.
+pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let i = xs.partition_point(|v| *v <= x) - 1;
+    ys[i] + (x - xs[i]) / (xs[i + 1] - xs[i]) * (ys[i + 1] - ys[i])
+}

@@ -1,0 +1,15 @@
+//! # dp_plant
+//!
+//! The drilling vessel Pelican of "Automatic position and heading control
+//! of a drilling vessel" as an FMI 2.0 Co-Simulation FMU. The model
+//! ([`plant`], [`env`], [`data`]) is plain Rust; [`fmu`] adapts it to FMI
+//! through the shared `fmi2-export` layer.
+
+pub mod data;
+pub mod env;
+pub mod fmu;
+pub mod plant;
+
+pub use fmu::{model_info, PlantFmu};
+
+fmi2_export::export_fmu!(fmu::PlantFmu);

@@ -1,0 +1,944 @@
+//! The plant model of the paper (sections 2.3, 2.4, 3): low-frequency
+//! surge–sway–yaw equations in velocities relative to the water, first-order
+//! wave motions superposed, waves, wave drift, wind, current, seven
+//! controllable-pitch propulsors with their servos and interactions, and the
+//! sensors. Plain Rust: no FMI here.
+
+use crate::data::{column, interp, Kind, Vessel};
+use crate::env::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Number of propulsors.
+pub const UNITS: usize = 7;
+const NX: usize = 6 + 2 * UNITS;
+
+/// Parameters of a run. Defaults are the paper's storm (section 4.4).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Seed of every random process and noise source.
+    pub seed: u64,
+    /// Significant wave height, m.
+    pub hs: f64,
+    /// Wave period (T1 or Tz, see `period_def`), s.
+    pub t_mean: f64,
+    /// Which period `t_mean` is.
+    pub period_def: PeriodDef,
+    /// Direction the waves travel, rad from north.
+    pub wave_dir: f64,
+    /// Number of wave components.
+    pub wave_components: usize,
+    /// Lowest wave frequency, rad/s.
+    pub wave_omega_min: f64,
+    /// Highest wave frequency, rad/s.
+    pub wave_omega_max: f64,
+    /// Current speed over ground, m/s.
+    pub current_speed: f64,
+    /// Direction the current flows, rad from north.
+    pub current_dir: f64,
+    /// Slow current variation: standard deviation as a fraction of the speed.
+    pub current_var: f64,
+    /// Time constant of the slow current variation, s.
+    pub current_tau: f64,
+    /// Mean wind speed at `wind_height`, m/s.
+    pub wind_speed: f64,
+    /// Direction the wind travels, rad from north.
+    pub wind_dir: f64,
+    /// Direction variation: the band ±wind_dir_var holds 3σ of the direction.
+    pub wind_dir_var: f64,
+    /// Gusts on.
+    pub wind_gusts: bool,
+    /// Reference height of the wind speed, m.
+    pub wind_height: f64,
+    /// Water depth, m.
+    pub water_depth: f64,
+    /// Transponder position relative to the well-head (north, east), m.
+    pub transponder: [f64; 2],
+    /// Initial low-frequency state: north, east, heading, u, v, r.
+    pub init: [f64; 6],
+    /// Internal integration step, s.
+    pub dt: f64,
+    /// Acoustic update period, s.
+    pub acoustic_period: f64,
+    /// Acoustic noise σ per axis, m.
+    pub acoustic_noise: f64,
+    /// Gyro noise σ, rad.
+    pub gyro_noise: f64,
+    /// Wind speed sensor noise σ, m/s.
+    pub wind_speed_noise: f64,
+    /// Wind direction sensor noise σ, rad.
+    pub wind_dir_noise: f64,
+    /// Unit availability.
+    pub avail: [bool; UNITS],
+    /// Unit thrust limit, fraction of rated.
+    pub limit: [f64; UNITS],
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        let d = PI / 180.0;
+        Params {
+            seed: 1,
+            hs: 4.9,
+            t_mean: 12.0,
+            period_def: PeriodDef::T1,
+            wave_dir: 150.0 * d,
+            wave_components: 200,
+            wave_omega_min: 0.15,
+            wave_omega_max: 3.0,
+            current_speed: 2.0 * 0.514_444_444_444_444_5,
+            current_dir: 210.0 * d,
+            current_var: 0.0,
+            current_tau: 1800.0,
+            wind_speed: 45.0 * 0.514_444_444_444_444_5,
+            wind_dir: 150.0 * d,
+            wind_dir_var: 20.0 * d,
+            wind_gusts: true,
+            wind_height: 10.0,
+            water_depth: 100.0,
+            transponder: [0.0, 0.0],
+            init: [0.0; 6],
+            dt: 0.1,
+            acoustic_period: 0.5,
+            acoustic_noise: 0.3,
+            gyro_noise: 0.05 * d,
+            wind_speed_noise: 0.3,
+            wind_dir_noise: 2.0 * d,
+            avail: [true; UNITS],
+            limit: [1.0; UNITS],
+        }
+    }
+}
+
+/// Everything the plant reports at a communication point.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// Acoustic position relative to the transponder, ship axes, m.
+    pub sensor_pos: [f64; 2],
+    /// Gyro heading, rad in (−π, π].
+    pub sensor_heading: f64,
+    /// Measured relative wind speed, m/s.
+    pub sensor_wind_speed: f64,
+    /// Measured relative wind direction (where it travels, off the bow), rad.
+    pub sensor_wind_dir: f64,
+    /// True position (LF + WF), north, east, m; heading, rad.
+    pub pos: [f64; 3],
+    /// Low-frequency north, east, heading.
+    pub pos_lf: [f64; 3],
+    /// Wave-frequency surge, sway (m), yaw (rad).
+    pub wf: [f64; 3],
+    /// Velocities over ground u, v (m/s), r (rad/s).
+    pub vel: [f64; 3],
+    /// Distance of the CoG from the well-head, m.
+    pub radial_error: f64,
+    /// Actual pitch ratio per unit.
+    pub pitch: [f64; UNITS],
+    /// Thrust per unit along its axis, N.
+    pub thrust: [f64; UNITS],
+    /// Shaft power per unit, W.
+    pub power: [f64; UNITS],
+    /// Total shaft power, W.
+    pub power_total: f64,
+    /// Propulsor force and moment (X, Y, N).
+    pub load_thrust: [f64; 3],
+    /// Wind force and moment.
+    pub load_wind: [f64; 3],
+    /// Current (hydrodynamic) force and moment, incl. damping.
+    pub load_current: [f64; 3],
+    /// Wave drift force and moment.
+    pub load_drift: [f64; 3],
+    /// Wave elevation at the CoG, m.
+    pub wave_elevation: f64,
+    /// True wind speed and direction at the ship (travel direction), m/s, rad.
+    pub wind: [f64; 2],
+}
+
+/// Commands: pitch ratio per unit.
+pub type Commands = [f64; UNITS];
+
+/// One wave component with its tables on the direction grid.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct WaveComp {
+    a: f64,
+    w: f64,
+    k: f64,
+    eps: f64,
+    /// Encounter frequency.
+    we: f64,
+    /// RAO (re, im) for surge, sway, yaw at each direction of the grid.
+    rao: Vec<[f64; 6]>,
+    /// Drift coefficients for surge, sway, yaw at each direction.
+    drift: Vec<[f64; 3]>,
+}
+
+/// The random sea and its current-dependent tables.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Sea {
+    comps: Vec<WaveComp>,
+    /// Current (speed, dir) the encounter frequencies were computed for.
+    key: (f64, f64),
+}
+
+/// The gust field.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Wind {
+    /// Unit-amplitude-scaled longitudinal and transverse harmonics.
+    u: Harmonics,
+    v: Harmonics,
+    /// Mean speed the amplitudes were built for.
+    key: f64,
+    seed: u64,
+}
+
+/// The dynamic state of the plant.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct State {
+    /// Internal steps taken: the last grid point passed is t0 + k·dt.
+    pub k: u64,
+    /// Start time.
+    pub t0: f64,
+    /// Current time.
+    pub t: f64,
+    x: [f64; NX],
+    valve: [i8; UNITS],
+    sea: Sea,
+    wind: Wind,
+    current_var: [Harmonics; 2],
+    held_pos: [f64; 2],
+    /// Time of the last acoustic update.
+    pub last_fix: f64,
+}
+
+/// Loads from one evaluation of the equations.
+#[derive(Clone, Copy, Debug, Default)]
+struct Loads {
+    thrust: [f64; 3],
+    wind: [f64; 3],
+    current: [f64; 3],
+    drift: [f64; 3],
+    unit_thrust: [f64; UNITS],
+    wind_true: [f64; 2],
+    wind_rel: [f64; 2],
+}
+
+/// The plant: vessel data plus the fixed parameters.
+pub struct Plant {
+    /// The vessel data set.
+    pub vessel: Vessel,
+    /// Fixed parameters (tunable ones are passed to each step).
+    pub params: Params,
+    minv: [[f64; 3]; 3],
+    mu_grid: Vec<f64>,
+    acoustic_every: u64,
+    cur: CurrentTables,
+    wind_tab: [Vec<f64>; 4],
+    thrust_tab: (Vec<f64>, Vec<f64>),
+}
+
+struct CurrentTables {
+    beta: Vec<f64>,
+    cx: Vec<f64>,
+    cy: Vec<f64>,
+    cn: Vec<f64>,
+}
+
+fn wrap(a: f64) -> f64 {
+    let mut x = a % (2.0 * PI);
+    if x <= -PI {
+        x += 2.0 * PI;
+    } else if x > PI {
+        x -= 2.0 * PI;
+    }
+    x
+}
+
+/// A standard normal number that depends only on (seed, channel, index):
+/// counter-based, so noise does not depend on the step pattern.
+pub fn noise(seed: u64, channel: u64, index: u64) -> f64 {
+    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(channel);
+    r.set_word_pos(index as u128 * 64);
+    r.sample(StandardNormal)
+}
+
+impl Plant {
+    /// Build the plant; checks the parameters that depend on each other.
+    pub fn new(vessel: Vessel, params: Params) -> Result<Plant, String> {
+        let p = &params;
+        let ratio = p.acoustic_period / p.dt;
+        if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
+            return Err(format!(
+                "sensor.acoustic_period = {} s must be a whole multiple of sim.dt = {} s",
+                p.acoustic_period, p.dt
+            ));
+        }
+        if p.wave_omega_min >= p.wave_omega_max {
+            return Err(format!(
+                "env.wave_omega_min = {} must be below env.wave_omega_max = {}",
+                p.wave_omega_min, p.wave_omega_max
+            ));
+        }
+        let s = &vessel.ship;
+        let a = &vessel.added_mass;
+        let m = [
+            [s.mass + a.a11, 0.0, 0.0],
+            [0.0, s.mass + a.a22, a.a26],
+            [0.0, a.a62, s.iz + a.a66],
+        ];
+        let det = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+        if det <= 0.0 {
+            return Err("vessel data: the sway-yaw mass matrix is not positive definite".into());
+        }
+        let minv = [
+            [1.0 / m[0][0], 0.0, 0.0],
+            [0.0, m[2][2] / det, -m[1][2] / det],
+            [0.0, -m[2][1] / det, m[1][1] / det],
+        ];
+        let c = &vessel.current_loads;
+        let cur = CurrentTables {
+            beta: c.beta_deg.clone(),
+            cx: c.cx.clone(),
+            cy: c.cy.clone(),
+            cn: c.cn.clone(),
+        };
+        let w = &vessel.wind_loads;
+        let wind_tab = [
+            w.gamma_deg.clone(),
+            w.cx.clone(),
+            w.cy.clone(),
+            w.cn.clone(),
+        ];
+        let thrust_tab = (
+            vessel.propulsion.pd.clone(),
+            vessel.propulsion.thrust_fraction.clone(),
+        );
+        let mu_grid = vessel.motion_rao.mu_deg.clone();
+        Ok(Plant {
+            acoustic_every: ratio.round() as u64,
+            minv,
+            mu_grid,
+            cur,
+            wind_tab,
+            thrust_tab,
+            vessel,
+            params,
+        })
+    }
+
+    fn build_sea(&self, p: &Params, rng: &mut ChaCha8Rng) -> Sea {
+        let spec = IttcSpectrum::new(p.hs, p.t_mean, p.period_def);
+        let n = p.wave_components;
+        let (lo, hi) = (p.wave_omega_min, p.wave_omega_max);
+        let dw = (hi - lo) / n as f64;
+        let g = self.vessel.ship.g;
+        let comps = (0..n)
+            .map(|i| {
+                let w = lo + dw * (i as f64 + rng.gen::<f64>());
+                let eps = 2.0 * PI * rng.gen::<f64>();
+                let a = (2.0 * spec.density(w) * dw).sqrt();
+                WaveComp {
+                    a,
+                    w,
+                    k: wave_number(w, p.water_depth, g),
+                    eps,
+                    we: w,
+                    rao: vec![],
+                    drift: vec![],
+                }
+            })
+            .collect();
+        let mut sea = Sea {
+            comps,
+            key: (f64::NAN, f64::NAN),
+        };
+        self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
+        sea
+    }
+
+    /// Encounter frequencies for the ship at rest over ground in a current,
+    /// and the per-component tables at those frequencies.
+    fn encounter(&self, sea: &mut Sea, vc: f64, dir_c: f64, dir_w: f64) {
+        let r = &self.vessel.motion_rao;
+        let d = &self.vessel.drift;
+        let nmu = self.mu_grid.len();
+        for c in sea.comps.iter_mut() {
+            // The ship moves through the water at −V_c: ω_e = ω + k V_c cos(ψ_wa − ψ_c).
+            c.we = c.w + c.k * vc * (dir_w - dir_c).cos();
+            let we = c.we.max(1e-3);
+            c.rao = (0..nmu)
+                .map(|j| {
+                    let mut o = [0.0; 6];
+                    let tabs = [
+                        (&r.surge_amp, &r.surge_phase_deg),
+                        (&r.sway_amp, &r.sway_phase_deg),
+                        (&r.yaw_amp, &r.yaw_phase_deg),
+                    ];
+                    for (q, (amp, ph)) in tabs.iter().enumerate() {
+                        let am = interp(&r.omega, &column(amp, j), we);
+                        let pr = interp(&r.omega, &column(ph, j), we).to_radians();
+                        o[2 * q] = am * pr.cos();
+                        o[2 * q + 1] = am * pr.sin();
+                    }
+                    o
+                })
+                .collect();
+            c.drift = self
+                .mu_grid
+                .iter()
+                .map(|mu| {
+                    let mut o = [0.0; 3];
+                    for (q, tab) in [&d.surge, &d.sway, &d.yaw].iter().enumerate() {
+                        // Interpolate the drift table in direction onto the RAO grid, then in frequency.
+                        let col: Vec<f64> =
+                            tab.iter().map(|row| interp(&d.mu_deg, row, *mu)).collect();
+                        let wmin = d.omega[0];
+                        o[q] = if we < wmin {
+                            col[0] * (we / wmin).powi(4)
+                        } else {
+                            interp(&d.omega, &col, we)
+                        };
+                    }
+                    o
+                })
+                .collect();
+        }
+        sea.key = (vc, dir_c);
+    }
+
+    fn build_wind(&self, p: &Params, seed: u64) -> Wind {
+        let mut w = Wind {
+            u: Harmonics::default(),
+            v: Harmonics::default(),
+            key: f64::NAN,
+            seed,
+        };
+        self.scale_wind(&mut w, p);
+        w
+    }
+
+    /// (Re)build gust amplitudes for the mean speed; frequencies and phases
+    /// come from the seed, so a speed change keeps the same realisation.
+    fn scale_wind(&self, w: &mut Wind, p: &Params) {
+        let u0 = p.wind_speed.max(0.1);
+        let z = p.wind_height;
+        let mut r1 = ChaCha8Rng::seed_from_u64(w.seed);
+        r1.set_stream(1);
+        let (lo, hi) = GUST_BAND;
+        w.u = Harmonics::from_spectrum(|x| npd_density(x, u0, z), lo, hi, 150, true, &mut r1);
+        let mut r2 = ChaCha8Rng::seed_from_u64(w.seed);
+        r2.set_stream(2);
+        let v = Harmonics::from_spectrum(|x| npd_density(x, u0, z), lo, hi, 150, true, &mut r2);
+        let sigma_v = p.wind_speed * p.wind_dir_var.tan() / 3.0;
+        let var = v.variance();
+        w.v = v.scaled(if var > 0.0 { sigma_v / var.sqrt() } else { 0.0 });
+        w.key = p.wind_speed;
+    }
+
+    /// The initial state.
+    pub fn init(&self, t0: f64) -> State {
+        let p = &self.params;
+        let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+        let sea = self.build_sea(p, &mut rng);
+        let wind = self.build_wind(
+            p,
+            p.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(17),
+        );
+        let mut r3 = ChaCha8Rng::seed_from_u64(p.seed);
+        r3.set_stream(3);
+        let (lo, hi) = (0.1 / p.current_tau, 10.0 / p.current_tau);
+        let cs = Harmonics::from_spectrum(
+            |w| first_order_density(w, 1.0, p.current_tau),
+            lo,
+            hi,
+            30,
+            true,
+            &mut r3,
+        );
+        let cd = Harmonics::from_spectrum(
+            |w| first_order_density(w, 1.0, p.current_tau),
+            lo,
+            hi,
+            30,
+            true,
+            &mut r3,
+        );
+        let mut x = [0.0; NX];
+        x[..6].copy_from_slice(&p.init);
+        let mut s = State {
+            k: 0,
+            t0,
+            t: t0,
+            x,
+            valve: [0; UNITS],
+            sea,
+            wind,
+            current_var: [cs, cd],
+            held_pos: [0.0; 2],
+            last_fix: t0,
+        };
+        self.acoustic_fix(&mut s, p);
+        s
+    }
+
+    fn current_at(&self, s: &State, p: &Params, t: f64) -> (f64, f64) {
+        if p.current_var > 0.0 {
+            let sp = p.current_speed * (1.0 + p.current_var * s.current_var[0].value(t)).max(0.0);
+            let dir = p.current_dir + p.current_var * s.current_var[1].value(t);
+            (sp, dir)
+        } else {
+            (p.current_speed, p.current_dir)
+        }
+    }
+
+    fn wind_at(&self, s: &State, p: &Params, t: f64) -> [f64; 2] {
+        let (du, dv) = if p.wind_gusts {
+            (s.wind.u.value(t), s.wind.v.value(t))
+        } else {
+            (0.0, 0.0)
+        };
+        let along = p.wind_speed + du;
+        let (sn, cs) = p.wind_dir.sin_cos();
+        [along * cs - dv * sn, along * sn + dv * cs]
+    }
+
+    /// First-order motions (surge, sway, yaw) and the elevation at time t.
+    fn wave_frequency(&self, s: &State, p: &Params, t: f64, psi: f64) -> ([f64; 3], f64) {
+        let mu = wrap(p.wave_dir - psi).to_degrees();
+        let (j, f, sign) = self.mu_index(mu);
+        let mut out = [0.0; 3];
+        let mut zeta = 0.0;
+        for c in &s.sea.comps {
+            let (sn, cs) = (c.we * (t - s.t0) + c.eps).sin_cos();
+            zeta += c.a * cs;
+            let (r0, r1) = (&c.rao[j], &c.rao[(j + 1).min(c.rao.len() - 1)]);
+            for q in 0..3 {
+                let re = r0[2 * q] + f * (r1[2 * q] - r0[2 * q]);
+                let im = r0[2 * q + 1] + f * (r1[2 * q + 1] - r0[2 * q + 1]);
+                // Re{H a e^{i(ωt+ε)}}
+                out[q] += c.a * (re * cs - im * sn);
+            }
+        }
+        out[1] *= sign;
+        out[2] *= sign;
+        (out, zeta)
+    }
+
+    fn mu_index(&self, mu_deg: f64) -> (usize, f64, f64) {
+        let sign = if mu_deg < 0.0 { -1.0 } else { 1.0 };
+        let m = mu_deg.abs();
+        let g = &self.mu_grid;
+        let n = g.len();
+        if m >= g[n - 1] {
+            return (n - 1, 0.0, sign);
+        }
+        let j = g.partition_point(|v| *v <= m).max(1) - 1;
+        (j, (m - g[j]) / (g[j + 1] - g[j]), sign)
+    }
+
+    /// Slowly varying drift (Newman, O(N) envelope form).
+    fn drift(&self, s: &State, t: f64, psi: f64, p: &Params) -> [f64; 3] {
+        let mu = wrap(p.wave_dir - psi).to_degrees();
+        let (j, f, sign) = self.mu_index(mu);
+        let mut z = [[0.0f64; 2]; 3];
+        let mut mean = [0.0f64; 3];
+        for c in &s.sea.comps {
+            let (d0, d1) = (&c.drift[j], &c.drift[(j + 1).min(c.drift.len() - 1)]);
+            let (sn, cs) = (c.we * (t - s.t0) + c.eps).sin_cos();
+            for q in 0..3 {
+                let d = d0[q] + f * (d1[q] - d0[q]);
+                let amp = c.a * d.abs().sqrt();
+                z[q][0] += amp * cs;
+                z[q][1] += amp * sn;
+                mean[q] += c.a * c.a * d;
+            }
+        }
+        let mut out = [0.0; 3];
+        for q in 0..3 {
+            out[q] = mean[q].signum() * (z[q][0] * z[q][0] + z[q][1] * z[q][1]);
+        }
+        out[1] *= sign;
+        out[2] *= sign;
+        out
+    }
+
+    fn thrust_fraction(&self, pd: f64) -> f64 {
+        interp(&self.thrust_tab.0, &self.thrust_tab.1, pd)
+    }
+
+    /// Derivatives of the state and the loads at (t, x).
+    fn deriv(
+        &self,
+        s: &State,
+        p: &Params,
+        t: f64,
+        x: &[f64; NX],
+        cmd: &Commands,
+        drift: [f64; 3],
+        wind_e: [f64; 2],
+    ) -> ([f64; NX], Loads) {
+        let v = &self.vessel;
+        let sh = &v.ship;
+        let am = &v.added_mass;
+        let pr = &v.propulsion;
+        let (psi, u, vv, r) = (x[2], x[3], x[4], x[5]);
+        let (sp, cp) = psi.sin_cos();
+        let (vc, dc) = self.current_at(s, p, t);
+        let uc = vc * (dc - psi).cos();
+        let vcb = vc * (dc - psi).sin();
+        let (ur, vr) = (u - uc, vv - vcb);
+        let mut ld = Loads {
+            drift,
+            ..Default::default()
+        };
+
+        // Hydrodynamic current loads from the tables, plus the yaw-rate part
+        // by cross-flow strips and the linear low-speed damping.
+        let (l, tt, rho) = (sh.length, sh.draft, sh.rho_water);
+        let uu2 = ur * ur + vr * vr;
+        if uu2 > 0.0 {
+            let beta = vr.atan2(ur).to_degrees();
+            let sg = beta.signum();
+            let b = beta.abs();
+            let q = 0.5 * rho * uu2;
+            ld.current[0] += q * l * tt * interp(&self.cur.beta, &self.cur.cx, b);
+            ld.current[1] += q * l * tt * sg * interp(&self.cur.beta, &self.cur.cy, b);
+            ld.current[2] += q * l * l * tt * sg * interp(&self.cur.beta, &self.cur.cn, b);
+        }
+        if r != 0.0 {
+            let n = v.current_loads.strips;
+            let dx = l / n as f64;
+            let k = -0.5 * rho * tt * v.current_loads.cross_flow_cd * dx;
+            let base = vr.abs() * vr;
+            let (mut y, mut nn) = (0.0, 0.0);
+            for i in 0..n {
+                let xs = -l / 2.0 + (i as f64 + 0.5) * dx;
+                let w = vr + xs * r;
+                let dq = w.abs() * w - base;
+                y += k * dq;
+                nn += k * xs * dq;
+            }
+            ld.current[1] += y;
+            ld.current[2] += nn;
+        }
+        let dm = &v.damping.linear;
+        let nr = [ur, vr, r];
+        for i in 0..3 {
+            ld.current[i] -= dm[i][0] * nr[0] + dm[i][1] * nr[1] + dm[i][2] * nr[2];
+        }
+
+        // Wind loads on the relative wind.
+        let uw = cp * wind_e[0] + sp * wind_e[1];
+        let vw = -sp * wind_e[0] + cp * wind_e[1];
+        let (urw, vrw) = (u - uw, vv - vw);
+        let vr2 = urw * urw + vrw * vrw;
+        ld.wind_true = wind_e;
+        ld.wind_rel = [vr2.sqrt(), (-vrw).atan2(-urw)];
+        if vr2 > 0.0 {
+            let wl = &v.wind_loads;
+            let gamma = -(vrw.atan2(urw)).to_degrees();
+            let sg = gamma.signum();
+            let g = gamma.abs();
+            let q = 0.5 * sh.rho_air * vr2;
+            ld.wind[0] = q * wl.frontal_area * interp(&self.wind_tab[0], &self.wind_tab[1], g);
+            ld.wind[1] = q * wl.lateral_area * sg * interp(&self.wind_tab[0], &self.wind_tab[2], g);
+            ld.wind[2] = q
+                * wl.lateral_area
+                * wl.length
+                * sg
+                * interp(&self.wind_tab[0], &self.wind_tab[3], g);
+        }
+
+        // Propulsors.
+        let mut dx = [0.0; NX];
+        let units = &v.propulsor;
+        let uref = pr.current_ref_speed;
+        let mut nominal = [0.0; UNITS];
+        for (i, un) in units.iter().enumerate() {
+            let pd = x[6 + 2 * i];
+            let f = self.thrust_fraction(pd.abs() / un.pd_max);
+            let t_nom = un.max_thrust * f * if pd < 0.0 { -un.reverse_ratio } else { 1.0 };
+            nominal[i] = if p.avail[i] { t_nom } else { 0.0 };
+        }
+        let prop_mean =
+            (nominal[0].abs() + nominal[1].abs()) / (units[0].max_thrust + units[1].max_thrust);
+        let stern_mean =
+            (nominal[5].abs() + nominal[6].abs()) / (units[5].max_thrust + units[6].max_thrust);
+        for (i, un) in units.iter().enumerate() {
+            let lim = p.limit[i] * un.max_thrust;
+            let (fx, fy);
+            match un.kind {
+                Kind::Main => {
+                    let mut t = nominal[i] * (1.0 - pr.prop_axial_loss * ur / uref).clamp(0.0, 1.5);
+                    t *= 1.0 - pr.prop_stern_interaction * stern_mean;
+                    let t = t.clamp(-lim, lim);
+                    let kp = pr.prop_lateral_low_pitch
+                        + (pr.prop_lateral_high_pitch - pr.prop_lateral_low_pitch)
+                            * (x[6 + 2 * i].abs() / un.pd_max).min(1.0);
+                    let vloc = vr + un.x * r;
+                    fx = t;
+                    fy = -kp * t.abs() * vloc / uref;
+                    ld.unit_thrust[i] = t;
+                }
+                Kind::Tunnel => {
+                    let mut t =
+                        nominal[i] * (1.0 - pr.tunnel_crossflow_loss * (ur.abs() / uref).min(1.0));
+                    let long = if un.name.starts_with("bow") {
+                        pr.bow_longitudinal
+                    } else {
+                        pr.stern_longitudinal
+                    };
+                    if un.name.starts_with("stern") {
+                        t *= 1.0 - pr.stern_prop_interaction * prop_mean;
+                    }
+                    let t = t.clamp(-lim, lim);
+                    fy = t;
+                    fx = -long * t.abs() * ur / uref;
+                    ld.unit_thrust[i] = t;
+                }
+            }
+            ld.thrust[0] += fx;
+            ld.thrust[1] += fy;
+            ld.thrust[2] += un.x * fy - un.y * fx;
+
+            // Pitch servo: second order with a rate limit; tunnels on-off
+            // with a dead zone (the valve state is set between steps).
+            let (pd, q) = (x[6 + 2 * i], x[7 + 2 * i]);
+            let c = if p.avail[i] {
+                cmd[i].clamp(-un.pd_max, un.pd_max)
+            } else {
+                pd
+            };
+            let rate = un.rate_limit;
+            match un.kind {
+                Kind::Main => {
+                    dx[6 + 2 * i] = q.clamp(-rate, rate);
+                    dx[7 + 2 * i] = un.servo_wn * un.servo_wn * (c - pd)
+                        - 2.0 * un.servo_zeta * un.servo_wn * q;
+                }
+                Kind::Tunnel => {
+                    let valve = s.valve[i] as f64;
+                    // Load correction: the stroke slows as the blades load up.
+                    let load = if valve * pd > 0.0 {
+                        1.0 - 0.3 * (pd.abs() / un.pd_max)
+                    } else {
+                        1.0
+                    };
+                    let target = valve * rate * load;
+                    dx[6 + 2 * i] = q;
+                    dx[7 + 2 * i] = 2.0 * un.servo_zeta * un.servo_wn * (target - q);
+                }
+            }
+        }
+
+        // Equations of motion (Fossen's form in relative velocities; with a
+        // constant earth-fixed current ν̇_c = (r v_c, −r u_c, 0)).
+        let m = sh.mass;
+        let tau = [
+            ld.thrust[0] + ld.wind[0] + ld.current[0] + ld.drift[0],
+            ld.thrust[1] + ld.wind[1] + ld.current[1] + ld.drift[1],
+            ld.thrust[2] + ld.wind[2] + ld.current[2] + ld.drift[2],
+        ];
+        let crb = [-m * r * vv, m * r * u, 0.0];
+        let ca = [
+            -(am.a22 * vr + am.a26 * r) * r,
+            am.a11 * ur * r,
+            (am.a22 * vr + am.a26 * r) * ur - am.a11 * ur * vr,
+        ];
+        let nuc_dot = [r * vcb, -r * uc, 0.0];
+        let ma_nuc = [
+            am.a11 * nuc_dot[0],
+            am.a22 * nuc_dot[1] + am.a26 * nuc_dot[2],
+            am.a62 * nuc_dot[1] + am.a66 * nuc_dot[2],
+        ];
+        let rhs = [
+            tau[0] - crb[0] - ca[0] + ma_nuc[0],
+            tau[1] - crb[1] - ca[1] + ma_nuc[1],
+            tau[2] - crb[2] - ca[2] + ma_nuc[2],
+        ];
+        for i in 0..3 {
+            dx[3 + i] =
+                self.minv[i][0] * rhs[0] + self.minv[i][1] * rhs[1] + self.minv[i][2] * rhs[2];
+        }
+        dx[0] = u * cp - vv * sp;
+        dx[1] = u * sp + vv * cp;
+        dx[2] = r;
+        (dx, ld)
+    }
+
+    fn update_valves(&self, s: &mut State, p: &Params, cmd: &Commands) {
+        for (i, un) in self.vessel.propulsor.iter().enumerate() {
+            if un.kind != Kind::Tunnel {
+                continue;
+            }
+            let pd = s.x[6 + 2 * i];
+            let c = if p.avail[i] {
+                cmd[i].clamp(-un.pd_max, un.pd_max)
+            } else {
+                pd
+            };
+            let e = c - pd;
+            let v = s.valve[i];
+            s.valve[i] = if v == 0 {
+                if e.abs() > un.dead_zone {
+                    e.signum() as i8
+                } else {
+                    0
+                }
+            } else if e * v as f64 <= 0.25 * un.dead_zone {
+                0
+            } else {
+                v
+            };
+        }
+    }
+
+    /// One RK4 step of length h from s.t.
+    fn rk4(&self, s: &mut State, p: &Params, cmd: &Commands, h: f64) {
+        let t = s.t;
+        let tm = t + 0.5 * h;
+        let te = t + h;
+        let env =
+            |tt: f64, psi: f64, s: &State| (self.drift(s, tt, psi, p), self.wind_at(s, p, tt));
+        let x0 = s.x;
+        let (d1, w1) = env(t, x0[2], s);
+        let (k1, _) = self.deriv(s, p, t, &x0, cmd, d1, w1);
+        let mut x = x0;
+        for i in 0..NX {
+            x[i] = x0[i] + 0.5 * h * k1[i];
+        }
+        let (d2, w2) = env(tm, x[2], s);
+        let (k2, _) = self.deriv(s, p, tm, &x, cmd, d2, w2);
+        for i in 0..NX {
+            x[i] = x0[i] + 0.5 * h * k2[i];
+        }
+        let (k3, _) = self.deriv(s, p, tm, &x, cmd, d2, w2);
+        for i in 0..NX {
+            x[i] = x0[i] + h * k3[i];
+        }
+        let (d4, w4) = env(te, x[2], s);
+        let (k4, _) = self.deriv(s, p, te, &x, cmd, d4, w4);
+        for i in 0..NX {
+            s.x[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        // Rate limit of the continuous servos holds the state too.
+        for (i, un) in self.vessel.propulsor.iter().enumerate() {
+            let q = &mut s.x[7 + 2 * i];
+            *q = q.clamp(-un.rate_limit, un.rate_limit);
+        }
+    }
+
+    fn acoustic_fix(&self, s: &mut State, p: &Params) {
+        let t = s.t;
+        let (wf, _) = self.wave_frequency(s, p, t, s.x[2]);
+        let psi = s.x[2] + wf[2];
+        let (sp, cp) = s.x[2].sin_cos();
+        let n = s.x[0] + cp * wf[0] - sp * wf[1] - p.transponder[0];
+        let e = s.x[1] + sp * wf[0] + cp * wf[1] - p.transponder[1];
+        let (sp, cp) = psi.sin_cos();
+        let idx = (s.k / self.acoustic_every) * 2;
+        s.held_pos = [
+            cp * n + sp * e + p.acoustic_noise * noise(p.seed, 10, idx),
+            -sp * n + cp * e + p.acoustic_noise * noise(p.seed, 10, idx + 1),
+        ];
+        s.last_fix = t;
+    }
+
+    /// Advance from `s.t` to `t_end` with commands held: whole internal
+    /// steps on the grid t0 + k·dt, a shorter step where `t_end` is off it.
+    pub fn step(&self, s: &mut State, p: &Params, cmd: &Commands, t_end: f64) {
+        // Tunable environment: rebuild what depends on it.
+        if s.sea.key != (p.current_speed, p.current_dir) {
+            let mut sea = std::mem::replace(
+                &mut s.sea,
+                Sea {
+                    comps: vec![],
+                    key: (0.0, 0.0),
+                },
+            );
+            self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
+            s.sea = sea;
+        }
+        if s.wind.key != p.wind_speed {
+            let mut w = s.wind.clone();
+            self.scale_wind(&mut w, p);
+            s.wind = w;
+        }
+        let dt = p.dt;
+        let eps = 1e-9 * dt;
+        loop {
+            let next = s.t0 + (s.k + 1) as f64 * dt;
+            if next <= t_end + eps {
+                let on_grid = (s.t - (s.t0 + s.k as f64 * dt)).abs() <= eps;
+                if on_grid {
+                    self.update_valves(s, p, cmd);
+                }
+                self.rk4(s, p, cmd, next - s.t);
+                s.k += 1;
+                s.t = next;
+                if s.k % self.acoustic_every == 0 {
+                    self.acoustic_fix(s, p);
+                }
+            } else {
+                if t_end - s.t > eps {
+                    self.rk4(s, p, cmd, t_end - s.t);
+                    s.t = t_end;
+                }
+                break;
+            }
+        }
+    }
+
+    /// The outputs at the current time.
+    pub fn outputs(&self, s: &State, p: &Params) -> Outputs {
+        let t = s.t;
+        let x = &s.x;
+        let (drift, wind_e) = (self.drift(s, t, x[2], p), self.wind_at(s, p, t));
+        let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], drift, wind_e);
+        let (wf, zeta) = self.wave_frequency(s, p, t, x[2]);
+        let (sp, cp) = x[2].sin_cos();
+        let north = x[0] + cp * wf[0] - sp * wf[1];
+        let east = x[1] + sp * wf[0] + cp * wf[1];
+        let heading = wrap(x[2] + wf[2]);
+        let pr = &self.vessel.propulsion;
+        let mut o = Outputs {
+            sensor_pos: s.held_pos,
+            pos: [north, east, heading],
+            pos_lf: [x[0], x[1], wrap(x[2])],
+            wf,
+            vel: [x[3], x[4], x[5]],
+            radial_error: (north * north + east * east).sqrt(),
+            load_thrust: ld.thrust,
+            load_wind: ld.wind,
+            load_current: ld.current,
+            load_drift: ld.drift,
+            wave_elevation: zeta,
+            wind: [
+                (ld.wind_true[0].powi(2) + ld.wind_true[1].powi(2)).sqrt(),
+                ld.wind_true[1].atan2(ld.wind_true[0]),
+            ],
+            thrust: ld.unit_thrust,
+            ..Default::default()
+        };
+        for (i, un) in self.vessel.propulsor.iter().enumerate() {
+            let pd = x[6 + 2 * i];
+            o.pitch[i] = pd;
+            o.power[i] = if p.avail[i] {
+                un.max_power
+                    * (pr.zero_pitch_power
+                        + (1.0 - pr.zero_pitch_power)
+                            * (pd.abs() / un.pd_max).powf(pr.power_exponent))
+            } else {
+                0.0
+            };
+        }
+        o.power_total = o.power.iter().sum();
+        let k = s.k;
+        o.sensor_heading = wrap(heading + p.gyro_noise * noise(p.seed, 11, k));
+        o.sensor_wind_speed = (ld.wind_rel[0] + p.wind_speed_noise * noise(p.seed, 12, k)).max(0.0);
+        o.sensor_wind_dir = wrap(ld.wind_rel[1] + p.wind_dir_noise * noise(p.seed, 13, k));
+        o
+    }
+}

@@ -1,0 +1,8 @@
+fn main() {
+    // The FMI logger callback is C-variadic; stable Rust cannot define such
+    // a function, so a few lines of C format the message and call Rust.
+    cc::Build::new()
+        .file("csrc/logger.c")
+        .compile("dp_master_logger");
+    println!("cargo:rerun-if-changed=csrc/logger.c");
+}

@@ -1,0 +1,375 @@
+//! Reading and checking `modelDescription.xml` (FMI 2.0), with the checks
+//! fmpy applies to causality, variability, initial, start values, units and
+//! ModelStructure.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Base type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    /// Real.
+    Real,
+    /// Integer.
+    Integer,
+    /// Boolean.
+    Boolean,
+    /// String.
+    String,
+    /// Enumeration (handled as Integer).
+    Enumeration,
+}
+
+/// One scalar variable.
+#[derive(Clone, Debug)]
+pub struct ScalarVariable {
+    /// Name.
+    pub name: String,
+    /// Value reference.
+    pub vr: u32,
+    /// Type.
+    pub ty: VarType,
+    /// causality attribute (default "local").
+    pub causality: String,
+    /// variability attribute (default "continuous").
+    pub variability: String,
+    /// initial attribute, if given.
+    pub initial: Option<String>,
+    /// start attribute, as text.
+    pub start: Option<String>,
+    /// unit attribute.
+    pub unit: Option<String>,
+    /// description attribute.
+    pub description: String,
+    /// min attribute.
+    pub min: Option<f64>,
+    /// max attribute.
+    pub max: Option<f64>,
+}
+
+/// A unit with its display units (name → (factor, offset)).
+#[derive(Clone, Debug, Default)]
+pub struct UnitDef {
+    /// Display units: name → (factor, offset), display = factor·SI + offset.
+    pub display: HashMap<String, (f64, f64)>,
+}
+
+/// The parts of a model description a master uses.
+#[derive(Clone, Debug)]
+pub struct ModelDescription {
+    /// modelName.
+    pub model_name: String,
+    /// guid.
+    pub guid: String,
+    /// CoSimulation/@modelIdentifier.
+    pub model_identifier: String,
+    /// canGetAndSetFMUstate.
+    pub can_get_and_set_fmu_state: bool,
+    /// canSerializeFMUstate.
+    pub can_serialize_fmu_state: bool,
+    /// canHandleVariableCommunicationStepSize.
+    pub can_handle_variable_step: bool,
+    /// DefaultExperiment (start, stop, step) when given.
+    pub default_start: Option<f64>,
+    /// Default stop time.
+    pub default_stop: Option<f64>,
+    /// Default step size.
+    pub default_step: Option<f64>,
+    /// Variables in file order.
+    pub variables: Vec<ScalarVariable>,
+    /// Units by name.
+    pub units: HashMap<String, UnitDef>,
+    /// 1-based indices of ModelStructure/Outputs.
+    pub outputs: Vec<usize>,
+}
+
+/// A model description that cannot be used.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct MdError {
+    /// The file (FMU or XML) the problem is in.
+    pub file: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+fn attr_bool(n: &roxmltree::Node, a: &str) -> bool {
+    matches!(n.attribute(a), Some("true") | Some("1"))
+}
+
+fn attr_f64(n: &roxmltree::Node, a: &str, file: &str) -> Result<Option<f64>, MdError> {
+    match n.attribute(a) {
+        None => Ok(None),
+        Some(s) => s.trim().parse::<f64>().map(Some).map_err(|_| MdError {
+            file: file.into(),
+            message: format!(
+                "attribute {a}=\"{s}\" of <{}> is not a number",
+                n.tag_name().name()
+            ),
+        }),
+    }
+}
+
+impl ModelDescription {
+    /// Parse and check the XML text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<ModelDescription, MdError> {
+        let err = |m: String| MdError {
+            file: file.into(),
+            message: m,
+        };
+        let doc = roxmltree::Document::parse(text)
+            .map_err(|e| err(format!("modelDescription.xml is not well-formed XML: {e}")))?;
+        let root = doc.root_element();
+        if root.tag_name().name() != "fmiModelDescription" {
+            return Err(err(format!(
+                "root element is <{}>, expected <fmiModelDescription>",
+                root.tag_name().name()
+            )));
+        }
+        match root.attribute("fmiVersion") {
+            Some("2.0") => {}
+            v => {
+                return Err(err(format!(
+                    "fmiVersion is {v:?}; this master supports FMI 2.0 only"
+                )))
+            }
+        }
+        let cs = root
+            .children()
+            .find(|n| n.has_tag_name("CoSimulation"))
+            .ok_or_else(|| {
+                err("no <CoSimulation> element: the FMU does not support Co-Simulation".into())
+            })?;
+        let model_identifier = cs
+            .attribute("modelIdentifier")
+            .ok_or_else(|| err("<CoSimulation> has no modelIdentifier".into()))?
+            .to_string();
+        let mut units = HashMap::new();
+        if let Some(ud) = root.children().find(|n| n.has_tag_name("UnitDefinitions")) {
+            for u in ud.children().filter(|n| n.has_tag_name("Unit")) {
+                let name = u
+                    .attribute("name")
+                    .ok_or_else(|| err("a <Unit> has no name".into()))?;
+                let mut def = UnitDef::default();
+                for d in u.children().filter(|n| n.has_tag_name("DisplayUnit")) {
+                    let dn = d
+                        .attribute("name")
+                        .ok_or_else(|| err(format!("a DisplayUnit of unit {name} has no name")))?;
+                    let f = attr_f64(&d, "factor", file)?.unwrap_or(1.0);
+                    let o = attr_f64(&d, "offset", file)?.unwrap_or(0.0);
+                    def.display.insert(dn.to_string(), (f, o));
+                }
+                units.insert(name.to_string(), def);
+            }
+        }
+        let de = root
+            .children()
+            .find(|n| n.has_tag_name("DefaultExperiment"));
+        let (default_start, default_stop, default_step) = match de {
+            Some(d) => (
+                attr_f64(&d, "startTime", file)?,
+                attr_f64(&d, "stopTime", file)?,
+                attr_f64(&d, "stepSize", file)?,
+            ),
+            None => (None, None, None),
+        };
+        let mv = root
+            .children()
+            .find(|n| n.has_tag_name("ModelVariables"))
+            .ok_or_else(|| err("no <ModelVariables>".into()))?;
+        let mut variables = Vec::new();
+        for sv in mv.children().filter(|n| n.has_tag_name("ScalarVariable")) {
+            let name = sv
+                .attribute("name")
+                .ok_or_else(|| err("a ScalarVariable has no name".into()))?
+                .to_string();
+            let vr: u32 = sv
+                .attribute("valueReference")
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| {
+                    err(format!(
+                        "variable {name}: valueReference missing or not an unsigned integer"
+                    ))
+                })?;
+            let tn = sv
+                .children()
+                .find(|n| n.is_element() && n.tag_name().name() != "Annotations")
+                .ok_or_else(|| {
+                    err(format!(
+                        "variable {name}: no type element (Real, Integer, …)"
+                    ))
+                })?;
+            let ty = match tn.tag_name().name() {
+                "Real" => VarType::Real,
+                "Integer" => VarType::Integer,
+                "Boolean" => VarType::Boolean,
+                "String" => VarType::String,
+                "Enumeration" => VarType::Enumeration,
+                t => return Err(err(format!("variable {name}: unknown type element <{t}>"))),
+            };
+            let v = ScalarVariable {
+                name: name.clone(),
+                vr,
+                ty,
+                causality: sv.attribute("causality").unwrap_or("local").to_string(),
+                variability: sv
+                    .attribute("variability")
+                    .unwrap_or("continuous")
+                    .to_string(),
+                initial: sv.attribute("initial").map(str::to_string),
+                start: tn.attribute("start").map(str::to_string),
+                unit: tn.attribute("unit").map(str::to_string),
+                description: sv.attribute("description").unwrap_or("").to_string(),
+                min: attr_f64(&tn, "min", file)?,
+                max: attr_f64(&tn, "max", file)?,
+            };
+            check_variable(&v, &units).map_err(|m| err(format!("variable {name}: {m}")))?;
+            variables.push(v);
+        }
+        let mut outputs = Vec::new();
+        if let Some(ms) = root.children().find(|n| n.has_tag_name("ModelStructure")) {
+            if let Some(o) = ms.children().find(|n| n.has_tag_name("Outputs")) {
+                for u in o.children().filter(|n| n.has_tag_name("Unknown")) {
+                    let i: usize = u
+                        .attribute("index")
+                        .and_then(|s| s.parse().ok())
+                        .ok_or_else(|| {
+                            err("ModelStructure/Outputs/Unknown without a valid index".into())
+                        })?;
+                    if i == 0 || i > variables.len() {
+                        return Err(err(format!(
+                            "ModelStructure/Outputs: index {i} is outside 1..={}",
+                            variables.len()
+                        )));
+                    }
+                    if variables[i - 1].causality != "output" {
+                        return Err(err(format!(
+                            "ModelStructure/Outputs: index {i} is {}, which is not an output",
+                            variables[i - 1].name
+                        )));
+                    }
+                    outputs.push(i);
+                }
+            }
+        }
+        let n_out = variables.iter().filter(|v| v.causality == "output").count();
+        if outputs.len() != n_out {
+            return Err(err(format!(
+                "ModelStructure/Outputs lists {} variables but there are {n_out} outputs",
+                outputs.len()
+            )));
+        }
+        Ok(ModelDescription {
+            model_name: root.attribute("modelName").unwrap_or("").to_string(),
+            guid: root.attribute("guid").unwrap_or("").to_string(),
+            model_identifier,
+            can_get_and_set_fmu_state: attr_bool(&cs, "canGetAndSetFMUstate"),
+            can_serialize_fmu_state: attr_bool(&cs, "canSerializeFMUstate"),
+            can_handle_variable_step: attr_bool(&cs, "canHandleVariableCommunicationStepSize"),
+            default_start,
+            default_stop,
+            default_step,
+            variables,
+            units,
+            outputs,
+        })
+    }
+
+    /// Parse a file.
+    pub fn from_file(path: &Path) -> Result<ModelDescription, MdError> {
+        let text = std::fs::read_to_string(path).map_err(|e| MdError {
+            file: path.display().to_string(),
+            message: format!("cannot read: {e}"),
+        })?;
+        ModelDescription::parse(&text, &path.display().to_string())
+    }
+
+    /// A variable by name.
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The names closest to `name` (for "unknown name" errors).
+    pub fn closest_names(&self, name: &str, n: usize) -> Vec<String> {
+        crate::util::closest(name, self.variables.iter().map(|v| v.name.as_str()), n)
+    }
+}
+
+fn check_variable(v: &ScalarVariable, units: &HashMap<String, UnitDef>) -> Result<(), String> {
+    let c = v.causality.as_str();
+    let var = v.variability.as_str();
+    if !matches!(
+        c,
+        "parameter" | "calculatedParameter" | "input" | "output" | "local" | "independent"
+    ) {
+        return Err(format!("causality=\"{c}\" is not an FMI 2.0 causality"));
+    }
+    if !matches!(
+        var,
+        "constant" | "fixed" | "tunable" | "discrete" | "continuous"
+    ) {
+        return Err(format!(
+            "variability=\"{var}\" is not an FMI 2.0 variability"
+        ));
+    }
+    if var == "continuous" && v.ty != VarType::Real {
+        return Err(format!(
+            "a {:?} variable cannot be continuous (variability defaults to continuous)",
+            v.ty
+        ));
+    }
+    // FMI 2.0 table of legal causality/variability combinations.
+    let legal = match (var, c) {
+        ("constant", "output" | "local") => true,
+        ("fixed" | "tunable", "parameter" | "calculatedParameter" | "local") => true,
+        ("discrete" | "continuous", "input" | "output" | "local") => true,
+        ("continuous", "independent") => true,
+        _ => false,
+    };
+    if !legal {
+        return Err(format!(
+            "causality=\"{c}\" with variability=\"{var}\" is not allowed in FMI 2.0"
+        ));
+    }
+    if let Some(i) = &v.initial {
+        if !matches!(i.as_str(), "exact" | "approx" | "calculated") {
+            return Err(format!(
+                "initial=\"{i}\" is not exact, approx or calculated"
+            ));
+        }
+        if matches!(c, "input" | "independent") {
+            return Err(format!("a {c} must not have an initial attribute"));
+        }
+    }
+    let initial = v.initial.clone().unwrap_or_else(|| {
+        match (c, var) {
+            ("parameter", _) | (_, "constant") => "exact",
+            ("calculatedParameter", _) => "calculated",
+            ("input", _) | ("independent", _) => "",
+            _ => "calculated",
+        }
+        .to_string()
+    });
+    let needs_start = matches!(c, "input" | "parameter")
+        || var == "constant"
+        || matches!(initial.as_str(), "exact" | "approx");
+    if needs_start && v.start.is_none() {
+        return Err(
+            "a start value is required here (input, parameter, or initial exact/approx)".into(),
+        );
+    }
+    if initial == "calculated" && v.start.is_some() {
+        return Err("initial=\"calculated\" must not have a start value".into());
+    }
+    if let (Some(s), VarType::Real | VarType::Integer) = (&v.start, v.ty) {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("start=\"{s}\" is not a number"))?;
+    }
+    if let Some(u) = &v.unit {
+        if !units.contains_key(u) {
+            return Err(format!("unit \"{u}\" is not declared in UnitDefinitions"));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,516 @@
+//! Importing FMI 2.0 Co-Simulation FMUs: unpack, read the model description,
+//! open the binary, resolve all functions, and drive instances safely.
+
+pub mod md;
+pub mod raw;
+
+pub use md::{MdError, ModelDescription, ScalarVariable, VarType};
+pub use raw::{Api, CallbackFunctions};
+use std::ffi::{c_void, CStr, CString};
+use std::os::raw::c_char;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// Why an FMU could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The archive or folder is unusable.
+    #[error("{file}: {message}")]
+    Archive {
+        /// File.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The model description is unusable.
+    #[error(transparent)]
+    Md(#[from] MdError),
+    /// The binary is missing or lacks functions.
+    #[error("{file}: {message}")]
+    Binary {
+        /// File.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// A failed FMI call.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{instance}: {call} returned {status} at t = {time}{}", if messages.is_empty() { String::new() } else { format!(": {}", messages.join(" | ")) })]
+pub struct CallError {
+    /// Instance name.
+    pub instance: String,
+    /// The FMI function.
+    pub call: &'static str,
+    /// Status name.
+    pub status: &'static str,
+    /// Status code.
+    pub code: i32,
+    /// Communication time of the call.
+    pub time: f64,
+    /// Log messages the FMU gave with it.
+    pub messages: Vec<String>,
+}
+
+/// A loaded FMU: unpacked files, model description and binary.
+pub struct Fmu {
+    /// Where the FMU was loaded from.
+    pub source: PathBuf,
+    /// The unpacked folder.
+    pub dir: PathBuf,
+    _tmp: Option<tempfile::TempDir>,
+    /// The model description.
+    pub md: ModelDescription,
+    api: Arc<Api>,
+}
+
+fn archive_err(file: &Path, m: impl Into<String>) -> LoadError {
+    LoadError::Archive {
+        file: file.display().to_string(),
+        message: m.into(),
+    }
+}
+
+impl Fmu {
+    /// Load a `.fmu` archive or an unpacked FMU folder.
+    pub fn load(path: impl AsRef<Path>) -> Result<Fmu, LoadError> {
+        let path = path.as_ref();
+        let fname = path
+            .file_name()
+            .map(|f| f.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let (dir, tmp) = if path.is_dir() {
+            (path.to_path_buf(), None)
+        } else {
+            let f = std::fs::File::open(path)
+                .map_err(|e| archive_err(path, format!("cannot open: {e}")))?;
+            let mut z = zip::ZipArchive::new(f)
+                .map_err(|e| archive_err(path, format!("not a valid FMU (zip) archive: {e}")))?;
+            let tmp = tempfile::Builder::new()
+                .prefix("dp-master-fmu-")
+                .tempdir()
+                .map_err(|e| {
+                    archive_err(path, format!("cannot create a folder to unpack into: {e}"))
+                })?;
+            z.extract(tmp.path())
+                .map_err(|e| archive_err(path, format!("cannot unpack: {e}")))?;
+            (tmp.path().to_path_buf(), Some(tmp))
+        };
+        let mdp = dir.join("modelDescription.xml");
+        if !mdp.is_file() {
+            return Err(archive_err(path, "modelDescription.xml missing"));
+        }
+        let text = std::fs::read_to_string(&mdp)
+            .map_err(|e| archive_err(path, format!("modelDescription.xml: {e}")))?;
+        let md = ModelDescription::parse(&text, &format!("{fname}: modelDescription.xml"))?;
+        let rel = format!("binaries/linux64/{}.so", md.model_identifier);
+        let so = dir.join(&rel);
+        if !so.is_file() {
+            let present: Vec<String> = std::fs::read_dir(dir.join("binaries"))
+                .map(|r| {
+                    r.filter_map(|e| e.ok())
+                        .map(|e| e.file_name().to_string_lossy().to_string())
+                        .collect()
+                })
+                .unwrap_or_default();
+            let mut present = present;
+            present.sort();
+            return Err(LoadError::Binary {
+                file: fname,
+                message: format!(
+                    "{rel} missing; platforms present: {}",
+                    if present.is_empty() {
+                        "none".to_string()
+                    } else {
+                        present.join(", ")
+                    }
+                ),
+            });
+        }
+        let api = Api::load(&so).map_err(|m| LoadError::Binary {
+            file: format!("{fname}: {rel}"),
+            message: m,
+        })?;
+        Ok(Fmu {
+            source: path.to_path_buf(),
+            dir,
+            _tmp: tmp,
+            md,
+            api: Arc::new(api),
+        })
+    }
+
+    /// The resources folder as a `file:` URI (with trailing slash).
+    pub fn resource_uri(&self) -> String {
+        let r = self.dir.join("resources");
+        let mut u = url::Url::from_directory_path(&r)
+            .map(|u| u.to_string())
+            .unwrap_or_default();
+        if u.is_empty() {
+            u = format!("file://{}/", r.display());
+        }
+        u
+    }
+
+    /// Create an instance.
+    pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance, CallError> {
+        let sink = Arc::new(LogSink {
+            records: Mutex::new(Vec::new()),
+            echo: false,
+        });
+        let cname = CString::new(name).unwrap_or_default();
+        let guid = CString::new(self.md.guid.clone()).unwrap_or_default();
+        let res = CString::new(self.resource_uri()).unwrap_or_default();
+        let callbacks = Box::new(CallbackFunctions {
+            logger: dp_master_logger as *const c_void,
+            allocate: calloc_cb as *const c_void,
+            free: free_cb as *const c_void,
+            step_finished: std::ptr::null(),
+            env: Arc::as_ptr(&sink) as *mut c_void,
+        });
+        let c = unsafe {
+            (self.api.instantiate)(
+                cname.as_ptr(),
+                1,
+                guid.as_ptr(),
+                res.as_ptr(),
+                &*callbacks,
+                0,
+                logging_on as i32,
+            )
+        };
+        if c.is_null() {
+            return Err(CallError {
+                instance: name.into(),
+                call: "fmi2Instantiate",
+                status: "NULL",
+                code: 3,
+                time: 0.0,
+                messages: sink.take(),
+            });
+        }
+        Ok(Instance {
+            api: self.api.clone(),
+            c,
+            sink,
+            _callbacks: callbacks,
+            name: name.into(),
+            time: 0.0,
+        })
+    }
+}
+
+/// Log messages an instance sent.
+pub struct LogSink {
+    records: Mutex<Vec<LogRecord>>,
+    echo: bool,
+}
+
+/// One log message.
+#[derive(Clone, Debug)]
+pub struct LogRecord {
+    /// Status code given with it.
+    pub status: i32,
+    /// Category.
+    pub category: String,
+    /// Text.
+    pub message: String,
+}
+
+impl LogSink {
+    fn take(&self) -> Vec<String> {
+        let mut r = self.records.lock().unwrap_or_else(|e| e.into_inner());
+        let out = r
+            .iter()
+            .filter(|x| x.status >= 2)
+            .map(|x| x.message.clone())
+            .collect();
+        r.clear();
+        out
+    }
+}
+
+/// Called by the C logger with the formatted message.
+#[no_mangle]
+extern "C" fn dp_master_log_sink(
+    env: *mut c_void,
+    _inst: *const c_char,
+    status: i32,
+    cat: *const c_char,
+    msg: *const c_char,
+) {
+    if env.is_null() {
+        return;
+    }
+    let _ = std::panic::catch_unwind(|| {
+        let sink = unsafe { &*(env as *const LogSink) };
+        let s = |p: *const c_char| {
+            if p.is_null() {
+                String::new()
+            } else {
+                unsafe { CStr::from_ptr(p) }.to_string_lossy().to_string()
+            }
+        };
+        let rec = LogRecord {
+            status,
+            category: s(cat),
+            message: s(msg),
+        };
+        if sink.echo {
+            eprintln!("[{}] {}", rec.category, rec.message);
+        }
+        sink.records
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(rec);
+    });
+}
+
+extern "C" {
+    fn dp_master_logger(
+        env: *mut c_void,
+        inst: *const c_char,
+        status: i32,
+        cat: *const c_char,
+        msg: *const c_char,
+        ...
+    );
+}
+
+unsafe extern "C" fn calloc_cb(n: usize, size: usize) -> *mut c_void {
+    libc_calloc(n, size)
+}
+unsafe extern "C" fn free_cb(p: *mut c_void) {
+    libc_free(p)
+}
+extern "C" {
+    #[link_name = "calloc"]
+    fn libc_calloc(n: usize, size: usize) -> *mut c_void;
+    #[link_name = "free"]
+    fn libc_free(p: *mut c_void);
+}
+
+/// An FMU instance. Dropping it frees it.
+pub struct Instance {
+    api: Arc<Api>,
+    c: *mut c_void,
+    sink: Arc<LogSink>,
+    _callbacks: Box<CallbackFunctions>,
+    /// Instance name.
+    pub name: String,
+    time: f64,
+}
+
+// FMI allows an instance to be used from one thread at a time; it is never
+// shared, only moved.
+unsafe impl Send for Instance {}
+
+/// A saved FMU state, owned by the instance that made it.
+pub struct FmuState {
+    ptr: *mut c_void,
+}
+unsafe impl Send for FmuState {}
+
+impl Instance {
+    fn check(&self, call: &'static str, code: i32) -> Result<(), CallError> {
+        if code == 0 || code == 1 {
+            return Ok(());
+        }
+        Err(CallError {
+            instance: self.name.clone(),
+            call,
+            status: match code {
+                2 => "fmi2Discard",
+                3 => "fmi2Error",
+                4 => "fmi2Fatal",
+                5 => "fmi2Pending",
+                _ => "unknown status",
+            },
+            code,
+            time: self.time,
+            messages: self.sink.take(),
+        })
+    }
+
+    /// All log records so far (and clear them).
+    pub fn take_log(&self) -> Vec<LogRecord> {
+        std::mem::take(&mut *self.sink.records.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), CallError> {
+        let cs: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap_or_default())
+            .collect();
+        let ps: Vec<*const c_char> = cs.iter().map(|c| c.as_ptr()).collect();
+        let r = unsafe { (self.api.set_debug_logging)(self.c, on as i32, ps.len(), ps.as_ptr()) };
+        self.check("fmi2SetDebugLogging", r)
+    }
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
+        self.time = start;
+        let r = unsafe {
+            (self.api.setup_experiment)(
+                self.c,
+                0,
+                0.0,
+                start,
+                stop.is_some() as i32,
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi2SetupExperiment", r)
+    }
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
+        let r = unsafe { (self.api.enter_initialization_mode)(self.c) };
+        self.check("fmi2EnterInitializationMode", r)
+    }
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
+        let r = unsafe { (self.api.exit_initialization_mode)(self.c) };
+        self.check("fmi2ExitInitializationMode", r)
+    }
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+        self.time = t;
+        let r = unsafe { (self.api.do_step)(self.c, t, h, 0) };
+        self.check("fmi2DoStep", r)?;
+        self.time = t + h;
+        Ok(())
+    }
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<(), CallError> {
+        let r = unsafe { (self.api.terminate)(self.c) };
+        self.check("fmi2Terminate", r)
+    }
+    /// fmi2Reset.
+    pub fn reset(&mut self) -> Result<(), CallError> {
+        let r = unsafe { (self.api.reset)(self.c) };
+        self.check("fmi2Reset", r)
+    }
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), out.len());
+        let r = unsafe { (self.api.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        self.check("fmi2GetReal", r)
+    }
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        let r = unsafe { (self.api.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetReal", r)
+    }
+    /// fmi2GetInteger.
+    pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
+        let r = unsafe { (self.api.get_integer)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        self.check("fmi2GetInteger", r)
+    }
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<(), CallError> {
+        let r = unsafe { (self.api.set_integer)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetInteger", r)
+    }
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), CallError> {
+        let mut b = vec![0i32; vr.len()];
+        let r = unsafe { (self.api.get_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_mut_ptr()) };
+        self.check("fmi2GetBoolean", r)?;
+        for (o, x) in out.iter_mut().zip(b) {
+            *o = x != 0;
+        }
+        Ok(())
+    }
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<(), CallError> {
+        let b: Vec<i32> = v.iter().map(|x| *x as i32).collect();
+        let r = unsafe { (self.api.set_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_ptr()) };
+        self.check("fmi2SetBoolean", r)
+    }
+    /// fmi2GetString.
+    pub fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>, CallError> {
+        let mut p: Vec<*const c_char> = vec![std::ptr::null(); vr.len()];
+        let r = unsafe { (self.api.get_string)(self.c, vr.as_ptr(), vr.len(), p.as_mut_ptr()) };
+        self.check("fmi2GetString", r)?;
+        Ok(p.iter()
+            .map(|x| {
+                if x.is_null() {
+                    String::new()
+                } else {
+                    unsafe { CStr::from_ptr(*x) }.to_string_lossy().to_string()
+                }
+            })
+            .collect())
+    }
+    /// fmi2SetString.
+    pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<(), CallError> {
+        let cs: Vec<CString> = v
+            .iter()
+            .map(|s| CString::new(*s).unwrap_or_default())
+            .collect();
+        let ps: Vec<*const c_char> = cs.iter().map(|c| c.as_ptr()).collect();
+        let r = unsafe { (self.api.set_string)(self.c, vr.as_ptr(), vr.len(), ps.as_ptr()) };
+        self.check("fmi2SetString", r)
+    }
+    /// fmi2GetFMUstate (a new state).
+    pub fn get_state(&mut self) -> Result<FmuState, CallError> {
+        let mut p: *mut c_void = std::ptr::null_mut();
+        let r = unsafe { (self.api.get_fmu_state)(self.c, &mut p) };
+        self.check("fmi2GetFMUstate", r)?;
+        Ok(FmuState { ptr: p })
+    }
+    /// fmi2SetFMUstate.
+    pub fn set_state(&mut self, s: &FmuState) -> Result<(), CallError> {
+        let r = unsafe { (self.api.set_fmu_state)(self.c, s.ptr) };
+        self.check("fmi2SetFMUstate", r)
+    }
+    /// fmi2FreeFMUstate.
+    pub fn free_state(&mut self, mut s: FmuState) -> Result<(), CallError> {
+        let r = unsafe { (self.api.free_fmu_state)(self.c, &mut s.ptr) };
+        self.check("fmi2FreeFMUstate", r)
+    }
+    /// fmi2SerializedFMUstateSize + fmi2SerializeFMUstate.
+    pub fn serialize_state(&mut self, s: &FmuState) -> Result<Vec<u8>, CallError> {
+        let mut n = 0usize;
+        let r = unsafe { (self.api.serialized_fmu_state_size)(self.c, s.ptr, &mut n) };
+        self.check("fmi2SerializedFMUstateSize", r)?;
+        let mut b = vec![0u8; n];
+        let r = unsafe {
+            (self.api.serialize_fmu_state)(self.c, s.ptr, b.as_mut_ptr() as *mut c_char, n)
+        };
+        self.check("fmi2SerializeFMUstate", r)?;
+        Ok(b)
+    }
+    /// fmi2DeSerializeFMUstate.
+    pub fn deserialize_state(&mut self, b: &[u8]) -> Result<FmuState, CallError> {
+        let mut p: *mut c_void = std::ptr::null_mut();
+        let r = unsafe {
+            (self.api.deserialize_fmu_state)(self.c, b.as_ptr() as *const c_char, b.len(), &mut p)
+        };
+        self.check("fmi2DeSerializeFMUstate", r)?;
+        Ok(FmuState { ptr: p })
+    }
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&mut self) -> Result<f64, CallError> {
+        let mut t = 0.0;
+        let r = unsafe { (self.api.get_real_status)(self.c, 2, &mut t) };
+        self.check("fmi2GetRealStatus", r)?;
+        Ok(t)
+    }
+    /// The raw component pointer (for tests of the C ABI itself).
+    pub fn raw(&self) -> *mut c_void {
+        self.c
+    }
+    /// The resolved function table (for tests of the C ABI itself).
+    pub fn api(&self) -> &Api {
+        &self.api
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        unsafe { (self.api.free_instance)(self.c) };
+    }
+}
