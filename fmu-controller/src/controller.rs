@@ -267,11 +267,11 @@ impl Controller {
         let demand = [u[0] + ff[0], u[1] + ff[1], u[2] + ff[2]];
         let a: Allocation = allocate(&self.data.unit, &p.avail, demand, p.hp_on);
         // Anti-windup: where the propulsors could not give the demand, the
-        // PID output is set to what they gave (less the feed-forward part).
+        // integral does not grow further that way.
         for k in 0..3 {
-            let scale = demand[k].abs().max(1.0);
-            if (a.achieved[k] - demand[k]).abs() > 1e-9 * scale {
-                st.pid[k].condition(a.achieved[k] - ff[k]);
+            let excess = demand[k] - a.achieved[k];
+            if excess.abs() > 1e-9 * demand[k].abs().max(1.0) {
+                st.pid[k].saturated(excess);
             }
         }
         let tp = &self.data.thrust_pitch;

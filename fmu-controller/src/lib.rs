@@ -14,4 +14,5 @@ pub mod pid;
 
 pub use fmu::{model_info, ControllerFmu};
 
+#[cfg(feature = "export")]
 fmi2_export::export_fmu!(fmu::ControllerFmu);

@@ -1,9 +1,11 @@
 //! The paper's PID in z-form,
 //! H_pid(z) = K [1 + (T/2τ_i)(z + 1)/(z − 1) + (τ_d/T)(z − 1)/z],
-//! realised in velocity (incremental) form: with constant gains it is that
-//! transfer function exactly; when the zone changes K and τ_d, only the
-//! increments change, so the demand has no bump; and the output can be
-//! re-conditioned to what the propulsors achieved (anti-windup).
+//! realised as difference equations: P_k = K e_k, D_k = K (τ_d/T)(e_k − e_{k−1}),
+//! I_k = I_{k−1} + K (T/2τ_i)(e_k + e_{k−1}). With constant gains it is that
+//! transfer function exactly. When the zone changes K or τ_d, the integral
+//! takes up the difference so that the demand has no bump (bumpless
+//! transfer); when the propulsors saturate, the integral stops (clamping
+//! anti-windup).
 
 use serde::{Deserialize, Serialize};
 
@@ -22,31 +24,47 @@ pub struct Gains {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pid {
     e1: f64,
-    e2: f64,
+    i: f64,
+    last_inc: f64,
+    gains: Option<Gains>,
     u: f64,
-    started: u8,
 }
 
 impl Pid {
     /// One sample: error in, demand out.
     pub fn step(&mut self, g: Gains, t: f64, e: f64) -> f64 {
-        // Before two past errors exist they are zero (the impulse response
-        // of the transfer function starts from rest).
-        let a = t / (2.0 * g.ti);
-        let b = g.td / t;
-        let du = g.k * ((e - self.e1) + a * (e + self.e1) + b * (e - 2.0 * self.e1 + self.e2));
-        self.u += du;
-        self.e2 = self.e1;
+        let inc = g.k * t / (2.0 * g.ti) * (e + self.e1);
+        self.i += inc;
+        self.last_inc = inc;
+        if let Some(old) = self.gains {
+            if old != g {
+                // Bumpless: the integral absorbs the change of P and D.
+                let u_old = old.k * e + old.k * old.td / t * (e - self.e1);
+                let u_new = g.k * e + g.k * g.td / t * (e - self.e1);
+                self.i += u_old - u_new;
+            }
+        }
+        self.gains = Some(g);
+        self.u = g.k * e + self.i + g.k * g.td / t * (e - self.e1);
         self.e1 = e;
-        self.started = self.started.saturating_add(1);
         self.u
     }
-    /// Set the output to what was achieved (conditioning anti-windup).
-    pub fn condition(&mut self, u: f64) {
-        self.u = u;
+    /// Anti-windup: the propulsors could not give the demand; if this
+    /// sample's integration pushed further that way, take it back.
+    /// `excess` is demand minus achieved.
+    pub fn saturated(&mut self, excess: f64) {
+        if excess * self.last_inc > 0.0 {
+            self.i -= self.last_inc;
+            self.u -= self.last_inc;
+            self.last_inc = 0.0;
+        }
     }
     /// Current output.
     pub fn output(&self) -> f64 {
         self.u
+    }
+    /// Integral part.
+    pub fn integral(&self) -> f64 {
+        self.i
     }
 }

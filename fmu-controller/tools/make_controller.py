@@ -48,24 +48,29 @@ print("# The [sampling], [pid], [zones], [feed_forward] and [heading_priority] v
 print("# FMU's parameters (the build reads this file; it is their one source); the rest is read at run time.")
 print()
 print("[sampling]\nperiod = 0.5  # s, acoustic fixes twice per second (paper 2.5.4)\n")
-Kx, tix, tdx = pid(m + a11, 0.06, 0.8)
-Ky, tiy, tdy = pid(m + a22, 0.06, 0.8)
-Kp, tip, tdp = pid(iz + a66, 0.08, 0.8)
+WN_XY, WN_PSI, ZETA, KC, TC = 0.03, 0.035, 0.8, 1.5, 1.25
+Kx, tix, tdx = pid(m + a11, WN_XY, ZETA)
+Ky, tiy, tdy = pid(m + a22, WN_XY, ZETA)
+Kp, tip, tdp = pid(iz + a66, WN_PSI, ZETA)
 print("# Pole placement on the low-frequency mass M (notes section 6): K = M wn^2, tau_d = 2 zeta / wn,")
-print("# integral gain K wn / 10 (tau_i = 10 / wn); wn 0.06 rad/s in x and y, 0.08 rad/s in yaw, zeta 0.8.")
-print("# Zone B raises tau_d by 1.5; zone C doubles K and raises tau_d by 1.5; K / tau_i stays the same (paper 2.5.4).")
-print(f"[pid.x]\nk_a = {Kx:.6g}\nti_a = {tix:.6g}\ntd_a = {tdx:.6g}\ntd_b = {1.5*tdx:.6g}\nk_c = {2*Kx:.6g}\ntd_c = {1.5*tdx:.6g}\n")
-print(f"[pid.y]\nk_a = {Ky:.6g}\nti_a = {tiy:.6g}\ntd_a = {tdy:.6g}\ntd_b = {1.5*tdy:.6g}\nk_c = {2*Ky:.6g}\ntd_c = {1.5*tdy:.6g}\n")
+print("# integral gain K wn / 10 (tau_i = 10 / wn), zeta 0.8. The notes start from wn 0.06 rad/s (x, y) and 0.08 (yaw);")
+print("# with a wave filter that also removes the acoustic noise (0.3 m) from the derivative term, the servo lag and the")
+print("# one-sample delay, that leaves no phase margin (crossover ~2 zeta wn, into the filter's lag), so the design uses")
+print(f"# wn {WN_XY} rad/s in x and y (margins ~40 deg in zone A, ~27 deg in zone C) and {WN_PSI} in yaw (~37 deg);")
+print("# margins from the discrete loop filter x PID x ZOH x servo / (M s^2) (section 2.5.1).")
+print(f"# Zone B raises tau_d by {TC}; zone C raises K by {KC} and tau_d by {TC}; K / tau_i stays the same (paper 2.5.4).")
+print(f"[pid.x]\nk_a = {Kx:.6g}\nti_a = {tix:.6g}\ntd_a = {tdx:.6g}\ntd_b = {TC*tdx:.6g}\nk_c = {KC*Kx:.6g}\ntd_c = {TC*tdx:.6g}\n")
+print(f"[pid.y]\nk_a = {Ky:.6g}\nti_a = {tiy:.6g}\ntd_a = {tdy:.6g}\ntd_b = {TC*tdy:.6g}\nk_c = {KC*Ky:.6g}\ntd_c = {TC*tdy:.6g}\n")
 print(f"[pid.psi]  # N.m/rad, s\nk = {Kp:.6g}\nti = {tip:.6g}\ntd = {tdp:.6g}\n")
 print("[zones]  # m; zone A |e| <= a, B a < |e| <= b, C |e| > b\nx_a = 2.0\nx_b = 5.0\ny_a = 2.0\ny_b = 5.0\n")
 print("[feed_forward]  # paper 2.5.2: H_w close to -1\non = true\ngain = -1.0\nfilter = true\n")
 print("[heading_priority]  # paper 2.5.3\non = true\n")
-# Position/heading wave filter: wide notch at the sea's peak (w0 0.45 rad/s, zeta_z 0.15,
-# zeta_p 0.7) times a second-order low-pass at 0.28 rad/s (zeta 0.7) and a first-order
-# noise pole at 1.5 rad/s.
-wz = roots_quad(0.45, 0.15)
-wp = roots_quad(0.45, 0.7) + roots_quad(0.28, 0.7) + [-1.5]
-filt("position", wz, wp, "wave filter: notch at 0.45 rad/s (zeta 0.15/0.7) x low-pass 0.28 rad/s (zeta 0.7) x pole at 1.5 rad/s")
+# Position/heading wave filter: a wide notch at 0.5 rad/s (zeros zeta 0.05, poles zeta 0.5)
+# and a second-order low-pass at 0.3 rad/s (zeta 0.6) against waves and measurement noise:
+# about 11 deg of phase lag at 0.03 rad/s, wave-band thrust power 1/40 of the unfiltered.
+wz = roots_quad(0.5, 0.05)
+wp = roots_quad(0.5, 0.5) + roots_quad(0.3, 0.6)
+filt("position", wz, wp, "wave filter: notch at 0.5 rad/s (zeta 0.05/0.5) x low-pass 0.3 rad/s (zeta 0.6)")
 filt("heading", wz, wp, "same design as the position filter")
 filt("wind", [], [-0.2], "first-order low-pass at 0.2 rad/s on the measured relative wind vector")
 print("# The controller's own copy of the wind tunnel data (same source as the plant's: Blendermann 1994,")

@@ -46,6 +46,8 @@ pub struct AddedMass {
 pub struct Damping {
     /// 3×3 matrix on (u_r, v_r, r).
     pub linear: [[f64; 3]; 3],
+    /// Relative speed at which the linear term has half its weight, m/s.
+    pub fade_speed: f64,
 }
 
 /// Current load coefficients against drift angle.
@@ -330,6 +332,7 @@ impl Vessel {
                 return Err(format!("{f}: {n} = {x}; expected a non-negative number"));
             }
         }
+        positive(f, "damping.fade_speed", self.damping.fade_speed)?;
         let c = &self.current_loads;
         check_grid(f, "current_loads.beta_deg", &c.beta_deg, 0.0, 180.0)?;
         for (n, v) in [("cx", &c.cx), ("cy", &c.cy), ("cn", &c.cn)] {

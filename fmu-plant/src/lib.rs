@@ -12,4 +12,5 @@ pub mod plant;
 
 pub use fmu::{model_info, PlantFmu};
 
+#[cfg(feature = "export")]
 fmi2_export::export_fmu!(fmu::PlantFmu);

@@ -624,9 +624,10 @@ impl Plant {
             ld.current[2] += nn;
         }
         let dm = &v.damping.linear;
+        let fade = 1.0 / (1.0 + uu2 / (v.damping.fade_speed * v.damping.fade_speed));
         let nr = [ur, vr, r];
         for i in 0..3 {
-            ld.current[i] -= dm[i][0] * nr[0] + dm[i][1] * nr[1] + dm[i][2] * nr[2];
+            ld.current[i] -= fade * (dm[i][0] * nr[0] + dm[i][1] * nr[1] + dm[i][2] * nr[2]);
         }
 
         // Wind loads on the relative wind.

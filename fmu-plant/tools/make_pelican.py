@@ -39,6 +39,10 @@ p('a11 = 1.38e6\na22 = 1.43e7\na26 = 1.24e8\na62 = 8.4e7\na66 = 1.49e10')
 p('')
 p('[damping]  # linear low-speed damping D (N, N.m per m/s, rad/s): MSS supply.m rescaled to the Pelican (Fossen, Sagatun & Sorensen 1996)')
 p('linear = [[1.49e5, 0.0, 0.0], [0.0, 4.94e5, -7.09e6], [0.0, -2.35e6, 2.41e9]]')
+p('# The linear term is a low-speed model (notes: "at low speed, with the quadratic current loads on top"): it acts')
+p('# on the velocity relative to the water with the weight 1 / (1 + (U_r / fade_speed)^2), so in a 2 kt current the')
+p('# quadratic current loads of [current_loads] dominate, as in the paper\'s figures 12-14 (estimate).')
+p('fade_speed = 0.3')
 p('')
 # Current loads: tables against drift angle beta = atan2(v_r, u_r) (direction of
 # the ship's motion through the water, 0 = ahead, 90 = to starboard), per

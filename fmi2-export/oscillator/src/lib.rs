@@ -147,6 +147,7 @@ impl Model for Oscillator {
     }
 }
 
+#[cfg(feature = "export")]
 fmi2_export::export_fmu!(Oscillator);
 
 #[cfg(test)]
