@@ -47,6 +47,7 @@ fn main() {
         ("ZONE_X_B", &["zones", "x_b"]),
         ("ZONE_Y_A", &["zones", "y_a"]),
         ("ZONE_Y_B", &["zones", "y_b"]),
+        ("ZONE_TRANSFER", &["zones", "transfer_time"]),
         ("FF_ON", &["feed_forward", "on"]),
         ("FF_GAIN", &["feed_forward", "gain"]),
         ("FF_FILTER", &["feed_forward", "filter"]),

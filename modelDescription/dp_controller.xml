@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_controller" guid="{bab3a3bd-9db4-f0ac-b868-bd879f1b0753}" description="Digital position and heading controller of the drilling vessel Pelican: wave filters, zoned PID, wind feed-forward, thrust allocation with heading priority" author="dp-sim developers" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_controller" guid="{70bc28cc-c7b9-7f25-43c5-c6d0d2e575f0}" description="Digital position and heading controller of the drilling vessel Pelican: wave filters, zoned PID, wind feed-forward, thrust allocation with heading priority" author="dp-sim developers" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -55,49 +55,49 @@
       <Real start="0.5" unit="s" min="0.01" max="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.k_a" valueReference="2" description="x channel gain K, zone A (and B)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="61128.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="15282.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.ti_a" valueReference="3" description="x channel integral time tau_i, zones A and B (zone C keeps K/tau_i)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="166.667" unit="s" min="0.1" max="1000000.0"/>
+      <Real start="333.333" unit="s" min="0.1" max="1000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.td_a" valueReference="4" description="x channel derivative time tau_d, zone A" causality="parameter" variability="tunable" initial="exact">
-      <Real start="26.6667" unit="s" min="0.0" max="10000.0"/>
+      <Real start="53.3333" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.td_b" valueReference="5" description="x channel derivative time tau_d, zone B" causality="parameter" variability="tunable" initial="exact">
-      <Real start="40.0" unit="s" min="0.0" max="10000.0"/>
+      <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.k_c" valueReference="6" description="x channel gain K, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="122256.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="22923.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.td_c" valueReference="7" description="x channel derivative time tau_d, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="40.0" unit="s" min="0.0" max="10000.0"/>
+      <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.k_a" valueReference="8" description="y channel gain K, zone A (and B)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="107640.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="26910.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.ti_a" valueReference="9" description="y channel integral time tau_i, zones A and B (zone C keeps K/tau_i)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="166.667" unit="s" min="0.1" max="1000000.0"/>
+      <Real start="333.333" unit="s" min="0.1" max="1000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.td_a" valueReference="10" description="y channel derivative time tau_d, zone A" causality="parameter" variability="tunable" initial="exact">
-      <Real start="26.6667" unit="s" min="0.0" max="10000.0"/>
+      <Real start="53.3333" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.td_b" valueReference="11" description="y channel derivative time tau_d, zone B" causality="parameter" variability="tunable" initial="exact">
-      <Real start="40.0" unit="s" min="0.0" max="10000.0"/>
+      <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.k_c" valueReference="12" description="y channel gain K, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="215280.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="40365.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.td_c" valueReference="13" description="y channel derivative time tau_d, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="40.0" unit="s" min="0.0" max="10000.0"/>
+      <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.psi.k" valueReference="14" description="Heading channel gain K" causality="parameter" variability="tunable" initial="exact">
-      <Real start="212479000.0" unit="N.m/rad" displayUnit="kN.m/deg" min="0.0" max="10000000000000.0"/>
+      <Real start="40669700.0" unit="N.m/rad" displayUnit="kN.m/deg" min="0.0" max="10000000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.psi.ti" valueReference="15" description="Heading channel integral time tau_i" causality="parameter" variability="tunable" initial="exact">
-      <Real start="125.0" unit="s" min="0.1" max="1000000.0"/>
+      <Real start="285.714" unit="s" min="0.1" max="1000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.psi.td" valueReference="16" description="Heading channel derivative time tau_d" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20.0" unit="s" min="0.0" max="10000.0"/>
+      <Real start="45.7143" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="zone.x_a" valueReference="17" description="Zone boundary x_A (zone A: |x| &lt;= x_A)" causality="parameter" variability="tunable" initial="exact">
       <Real start="2.0" unit="m" min="0.0" max="10000.0"/>
@@ -111,202 +111,204 @@
     <ScalarVariable name="zone.y_b" valueReference="20" description="Zone boundary y_B (zone C: |y| &gt; y_B)" causality="parameter" variability="tunable" initial="exact">
       <Real start="5.0" unit="m" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="filter.bypass" valueReference="21" description="Bypass the position and heading wave filters (for studies)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="zone.transfer_time" valueReference="21" description="Time over which the demand moves to the new zone's gains (no bump at the switch)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="20.0" unit="s" min="0.0" max="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="filter.bypass" valueReference="22" description="Bypass the position and heading wave filters (for studies)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="ff.on" valueReference="22" description="Wind feed-forward on" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="ff.on" valueReference="23" description="Wind feed-forward on" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="ff.gain" valueReference="23" description="Wind feed-forward gain H_w (about -1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="ff.gain" valueReference="24" description="Wind feed-forward gain H_w (about -1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="-1.0" unit="1" min="-5.0" max="5.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ff.filter" valueReference="24" description="Low-pass filter on the measured wind" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="ff.filter" valueReference="25" description="Low-pass filter on the measured wind" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="hp.on" valueReference="25" description="Heading control priority when the bow or stern group saturates" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="hp.on" valueReference="26" description="Heading control priority when the bow or stern group saturates" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="transponder.north" valueReference="26" description="Seabed transponder north of the well-head" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="transponder.north" valueReference="27" description="Seabed transponder north of the well-head" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.0" unit="m" min="-10000.0" max="10000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="transponder.east" valueReference="27" description="Seabed transponder east of the well-head" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="transponder.east" valueReference="28" description="Seabed transponder east of the well-head" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.0" unit="m" min="-10000.0" max="10000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.prop_1" valueReference="28" description="Unit prop_1 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.prop_1" valueReference="29" description="Unit prop_1 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.prop_2" valueReference="29" description="Unit prop_2 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.prop_2" valueReference="30" description="Unit prop_2 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_1" valueReference="30" description="Unit bow_1 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_1" valueReference="31" description="Unit bow_1 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_2" valueReference="31" description="Unit bow_2 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_2" valueReference="32" description="Unit bow_2 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_3" valueReference="32" description="Unit bow_3 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_3" valueReference="33" description="Unit bow_3 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.stern_1" valueReference="33" description="Unit stern_1 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.stern_1" valueReference="34" description="Unit stern_1 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.stern_2" valueReference="34" description="Unit stern_2 available to the allocation" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.stern_2" valueReference="35" description="Unit stern_2 available to the allocation" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_x" valueReference="35" description="Acoustic position relative to the transponder, ship x axis" causality="input" variability="continuous">
+    <ScalarVariable name="sensor.pos_x" valueReference="36" description="Acoustic position relative to the transponder, ship x axis" causality="input" variability="continuous">
       <Real start="0.0" unit="m" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_y" valueReference="36" description="Acoustic position relative to the transponder, ship y axis" causality="input" variability="continuous">
+    <ScalarVariable name="sensor.pos_y" valueReference="37" description="Acoustic position relative to the transponder, ship y axis" causality="input" variability="continuous">
       <Real start="0.0" unit="m" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.heading" valueReference="37" description="Gyro-compass heading" causality="input" variability="continuous">
+    <ScalarVariable name="sensor.heading" valueReference="38" description="Gyro-compass heading" causality="input" variability="continuous">
       <Real start="0.0" unit="rad" displayUnit="deg" min="-12.566370614359172" max="12.566370614359172"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_speed" valueReference="38" description="Measured relative wind speed" causality="input" variability="continuous">
+    <ScalarVariable name="sensor.wind_speed" valueReference="39" description="Measured relative wind speed" causality="input" variability="continuous">
       <Real start="0.0" unit="m/s" displayUnit="kt" min="0.0" max="200.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_dir" valueReference="39" description="Measured relative wind direction (where it travels, off the bow, clockwise)" causality="input" variability="continuous">
+    <ScalarVariable name="sensor.wind_dir" valueReference="40" description="Measured relative wind direction (where it travels, off the bow, clockwise)" causality="input" variability="continuous">
       <Real start="3.141592653589793" unit="rad" displayUnit="deg" min="-12.566370614359172" max="12.566370614359172"/>
     </ScalarVariable>
-    <ScalarVariable name="ref.north" valueReference="40" description="Reference position north of the well-head" causality="input" variability="continuous">
+    <ScalarVariable name="ref.north" valueReference="41" description="Reference position north of the well-head" causality="input" variability="continuous">
       <Real start="0.0" unit="m" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ref.east" valueReference="41" description="Reference position east of the well-head" causality="input" variability="continuous">
+    <ScalarVariable name="ref.east" valueReference="42" description="Reference position east of the well-head" causality="input" variability="continuous">
       <Real start="0.0" unit="m" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ref.heading" valueReference="42" description="Reference heading" causality="input" variability="continuous">
+    <ScalarVariable name="ref.heading" valueReference="43" description="Reference heading" causality="input" variability="continuous">
       <Real start="0.0" unit="rad" displayUnit="deg" min="-12.566370614359172" max="12.566370614359172"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_prop_1" valueReference="43" description="Pitch-diameter ratio command of prop_1" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_prop_1" valueReference="44" description="Pitch-diameter ratio command of prop_1" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_prop_2" valueReference="44" description="Pitch-diameter ratio command of prop_2" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_prop_2" valueReference="45" description="Pitch-diameter ratio command of prop_2" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_1" valueReference="45" description="Pitch-diameter ratio command of bow_1" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_bow_1" valueReference="46" description="Pitch-diameter ratio command of bow_1" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_2" valueReference="46" description="Pitch-diameter ratio command of bow_2" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_bow_2" valueReference="47" description="Pitch-diameter ratio command of bow_2" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_3" valueReference="47" description="Pitch-diameter ratio command of bow_3" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_bow_3" valueReference="48" description="Pitch-diameter ratio command of bow_3" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_stern_1" valueReference="48" description="Pitch-diameter ratio command of stern_1" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_stern_1" valueReference="49" description="Pitch-diameter ratio command of stern_1" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_stern_2" valueReference="49" description="Pitch-diameter ratio command of stern_2" causality="output" variability="discrete">
+    <ScalarVariable name="cmd.pd_stern_2" valueReference="50" description="Pitch-diameter ratio command of stern_2" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.prop_1" valueReference="50" description="Thrust requested from prop_1 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.prop_1" valueReference="51" description="Thrust requested from prop_1 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.prop_2" valueReference="51" description="Thrust requested from prop_2 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.prop_2" valueReference="52" description="Thrust requested from prop_2 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.bow_1" valueReference="52" description="Thrust requested from bow_1 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.bow_1" valueReference="53" description="Thrust requested from bow_1 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.bow_2" valueReference="53" description="Thrust requested from bow_2 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.bow_2" valueReference="54" description="Thrust requested from bow_2 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.bow_3" valueReference="54" description="Thrust requested from bow_3 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.bow_3" valueReference="55" description="Thrust requested from bow_3 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.stern_1" valueReference="55" description="Thrust requested from stern_1 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.stern_1" valueReference="56" description="Thrust requested from stern_1 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust_req.stern_2" valueReference="56" description="Thrust requested from stern_2 by the allocation" causality="output" variability="discrete">
+    <ScalarVariable name="thrust_req.stern_2" valueReference="57" description="Thrust requested from stern_2 by the allocation" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="demand.fx" valueReference="57" description="Total surge force demand (PID plus feed-forward)" causality="output" variability="discrete">
+    <ScalarVariable name="demand.fx" valueReference="58" description="Total surge force demand (PID plus feed-forward)" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="demand.fy" valueReference="58" description="Total sway force demand (PID plus feed-forward)" causality="output" variability="discrete">
+    <ScalarVariable name="demand.fy" valueReference="59" description="Total sway force demand (PID plus feed-forward)" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="demand.mz" valueReference="59" description="Total yaw moment demand (PID plus feed-forward)" causality="output" variability="discrete">
+    <ScalarVariable name="demand.mz" valueReference="60" description="Total yaw moment demand (PID plus feed-forward)" causality="output" variability="discrete">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="ff.fx" valueReference="60" description="Feed-forward part of the surge demand" causality="output" variability="discrete">
+    <ScalarVariable name="ff.fx" valueReference="61" description="Feed-forward part of the surge demand" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="ff.fy" valueReference="61" description="Feed-forward part of the sway demand" causality="output" variability="discrete">
+    <ScalarVariable name="ff.fy" valueReference="62" description="Feed-forward part of the sway demand" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="ff.mz" valueReference="62" description="Feed-forward part of the yaw demand" causality="output" variability="discrete">
+    <ScalarVariable name="ff.mz" valueReference="63" description="Feed-forward part of the yaw demand" causality="output" variability="discrete">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="achieved.fx" valueReference="63" description="Surge force the allocation could give" causality="output" variability="discrete">
+    <ScalarVariable name="achieved.fx" valueReference="64" description="Surge force the allocation could give" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="achieved.fy" valueReference="64" description="Sway force the allocation could give" causality="output" variability="discrete">
+    <ScalarVariable name="achieved.fy" valueReference="65" description="Sway force the allocation could give" causality="output" variability="discrete">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="achieved.mz" valueReference="65" description="Yaw moment the allocation could give" causality="output" variability="discrete">
+    <ScalarVariable name="achieved.mz" valueReference="66" description="Yaw moment the allocation could give" causality="output" variability="discrete">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="err.x" valueReference="66" description="Position error x (reference minus actual), ship axes" causality="output" variability="discrete">
+    <ScalarVariable name="err.x" valueReference="67" description="Position error x (reference minus actual), ship axes" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="err.y" valueReference="67" description="Position error y (reference minus actual), ship axes" causality="output" variability="discrete">
+    <ScalarVariable name="err.y" valueReference="68" description="Position error y (reference minus actual), ship axes" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="err.heading" valueReference="68" description="Heading error (reference minus actual), -180..180 deg" causality="output" variability="discrete">
+    <ScalarVariable name="err.heading" valueReference="69" description="Heading error (reference minus actual), -180..180 deg" causality="output" variability="discrete">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="err.x_filt" valueReference="69" description="Filtered position error x" causality="output" variability="discrete">
+    <ScalarVariable name="err.x_filt" valueReference="70" description="Filtered position error x" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="err.y_filt" valueReference="70" description="Filtered position error y" causality="output" variability="discrete">
+    <ScalarVariable name="err.y_filt" valueReference="71" description="Filtered position error y" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="err.heading_filt" valueReference="71" description="Filtered heading error" causality="output" variability="discrete">
+    <ScalarVariable name="err.heading_filt" valueReference="72" description="Filtered heading error" causality="output" variability="discrete">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="zone.x" valueReference="72" description="Active control zone in x: 1 = A, 2 = B, 3 = C" causality="output" variability="discrete">
+    <ScalarVariable name="zone.x" valueReference="73" description="Active control zone in x: 1 = A, 2 = B, 3 = C" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="zone.y" valueReference="73" description="Active control zone in y: 1 = A, 2 = B, 3 = C" causality="output" variability="discrete">
+    <ScalarVariable name="zone.y" valueReference="74" description="Active control zone in y: 1 = A, 2 = B, 3 = C" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="gain.x.k" valueReference="74" description="x gain K in use" causality="output" variability="discrete">
+    <ScalarVariable name="gain.x.k" valueReference="75" description="x gain K in use" causality="output" variability="discrete">
       <Real unit="N/m" displayUnit="kN/m"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.x.ti" valueReference="75" description="x integral time in use" causality="output" variability="discrete">
+    <ScalarVariable name="gain.x.ti" valueReference="76" description="x integral time in use" causality="output" variability="discrete">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.x.td" valueReference="76" description="x derivative time in use" causality="output" variability="discrete">
+    <ScalarVariable name="gain.x.td" valueReference="77" description="x derivative time in use" causality="output" variability="discrete">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.y.k" valueReference="77" description="y gain K in use" causality="output" variability="discrete">
+    <ScalarVariable name="gain.y.k" valueReference="78" description="y gain K in use" causality="output" variability="discrete">
       <Real unit="N/m" displayUnit="kN/m"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.y.ti" valueReference="78" description="y integral time in use" causality="output" variability="discrete">
+    <ScalarVariable name="gain.y.ti" valueReference="79" description="y integral time in use" causality="output" variability="discrete">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.y.td" valueReference="79" description="y derivative time in use" causality="output" variability="discrete">
+    <ScalarVariable name="gain.y.td" valueReference="80" description="y derivative time in use" causality="output" variability="discrete">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="hp.active" valueReference="80" description="Heading priority is shaping the lateral allocation" causality="output" variability="discrete">
+    <ScalarVariable name="hp.active" valueReference="81" description="Heading priority is shaping the lateral allocation" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="sat.prop" valueReference="81" description="Propeller group saturated" causality="output" variability="discrete">
+    <ScalarVariable name="sat.prop" valueReference="82" description="Propeller group saturated" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="sat.bow" valueReference="82" description="Bow thruster group saturated" causality="output" variability="discrete">
+    <ScalarVariable name="sat.bow" valueReference="83" description="Bow thruster group saturated" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="sat.stern" valueReference="83" description="Stern thruster group saturated" causality="output" variability="discrete">
+    <ScalarVariable name="sat.stern" valueReference="84" description="Stern thruster group saturated" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="ctrl.samples" valueReference="84" description="Samples computed so far" causality="output" variability="discrete">
+    <ScalarVariable name="ctrl.samples" valueReference="85" description="Samples computed so far" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
@@ -348,9 +350,9 @@
       <Unknown index="83"/>
       <Unknown index="84"/>
       <Unknown index="85"/>
+      <Unknown index="86"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
@@ -392,6 +394,7 @@
       <Unknown index="83"/>
       <Unknown index="84"/>
       <Unknown index="85"/>
+      <Unknown index="86"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -28,6 +28,8 @@ pub struct ZonedGains {
     pub a: f64,
     /// Zone B boundary |e| ≤ b, m.
     pub b: f64,
+    /// Time over which a zone change moves the demand to the new gains, s.
+    pub transfer_time: f64,
 }
 
 impl ZonedGains {
@@ -235,9 +237,9 @@ impl Controller {
         let gx = p.x.gains(zx);
         let gy = p.y.gains(zy);
         let u = [
-            st.pid[0].step(gx, t, ef[0]),
-            st.pid[1].step(gy, t, ef[1]),
-            st.pid[2].step(p.psi, t, ef[2]),
+            st.pid[0].step(gx, t, ef[0], p.x.transfer_time),
+            st.pid[1].step(gy, t, ef[1], p.y.transfer_time),
+            st.pid[2].step(p.psi, t, ef[2], 0.0),
         ];
 
         // Wind feed-forward on the (optionally filtered) relative wind vector.

@@ -41,6 +41,7 @@ variables! {
         ZoneXB = Var::real("zone.x_b", "Zone boundary x_B (zone C: |x| > x_B)").param(ZONE_X_B).range(0.0, 1e4).unit("m").tunable(),
         ZoneYA = Var::real("zone.y_a", "Zone boundary y_A (zone A: |y| <= y_A)").param(ZONE_Y_A).range(0.0, 1e4).unit("m").tunable(),
         ZoneYB = Var::real("zone.y_b", "Zone boundary y_B (zone C: |y| > y_B)").param(ZONE_Y_B).range(0.0, 1e4).unit("m").tunable(),
+        ZoneTransfer = Var::real("zone.transfer_time", "Time over which the demand moves to the new zone's gains (no bump at the switch)").param(ZONE_TRANSFER).range(0.0, 1e4).unit("s").tunable(),
         FilterBypass = Var::boolean("filter.bypass", "Bypass the position and heading wave filters (for studies)").param(0.0).tunable(),
         FfOn = Var::boolean("ff.on", "Wind feed-forward on").param(FF_ON).tunable(),
         FfGain = Var::real("ff.gain", "Wind feed-forward gain H_w (about -1)").param(FF_GAIN).range(-5.0, 5.0).unit("1").tunable(),
@@ -165,6 +166,7 @@ pub fn params(v: &Values) -> Params {
             td_c: v.get(V::XTdC),
             a: v.get(V::ZoneXA),
             b: v.get(V::ZoneXB),
+            transfer_time: v.get(V::ZoneTransfer),
         },
         y: ZonedGains {
             k_a: v.get(V::YKA),
@@ -175,6 +177,7 @@ pub fn params(v: &Values) -> Params {
             td_c: v.get(V::YTdC),
             a: v.get(V::ZoneYA),
             b: v.get(V::ZoneYB),
+            transfer_time: v.get(V::ZoneTransfer),
         },
         psi: Gains {
             k: v.get(V::PsiK),

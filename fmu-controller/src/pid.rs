@@ -2,10 +2,11 @@
 //! H_pid(z) = K [1 + (T/2τ_i)(z + 1)/(z − 1) + (τ_d/T)(z − 1)/z],
 //! realised as difference equations: P_k = K e_k, D_k = K (τ_d/T)(e_k − e_{k−1}),
 //! I_k = I_{k−1} + K (T/2τ_i)(e_k + e_{k−1}). With constant gains it is that
-//! transfer function exactly. When the zone changes K or τ_d, the integral
-//! takes up the difference so that the demand has no bump (bumpless
-//! transfer); when the propulsors saturate, the integral stops (clamping
-//! anti-windup).
+//! transfer function exactly. When the zone changes K or τ_d, the jump in
+//! P + D is taken up by a transfer term that then decays with the transfer
+//! time, so the demand has no bump and the new zone's gains act in full a
+//! little later (and no permanent offset is left behind); when the
+//! propulsors saturate, the integral stops (clamping anti-windup).
 
 use serde::{Deserialize, Serialize};
 
@@ -28,24 +29,30 @@ pub struct Pid {
     last_inc: f64,
     gains: Option<Gains>,
     u: f64,
+    transfer: f64,
 }
 
 impl Pid {
-    /// One sample: error in, demand out.
-    pub fn step(&mut self, g: Gains, t: f64, e: f64) -> f64 {
+    /// One sample: error in, demand out. `transfer_time` (s) is how fast
+    /// the demand moves over to new gains after a zone change.
+    pub fn step(&mut self, g: Gains, t: f64, e: f64, transfer_time: f64) -> f64 {
         let inc = g.k * t / (2.0 * g.ti) * (e + self.e1);
         self.i += inc;
         self.last_inc = inc;
+        self.transfer *= if transfer_time > 0.0 {
+            (-t / transfer_time).exp()
+        } else {
+            0.0
+        };
         if let Some(old) = self.gains {
             if old != g {
-                // Bumpless: the integral absorbs the change of P and D.
                 let u_old = old.k * e + old.k * old.td / t * (e - self.e1);
                 let u_new = g.k * e + g.k * g.td / t * (e - self.e1);
-                self.i += u_old - u_new;
+                self.transfer += u_old - u_new;
             }
         }
         self.gains = Some(g);
-        self.u = g.k * e + self.i + g.k * g.td / t * (e - self.e1);
+        self.u = g.k * e + self.i + g.k * g.td / t * (e - self.e1) + self.transfer;
         self.e1 = e;
         self.u
     }

@@ -2,7 +2,10 @@
 use dp_plant::data::Vessel;
 use dp_plant::plant::{Params, Plant};
 fn main() {
-    let v = Vessel::load(std::path::Path::new("fmu-plant/resources/vessels/pelican/vessel.toml")).unwrap();
+    let v = Vessel::load(std::path::Path::new(
+        "fmu-plant/resources/vessels/pelican/vessel.toml",
+    ))
+    .unwrap();
     let p = Params::default();
     let plant = Plant::new(v, p.clone()).unwrap();
     let s0 = plant.init(0.0);
@@ -19,6 +22,11 @@ fn main() {
         }
     }
     for (name, s) in ["wind", "current", "drift"].iter().zip(sum.iter()) {
-        println!("{name:8} X {:8.0} kN  Y {:8.0} kN  N {:8.0} kNm", s[0] / 1e3, s[1] / 1e3, s[2] / 1e3);
+        println!(
+            "{name:8} X {:8.0} kN  Y {:8.0} kN  N {:8.0} kNm",
+            s[0] / 1e3,
+            s[1] / 1e3,
+            s[2] / 1e3
+        );
     }
 }

@@ -3,5 +3,15 @@
 //! A co-simulation master for FMI 2.0 Co-Simulation FMUs. [`fmi`] imports
 //! FMUs (any FMU, not only this project's).
 
+pub mod algorithm;
+pub mod campaign;
 pub mod fmi;
+pub mod plot;
+pub mod record;
+pub mod run;
+pub mod scenario;
+pub mod simulate;
+pub mod slave;
+pub mod ssp;
+pub mod units;
 pub mod util;

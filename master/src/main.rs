@@ -1,16 +1,301 @@
-//! `dp-master` command line.
-fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("info") => {
-            let fmu = dp_master::fmi::Fmu::load(&args[1])?;
-            println!(
-                "{} ({} variables)",
-                fmu.md.model_identifier,
-                fmu.md.variables.len()
-            );
-            Ok(())
-        }
-        _ => anyhow::bail!("usage: dp-master info FMU"),
+//! `dp-master`: the command line of the co-simulation master.
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::{Parser, Subcommand};
+use dp_master::campaign::Campaign;
+use dp_master::scenario::{build, Scenario, ValueSpec};
+use dp_master::simulate::{simulate, SimulateOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(
+    name = "dp-master",
+    version,
+    about = "Co-simulation master for FMI 2.0 Co-Simulation FMUs"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Simulate one FMU (like `fmpy simulate`).
+    Simulate {
+        /// The FMU (.fmu or unpacked folder).
+        fmu: PathBuf,
+        #[arg(long)]
+        start_time: Option<f64>,
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Communication step.
+        #[arg(long)]
+        step_size: Option<f64>,
+        /// Input CSV (time column first).
+        #[arg(long)]
+        input: Option<PathBuf>,
+        /// NAME=VALUE (units allowed: "env.wind_speed=45 kt").
+        #[arg(long = "start-value", value_name = "NAME=VALUE")]
+        start_values: Vec<String>,
+        /// Output variables (comma-separated; default all outputs).
+        #[arg(long, value_delimiter = ',')]
+        output_variables: Vec<String>,
+        /// Output CSV.
+        #[arg(long, default_value = "out.csv")]
+        output: PathBuf,
+    },
+    /// Run a scenario (TOML, or an SSP .ssd/.ssp) into a folder.
+    Run {
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Override a value: "instance.variable=VALUE".
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+    },
+    /// Write the system of a scenario as SSP (.ssd, or .ssp with the FMUs inside).
+    ExportSsp { scenario: PathBuf, output: PathBuf },
+    /// Show an FMU's interface.
+    Info { fmu: PathBuf },
+    /// Campaigns: plan, run, collect.
+    Campaign {
+        #[command(subcommand)]
+        cmd: CampaignCmd,
+    },
+}
+
+#[derive(Subcommand)]
+enum CampaignCmd {
+    /// Write the case list (cases.json).
+    Plan {
+        file: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run all incomplete cases in parallel, or exactly one with --index.
+    Run {
+        file: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long)]
+        index: Option<usize>,
+        /// Parallel cases (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// Aggregate case summaries into summary.csv.
+    Collect {
+        file: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn kv(s: &str) -> Result<(String, String)> {
+    s.split_once('=')
+        .map(|(a, b)| (a.trim().to_string(), b.trim().to_string()))
+        .ok_or_else(|| anyhow!("{s:?}: expected NAME=VALUE"))
+}
+
+fn export_ssp(scenario: &Path, output: &Path) -> Result<()> {
+    let sc = Scenario::load(scenario).map_err(anyhow::Error::msg)?;
+    let b = build(&sc, &[]).map_err(anyhow::Error::msg)?;
+    let is_ssp = output.extension().and_then(|e| e.to_str()) == Some("ssp");
+    let dir = output
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut comps = Vec::new();
+    for (i, inst) in sc.system.instances.iter().enumerate() {
+        let source = if is_ssp {
+            format!(
+                "resources/{}",
+                inst.fmu.file_name().unwrap().to_string_lossy()
+            )
+        } else {
+            dp_master::ssp::relative(&inst.fmu, dir)
+                .display()
+                .to_string()
+        };
+        let values = b
+            .system
+            .start_values
+            .iter()
+            .filter(|(s, _, _)| *s == i)
+            .map(|(_, v, x)| (v.clone(), x.clone()))
+            .collect();
+        comps.push(dp_master::ssp::ComponentOut {
+            name: inst.name.clone(),
+            source,
+            step: inst.step,
+            values,
+        });
     }
+    let xml = dp_master::ssp::write(&sc.system.name, &comps, &b.system.connections, &b.stepping);
+    if is_ssp {
+        let f = std::fs::File::create(output).with_context(|| output.display().to_string())?;
+        let mut z = zip::ZipWriter::new(f);
+        let o = zip::write::SimpleFileOptions::default();
+        z.start_file("SystemStructure.ssd", o)?;
+        z.write_all(xml.as_bytes())?;
+        let mut done = std::collections::BTreeSet::new();
+        for inst in &sc.system.instances {
+            let name = inst.fmu.file_name().unwrap().to_string_lossy().to_string();
+            if done.insert(name.clone()) {
+                z.start_file(format!("resources/{name}"), o)?;
+                z.write_all(
+                    &std::fs::read(&inst.fmu).with_context(|| inst.fmu.display().to_string())?,
+                )?;
+            }
+        }
+        z.finish()?;
+    } else {
+        std::fs::write(output, xml).with_context(|| output.display().to_string())?;
+    }
+    println!("wrote {}", output.display());
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = real_main() {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn real_main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Simulate {
+            fmu,
+            start_time,
+            stop_time,
+            step_size,
+            input,
+            start_values,
+            output_variables,
+            output,
+        } => {
+            let sv = start_values
+                .iter()
+                .map(|s| kv(s))
+                .collect::<Result<Vec<_>>>()?;
+            let o = SimulateOptions {
+                start: start_time,
+                stop: stop_time,
+                step: step_size,
+                input: input.as_deref(),
+                start_values: sv,
+                outputs: output_variables,
+                output: &output,
+            };
+            let rows = simulate(&fmu, &o).map_err(anyhow::Error::msg)?;
+            println!("wrote {} ({rows} rows)", output.display());
+        }
+        Cmd::Run { scenario, out, set } => {
+            let sc = Scenario::load(&scenario).map_err(anyhow::Error::msg)?;
+            let mut ov = Vec::new();
+            for s in &set {
+                let (k, v) = kv(s)?;
+                ov.push((
+                    k.clone(),
+                    ValueSpec::from_toml(&toml::Value::String(v))
+                        .map_err(|e| anyhow!("--set {k}: {e}"))?,
+                ));
+            }
+            let r = dp_master::run::run_scenario(&sc, &ov, &out).map_err(anyhow::Error::msg)?;
+            for f in &r.files {
+                println!("wrote {}", f.display());
+            }
+            for (k, v) in &r.summary.headline {
+                println!("{k:>40}: {v:.4}");
+            }
+            println!(
+                "simulated {} s in {:.2} s wall time",
+                r.summary.last_time, r.summary.wall_time
+            );
+            if let Some(e) = &r.summary.error {
+                bail!("the run stopped early: {e}");
+            }
+        }
+        Cmd::ExportSsp { scenario, output } => export_ssp(&scenario, &output)?,
+        Cmd::Info { fmu } => {
+            let f = dp_master::fmi::Fmu::load(&fmu)?;
+            println!(
+                "{} ({}), {} variables",
+                f.md.model_identifier,
+                f.md.guid,
+                f.md.variables.len()
+            );
+            for v in &f.md.variables {
+                println!(
+                    "  {:<32} {:>4} {:<10} {:<12} {:<10} {}",
+                    v.name,
+                    v.vr,
+                    v.causality,
+                    v.variability,
+                    v.unit.clone().unwrap_or_default(),
+                    v.description
+                );
+            }
+        }
+        Cmd::Campaign { cmd } => match cmd {
+            CampaignCmd::Plan { file, out } => {
+                let c = Campaign::load(&file, out.as_deref()).map_err(anyhow::Error::msg)?;
+                let p = c.plan().map_err(anyhow::Error::msg)?;
+                println!("{} cases; wrote {}", c.cases.len(), p.display());
+            }
+            CampaignCmd::Run {
+                file,
+                out,
+                index,
+                jobs,
+            } => {
+                let c = Campaign::load(&file, out.as_deref()).map_err(anyhow::Error::msg)?;
+                match index {
+                    Some(i) => {
+                        let s = c.run_case(i).map_err(anyhow::Error::msg)?;
+                        if let Some(e) = s.error {
+                            bail!("case {i} failed: {e}");
+                        }
+                    }
+                    None => {
+                        let jobs = jobs.unwrap_or_else(|| {
+                            std::thread::available_parallelism()
+                                .map(|n| n.get())
+                                .unwrap_or(1)
+                        });
+                        let exe = std::env::current_exe()?;
+                        let (ran, skipped, failures) = c
+                            .run_all(
+                                &exe,
+                                jobs,
+                                std::io::IsTerminal::is_terminal(&std::io::stderr()),
+                            )
+                            .map_err(anyhow::Error::msg)?;
+                        let p = c.collect().map_err(anyhow::Error::msg)?;
+                        println!(
+                            "{ran} cases run, {skipped} already complete, {} failed; wrote {}",
+                            failures.len(),
+                            p.display()
+                        );
+                        for f in &failures {
+                            eprintln!("failed: {f}");
+                        }
+                        if !failures.is_empty() {
+                            std::process::exit(2);
+                        }
+                    }
+                }
+            }
+            CampaignCmd::Collect { file, out } => {
+                let c = Campaign::load(&file, out.as_deref()).map_err(anyhow::Error::msg)?;
+                let p = c.collect().map_err(anyhow::Error::msg)?;
+                println!("wrote {}", p.display());
+            }
+        },
+    }
+    Ok(())
 }

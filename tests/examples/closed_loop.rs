@@ -15,7 +15,12 @@ fn main() {
         p.hs = 0.0;
         p.wind_gusts = false;
     }
-    let envf = |k: &str, d: f64| std::env::var(k).ok().and_then(|s| s.parse::<f64>().ok()).unwrap_or(d);
+    let envf = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse::<f64>().ok())
+            .unwrap_or(d)
+    };
     p.current_speed *= envf("CUR", 1.0);
     p.wind_speed *= envf("WIND", 1.0);
     let plant = Plant::new(v, p.clone()).unwrap();
@@ -41,11 +46,20 @@ fn main() {
     let mut cs = CState::default();
     let mut cmd = [0.0; 7];
     let n = (dur / 0.5) as u64;
-    let every: u64 = std::env::var("EVERY").ok().and_then(|s| s.parse().ok()).unwrap_or(120);
+    let every: u64 = std::env::var("EVERY")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(120);
     let (mut rmax, mut psimax, mut sum2) = (0.0f64, 0.0f64, 0.0);
     for k in 0..n {
         let o = plant.outputs(&s, &p);
-        let inp = Inputs { pos: o.sensor_pos, heading: o.sensor_heading, wind_speed: o.sensor_wind_speed, wind_dir: o.sensor_wind_dir, reference: [0.0; 3] };
+        let inp = Inputs {
+            pos: o.sensor_pos,
+            heading: o.sensor_heading,
+            wind_speed: o.sensor_wind_speed,
+            wind_dir: o.sensor_wind_dir,
+            reference: [0.0; 3],
+        };
         ctrl.sample(&mut cs, &cp, &inp);
         let next = cs.out.pitch;
         plant.step(&mut s, &p, &cmd, (k + 1) as f64 * 0.5);
@@ -55,7 +69,14 @@ fn main() {
         psimax = psimax.max(o.pos[2].abs());
         sum2 += o.radial_error.powi(2);
         if std::env::var("DBG").is_ok() && k % every == 0 {
-            println!("  err={:?} filt={:?} ff={:?} thrust={:?} plant_thrust={:?}", cs.out.err.map(|x| (x*100.0).round()/100.0), cs.out.err_filt.map(|x| (x*100.0).round()/100.0), cs.out.ff.map(|x| (x/1e3).round()), cs.out.thrust.map(|x| (x/1e3).round()), o.thrust.map(|x| (x/1e3).round()));
+            println!(
+                "  err={:?} filt={:?} ff={:?} thrust={:?} plant_thrust={:?}",
+                cs.out.err.map(|x| (x * 100.0).round() / 100.0),
+                cs.out.err_filt.map(|x| (x * 100.0).round() / 100.0),
+                cs.out.ff.map(|x| (x / 1e3).round()),
+                cs.out.thrust.map(|x| (x / 1e3).round()),
+                o.thrust.map(|x| (x / 1e3).round())
+            );
         }
         if k % every == 0 {
             println!("t={:6.0} N={:7.2} E={:7.2} psi={:6.2} R={:5.2} pitch={:?} dem=({:.0},{:.0},{:.0})kN sat={:?} zone={:?}",
@@ -63,5 +84,9 @@ fn main() {
                 cmd.map(|x| (x * 100.0).round() / 100.0), cs.out.demand[0] / 1e3, cs.out.demand[1] / 1e3, cs.out.demand[2] / 1e6, cs.out.saturated, cs.out.zone);
         }
     }
-    println!("max R {rmax:.2} m, rms R {:.2} m, max |psi| {:.2} deg", (sum2 / n as f64).sqrt(), psimax.to_degrees());
+    println!(
+        "max R {rmax:.2} m, rms R {:.2} m, max |psi| {:.2} deg",
+        (sum2 / n as f64).sqrt(),
+        psimax.to_degrees()
+    );
 }

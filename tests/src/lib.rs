@@ -6,13 +6,22 @@ use std::path::PathBuf;
 
 /// The workspace root.
 pub fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// Path of a packaged FMU (`cargo xtask package` writes them).
 pub fn fmu(id: &str) -> PathBuf {
-    let t = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    let t = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"));
     let p = t.join("fmu").join(format!("{id}.fmu"));
-    assert!(p.is_file(), "{} missing: run `cargo xtask package` first (the test command does)", p.display());
+    assert!(
+        p.is_file(),
+        "{} missing: run `cargo xtask package` first (the test command does)",
+        p.display()
+    );
     p
 }

@@ -68,7 +68,12 @@ fn package() -> Result<()> {
     cmd.current_dir(root())
         .args(["build", "--release", "--quiet"]);
     for f in FMUS {
-        cmd.args(["-p", f.package, "--features", &format!("{}/export", f.package)]);
+        cmd.args([
+            "-p",
+            f.package,
+            "--features",
+            &format!("{}/export", f.package),
+        ]);
     }
     if !cmd.status().context("running cargo build")?.success() {
         bail!("cargo build --release of the FMU crates failed");

@@ -1,0 +1,201 @@
+//! Observers that record: a CSV streamed and flushed row by row (an
+//! interrupted run leaves a valid file), and running statistics for the
+//! JSON summary.
+
+use crate::algorithm::{Observer, System};
+use crate::slave::VarInfo;
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A recorded signal: slave index, variable, column name.
+#[derive(Clone, Debug)]
+pub struct Signal {
+    /// Slave index.
+    pub slave: usize,
+    /// Variable.
+    pub var: VarInfo,
+    /// Column name ("plant.ship.north", or "ship.north" for one FMU).
+    pub column: String,
+}
+
+fn read(sys: &mut System, signals: &[Signal], row: &mut Vec<f64>) -> Result<(), String> {
+    row.clear();
+    for s in signals {
+        let v = sys.slaves[s.slave]
+            .get_value(&s.var)
+            .map_err(|e| e.to_string())?;
+        row.push(v.as_f64());
+    }
+    Ok(())
+}
+
+/// Writes `time` and the signals to a CSV file as the run goes.
+pub struct CsvRecorder {
+    path: PathBuf,
+    out: std::io::BufWriter<std::fs::File>,
+    signals: Vec<Signal>,
+    row: Vec<f64>,
+    /// Statistics of every signal over the recorded samples.
+    pub stats: Vec<Stats>,
+    /// Samples written.
+    pub rows: u64,
+}
+
+/// Quote a CSV header name (always, as the FMI cross-check rules write them).
+pub fn quote(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "\"\""))
+}
+
+impl CsvRecorder {
+    /// Create the file and write the header.
+    pub fn create(path: &Path, signals: Vec<Signal>) -> Result<CsvRecorder, String> {
+        if let Some(d) = path.parent() {
+            if !d.as_os_str().is_empty() {
+                std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+            }
+        }
+        let f = std::fs::File::create(path)
+            .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
+        let mut out = std::io::BufWriter::new(f);
+        let header: Vec<String> = std::iter::once(quote("time"))
+            .chain(signals.iter().map(|s| quote(&s.column)))
+            .collect();
+        writeln!(out, "{}", header.join(","))
+            .and_then(|_| out.flush())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let stats = signals.iter().map(|s| Stats::new(&s.column)).collect();
+        Ok(CsvRecorder {
+            path: path.to_path_buf(),
+            out,
+            signals,
+            row: Vec::new(),
+            stats,
+            rows: 0,
+        })
+    }
+    /// The signals.
+    pub fn signals(&self) -> &[Signal] {
+        &self.signals
+    }
+}
+
+impl Observer for CsvRecorder {
+    fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
+        read(sys, &self.signals, &mut self.row)?;
+        let mut line = format!("{t}");
+        for (x, st) in self.row.iter().zip(self.stats.iter_mut()) {
+            line.push(',');
+            line.push_str(&format!("{x}"));
+            st.add(*x);
+        }
+        writeln!(self.out, "{line}")
+            .and_then(|_| self.out.flush())
+            .map_err(|e| format!("{}: {e}", self.path.display()))?;
+        self.rows += 1;
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), String> {
+        self.out
+            .flush()
+            .map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+}
+
+/// Running statistics of one signal (Welford).
+#[derive(Clone, Debug, Serialize)]
+pub struct Stats {
+    /// Signal name.
+    pub name: String,
+    /// Samples.
+    pub n: u64,
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+    #[serde(skip)]
+    m2: f64,
+}
+
+/// The summary of a signal as written to JSON.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct SignalSummary {
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+    /// Significant double amplitude, 4σ.
+    pub sig_double_amplitude: f64,
+}
+
+impl Stats {
+    /// Empty statistics.
+    pub fn new(name: &str) -> Stats {
+        Stats {
+            name: name.into(),
+            n: 0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            mean: 0.0,
+            m2: 0.0,
+        }
+    }
+    /// Add a sample.
+    pub fn add(&mut self, x: f64) {
+        self.n += 1;
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+        let d = x - self.mean;
+        self.mean += d / self.n as f64;
+        self.m2 += d * (x - self.mean);
+    }
+    /// Population standard deviation.
+    pub fn std(&self) -> f64 {
+        if self.n > 0 {
+            (self.m2 / self.n as f64).sqrt()
+        } else {
+            0.0
+        }
+    }
+    /// As written to the summary.
+    pub fn summary(&self) -> SignalSummary {
+        SignalSummary {
+            min: self.min,
+            max: self.max,
+            mean: self.mean,
+            std: self.std(),
+            sig_double_amplitude: 4.0 * self.std(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn statistics_of_a_sine() {
+        let mut s = Stats::new("x");
+        for k in 0..100_000 {
+            s.add((k as f64 * 0.001).sin() * 2.0 + 1.0);
+        }
+        let m = s.summary();
+        // Over many whole periods: mean 1, σ = 2/√2, 4σ = 5.657.
+        assert!((m.mean - 1.0).abs() < 1e-2, "{m:?}");
+        assert!((m.std - 2.0f64.sqrt()).abs() < 1e-2, "{m:?}");
+        assert!((m.sig_double_amplitude - 4.0 * 2.0f64.sqrt()).abs() < 4e-2);
+        assert!((m.max - 3.0).abs() < 1e-6 && (m.min + 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn header_names_are_quoted() {
+        assert_eq!(quote("plant.ship.north"), "\"plant.ship.north\"");
+        assert_eq!(quote("a\"b"), "\"a\"\"b\"");
+    }
+}

@@ -1,0 +1,255 @@
+//! `simulate`: one FMU, in the style of `fmpy simulate`: start values,
+//! an input CSV, fixed communication step, output CSV with a `time` column
+//! first and quoted names. The stepping is the same as fmpy's for
+//! Co-Simulation (t_n = start + n·h; inputs applied at the start of each
+//! step, continuous Real inputs interpolated linearly, others held).
+
+use crate::algorithm::{run_with, InputSource, Method, Stepping, System};
+use crate::fmi::{CallError, Fmu, VarType};
+use crate::record::{CsvRecorder, Signal};
+use crate::scenario::ValueSpec;
+use crate::slave::{FmuSlave, Value, VarInfo};
+use std::path::Path;
+use std::sync::Arc;
+
+/// An input table read from CSV.
+pub struct InputTable {
+    time: Vec<f64>,
+    cols: Vec<(VarInfo, Vec<f64>, bool)>,
+}
+
+impl InputTable {
+    /// Read a CSV with a `time` column first; the other columns must be
+    /// inputs of the FMU.
+    pub fn read(path: &Path, fmu: &Fmu) -> Result<InputTable, String> {
+        let f = path.display().to_string();
+        let mut r = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| format!("{f}: {e}"))?;
+        let headers: Vec<String> = r
+            .headers()
+            .map_err(|e| format!("{f}: {e}"))?
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        if headers.first().map(String::as_str) != Some("time") {
+            return Err(format!(
+                "{f}: the first column must be \"time\", found {:?}",
+                headers.first()
+            ));
+        }
+        let mut cols = Vec::new();
+        for h in &headers[1..] {
+            let v = fmu.md.variable(h).ok_or_else(|| {
+                format!(
+                    "{f}: column {h:?} is not a variable of {}; closest: {}",
+                    fmu.md.model_identifier,
+                    fmu.md.closest_names(h, 4).join(", ")
+                )
+            })?;
+            if v.causality != "input" {
+                return Err(format!(
+                    "{f}: column {h:?} is a {} variable, not an input",
+                    v.causality
+                ));
+            }
+            let continuous = v.ty == VarType::Real && v.variability == "continuous";
+            cols.push((VarInfo::from(v), Vec::new(), continuous));
+        }
+        let mut time = Vec::new();
+        for (line, rec) in r.records().enumerate() {
+            let rec = rec.map_err(|e| format!("{f}: {e}"))?;
+            let num = |i: usize| -> Result<f64, String> {
+                let s = rec.get(i).unwrap_or("");
+                match s {
+                    "true" | "True" => Ok(1.0),
+                    "false" | "False" => Ok(0.0),
+                    _ => s.parse().map_err(|_| {
+                        format!(
+                            "{f}: line {}: column {} = {s:?} is not a number",
+                            line + 2,
+                            headers[i]
+                        )
+                    }),
+                }
+            };
+            let t = num(0)?;
+            if time.last().is_some_and(|p| t < *p) {
+                return Err(format!("{f}: line {}: time {t} goes backwards", line + 2));
+            }
+            time.push(t);
+            for (k, c) in cols.iter_mut().enumerate() {
+                c.1.push(num(k + 1)?);
+            }
+        }
+        if time.is_empty() {
+            return Err(format!("{f}: no rows"));
+        }
+        Ok(InputTable { time, cols })
+    }
+
+    fn value(&self, col: usize, t: f64) -> f64 {
+        let (_, v, cont) = &self.cols[col];
+        let n = self.time.len();
+        // Last row at or before t (the later one of repeated times).
+        let i = self.time.partition_point(|x| *x <= t);
+        if i == 0 {
+            return v[0];
+        }
+        if i >= n || !cont {
+            return v[i - 1];
+        }
+        let (t0, t1) = (self.time[i - 1], self.time[i]);
+        if t1 == t0 {
+            return v[i];
+        }
+        v[i - 1] + (v[i] - v[i - 1]) * (t - t0) / (t1 - t0)
+    }
+}
+
+impl InputSource for InputTable {
+    fn apply(&mut self, _m: u64, t: f64, sys: &mut System) -> Result<(), CallError> {
+        for k in 0..self.cols.len() {
+            let x = self.value(k, t);
+            let var = self.cols[k].0.clone();
+            sys.slaves[0].set_value(&var, &Value::Real(x))?;
+        }
+        Ok(())
+    }
+}
+
+/// Options of `simulate`.
+pub struct SimulateOptions<'a> {
+    /// Start time (default: the DefaultExperiment's, else 0).
+    pub start: Option<f64>,
+    /// Stop time (default: the DefaultExperiment's, else 1).
+    pub stop: Option<f64>,
+    /// Communication step (default: the DefaultExperiment's, else (stop − start)/500).
+    pub step: Option<f64>,
+    /// Input CSV.
+    pub input: Option<&'a Path>,
+    /// Start values NAME=VALUE (units allowed: "45 kt").
+    pub start_values: Vec<(String, String)>,
+    /// Output variables (default: all outputs).
+    pub outputs: Vec<String>,
+    /// Output CSV.
+    pub output: &'a Path,
+}
+
+/// Run one FMU. Returns the number of rows written.
+pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
+    let fmu = Arc::new(Fmu::load(fmu_path).map_err(|e| e.to_string())?);
+    let md = &fmu.md;
+    let start = o.start.or(md.default_start).unwrap_or(0.0);
+    let stop = o.stop.or(md.default_stop).unwrap_or(start + 1.0);
+    let step = o.step.or(md.default_step).unwrap_or((stop - start) / 500.0);
+    let fname = fmu_path.display().to_string();
+    if !(step > 0.0) || !(stop > start) {
+        return Err(format!(
+            "{fname}: need stop > start and step > 0 (got start {start}, stop {stop}, step {step})"
+        ));
+    }
+    let n = ((stop - start) / step).round();
+    if ((stop - start) / step - n).abs() > 1e-6 {
+        return Err(format!(
+            "{fname}: (stop − start) = {} is not a whole multiple of the step {step}",
+            stop - start
+        ));
+    }
+    let mut start_values = Vec::new();
+    for (k, v) in &o.start_values {
+        let var = md.variable(k).ok_or_else(|| {
+            format!(
+                "{fname}: --start-value {k}: no such variable; closest: {}",
+                md.closest_names(k, 4).join(", ")
+            )
+        })?;
+        let spec = ValueSpec::from_toml(&toml::Value::String(v.clone()))
+            .map_err(|e| format!("{fname}: {k}: {e}"))?;
+        let vi = VarInfo::from(var);
+        let val = match (&spec, vi.ty) {
+            (ValueSpec::Num(x, u), VarType::Real) => Value::Real(match u {
+                Some(u) => crate::units::to_si(*x, u, vi.unit.as_deref(), md)
+                    .map_err(|e| format!("{fname}: {k}: {e}"))?,
+                None => *x,
+            }),
+            (ValueSpec::Num(x, None), VarType::Integer | VarType::Enumeration) => {
+                Value::Integer(*x as i32)
+            }
+            (ValueSpec::Num(x, None), VarType::Boolean) => Value::Boolean(*x != 0.0),
+            (_, VarType::Boolean) => Value::Boolean(matches!(v.as_str(), "true" | "True" | "1")),
+            (_, VarType::String) => Value::String(v.clone()),
+            (s, t) => {
+                return Err(format!(
+                    "{fname}: {k} = {s:?} does not fit a {t:?} variable"
+                ))
+            }
+        };
+        start_values.push((0usize, vi, val));
+    }
+    let slave = FmuSlave::new(fmu.clone(), md.model_identifier.as_str(), false)
+        .map_err(|e| e.to_string())?;
+    let mut sys = System {
+        slaves: vec![Box::new(slave)],
+        connections: vec![],
+        start_values,
+    };
+    let signals: Vec<Signal> = if o.outputs.is_empty() {
+        md.variables
+            .iter()
+            .filter(|v| v.causality == "output" && v.ty != VarType::String)
+            .map(|v| Signal {
+                slave: 0,
+                var: VarInfo::from(v),
+                column: v.name.clone(),
+            })
+            .collect()
+    } else {
+        o.outputs
+            .iter()
+            .map(|n| {
+                md.variable(n)
+                    .map(|v| Signal {
+                        slave: 0,
+                        var: VarInfo::from(v),
+                        column: v.name.clone(),
+                    })
+                    .ok_or_else(|| {
+                        format!(
+                            "{fname}: output {n:?}: no such variable; closest: {}",
+                            md.closest_names(n, 4).join(", ")
+                        )
+                    })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let mut rec = CsvRecorder::create(o.output, signals)?;
+    let mut table = match o.input {
+        Some(p) => Some(InputTable::read(p, &fmu)?),
+        None => None,
+    };
+    let base_ns = (step * 1e9).round() as u64;
+    let st = Stepping {
+        start,
+        base_ns,
+        ticks: n as u64,
+        ratios: vec![1],
+        method: Method::Jacobi,
+    };
+    let mut inputs: Vec<&mut dyn InputSource> = Vec::new();
+    if let Some(t) = table.as_mut() {
+        inputs.push(t);
+    }
+    // fmpy steps with h = start + (n+1)h − t_n; with a whole number of
+    // nanoseconds the tick times are the same numbers.
+    let r = run_with(&mut sys, &st, &[], &mut inputs, &mut [&mut rec], 1);
+    let rows = rec.rows;
+    r.map_err(|e| {
+        format!(
+            "{e} (results up to the last good step are in {})",
+            o.output.display()
+        )
+    })?;
+    Ok(rows)
+}

@@ -1,0 +1,323 @@
+//! The slave interface the algorithms drive, its FMU implementation, and a
+//! mock for unit tests of the algorithms without compiled FMUs.
+
+use crate::fmi::{CallError, Fmu, FmuState, Instance, ScalarVariable, VarType};
+use std::sync::Arc;
+
+/// A value of any FMI type.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    /// Real.
+    Real(f64),
+    /// Integer (and Enumeration).
+    Integer(i32),
+    /// Boolean.
+    Boolean(bool),
+    /// String.
+    String(String),
+}
+
+impl Value {
+    /// As a number (for recording and connections between numeric types).
+    pub fn as_f64(&self) -> f64 {
+        match self {
+            Value::Real(x) => *x,
+            Value::Integer(i) => *i as f64,
+            Value::Boolean(b) => *b as i32 as f64,
+            Value::String(_) => f64::NAN,
+        }
+    }
+}
+
+/// A variable as a slave describes it.
+#[derive(Clone, Debug)]
+pub struct VarInfo {
+    /// Name.
+    pub name: String,
+    /// Value reference.
+    pub vr: u32,
+    /// Type.
+    pub ty: VarType,
+    /// causality.
+    pub causality: String,
+    /// variability.
+    pub variability: String,
+    /// Unit.
+    pub unit: Option<String>,
+}
+
+impl From<&ScalarVariable> for VarInfo {
+    fn from(v: &ScalarVariable) -> Self {
+        VarInfo {
+            name: v.name.clone(),
+            vr: v.vr,
+            ty: v.ty,
+            causality: v.causality.clone(),
+            variability: v.variability.clone(),
+            unit: v.unit.clone(),
+        }
+    }
+}
+
+/// What a master needs from a co-simulation slave. Call order: `setup`,
+/// `set`* (start values), `enter_init`, (`get`/`set`)* (initial exchange),
+/// `exit_init`, then per step `set`* (inputs), `do_step`, `get`*.
+pub trait Slave: Send {
+    /// Instance name.
+    fn name(&self) -> &str;
+    /// Its variables.
+    fn variables(&self) -> &[VarInfo];
+    /// fmi2SetupExperiment.
+    fn setup(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError>;
+    /// fmi2EnterInitializationMode.
+    fn enter_init(&mut self) -> Result<(), CallError>;
+    /// fmi2ExitInitializationMode.
+    fn exit_init(&mut self) -> Result<(), CallError>;
+    /// Set Real values.
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError>;
+    /// Get Real values.
+    fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError>;
+    /// Set any value.
+    fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError>;
+    /// Get any value.
+    fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError>;
+    /// One communication step from t by h. `Ok(false)` means the slave
+    /// discarded the step (fmi2Discard) and could not be rolled back.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError>;
+    /// fmi2Terminate.
+    fn terminate(&mut self) -> Result<(), CallError>;
+}
+
+/// An FMU instance as a slave, with optional rollback on fmi2Discard.
+pub struct FmuSlave {
+    inst: Instance,
+    vars: Vec<VarInfo>,
+    rollback: bool,
+    _fmu: Arc<Fmu>,
+    /// Steps retried after a discard.
+    pub retries: u64,
+}
+
+impl FmuSlave {
+    /// Instantiate `fmu` as `name`. With `rollback` (and canGetAndSetFMUstate)
+    /// a discarded step is retried from the saved state in halves.
+    pub fn new(fmu: Arc<Fmu>, name: &str, rollback: bool) -> Result<FmuSlave, CallError> {
+        let inst = fmu.instantiate(name, false)?;
+        let vars = fmu.md.variables.iter().map(VarInfo::from).collect();
+        let rollback = rollback && fmu.md.can_get_and_set_fmu_state;
+        Ok(FmuSlave {
+            inst,
+            vars,
+            rollback,
+            _fmu: fmu,
+            retries: 0,
+        })
+    }
+
+    fn step_with_retry(
+        &mut self,
+        t: f64,
+        h: f64,
+        depth: u32,
+        saved: Option<&FmuState>,
+    ) -> Result<(), CallError> {
+        match self.inst.do_step(t, h) {
+            Ok(()) => Ok(()),
+            Err(e) if e.code == 2 && depth < 8 => {
+                let Some(s) = saved else { return Err(e) };
+                self.inst.set_state(s)?;
+                self.retries += 1;
+                let half = h / 2.0;
+                let mid = self.inst.get_state()?;
+                let r = self.step_with_retry(t, half, depth + 1, Some(&mid));
+                self.inst.free_state(mid)?;
+                r?;
+                let mid2 = self.inst.get_state()?;
+                let r = self.step_with_retry(t + half, h - half, depth + 1, Some(&mid2));
+                self.inst.free_state(mid2)?;
+                r
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+impl Slave for FmuSlave {
+    fn name(&self) -> &str {
+        &self.inst.name
+    }
+    fn variables(&self) -> &[VarInfo] {
+        &self.vars
+    }
+    fn setup(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
+        self.inst.setup_experiment(start, stop)
+    }
+    fn enter_init(&mut self) -> Result<(), CallError> {
+        self.inst.enter_initialization_mode()
+    }
+    fn exit_init(&mut self) -> Result<(), CallError> {
+        self.inst.exit_initialization_mode()
+    }
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+        self.inst.set_real(vr, v)
+    }
+    fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+        self.inst.get_real(vr, v)
+    }
+    fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+        match (var.ty, v) {
+            (VarType::Real, x) => self.inst.set_real(&[var.vr], &[x.as_f64()]),
+            (VarType::Integer | VarType::Enumeration, x) => {
+                self.inst.set_integer(&[var.vr], &[x.as_f64() as i32])
+            }
+            (VarType::Boolean, x) => self.inst.set_boolean(&[var.vr], &[x.as_f64() != 0.0]),
+            (VarType::String, Value::String(s)) => self.inst.set_string(&[var.vr], &[s.as_str()]),
+            (VarType::String, x) => self
+                .inst
+                .set_string(&[var.vr], &[&format!("{}", x.as_f64())]),
+        }
+    }
+    fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+        Ok(match var.ty {
+            VarType::Real => {
+                let mut x = [0.0];
+                self.inst.get_real(&[var.vr], &mut x)?;
+                Value::Real(x[0])
+            }
+            VarType::Integer | VarType::Enumeration => {
+                let mut x = [0];
+                self.inst.get_integer(&[var.vr], &mut x)?;
+                Value::Integer(x[0])
+            }
+            VarType::Boolean => {
+                let mut x = [false];
+                self.inst.get_boolean(&[var.vr], &mut x)?;
+                Value::Boolean(x[0])
+            }
+            VarType::String => Value::String(self.inst.get_string(&[var.vr])?.remove(0)),
+        })
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+        if self.rollback {
+            let s = self.inst.get_state()?;
+            let r = self.step_with_retry(t, h, 0, Some(&s));
+            self.inst.free_state(s)?;
+            r
+        } else {
+            self.inst.do_step(t, h)
+        }
+    }
+    fn terminate(&mut self) -> Result<(), CallError> {
+        self.inst.terminate()
+    }
+}
+
+/// A scripted slave for unit tests: its output `y` is `gain · u` of its
+/// input `u` as sampled at the start of each step, plus the step count in
+/// `n`; it records every call.
+pub struct MockSlave {
+    name: String,
+    vars: Vec<VarInfo>,
+    /// Values by value reference: 0 = u (input), 1 = y (output), 2 = n (output), 3 = gain (parameter).
+    pub values: [f64; 4],
+    /// Calls as text, in order ("do_step 0 0.1", …).
+    pub calls: Vec<String>,
+    /// Fail with fmi2Error at this step count.
+    pub fail_at: Option<u64>,
+    in_init: bool,
+}
+
+impl MockSlave {
+    /// A mock with `y = gain · u`.
+    pub fn new(name: &str, gain: f64) -> MockSlave {
+        let v = |n: &str, vr: u32, c: &str, var: &str| VarInfo {
+            name: n.into(),
+            vr,
+            ty: VarType::Real,
+            causality: c.into(),
+            variability: var.into(),
+            unit: None,
+        };
+        MockSlave {
+            name: name.into(),
+            vars: vec![
+                v("u", 0, "input", "continuous"),
+                v("y", 1, "output", "continuous"),
+                v("n", 2, "output", "discrete"),
+                v("gain", 3, "parameter", "tunable"),
+            ],
+            values: [0.0, 0.0, 0.0, gain],
+            calls: vec![],
+            fail_at: None,
+            in_init: false,
+        }
+    }
+}
+
+impl Slave for MockSlave {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn variables(&self) -> &[VarInfo] {
+        &self.vars
+    }
+    fn setup(&mut self, start: f64, _stop: Option<f64>) -> Result<(), CallError> {
+        self.calls.push(format!("setup {start}"));
+        Ok(())
+    }
+    fn enter_init(&mut self) -> Result<(), CallError> {
+        self.calls.push("enter_init".into());
+        self.in_init = true;
+        self.values[1] = self.values[3] * self.values[0];
+        Ok(())
+    }
+    fn exit_init(&mut self) -> Result<(), CallError> {
+        self.calls.push("exit_init".into());
+        self.in_init = false;
+        self.values[1] = self.values[3] * self.values[0];
+        Ok(())
+    }
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+        for (r, x) in vr.iter().zip(v) {
+            self.values[*r as usize] = *x;
+        }
+        Ok(())
+    }
+    fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+        for (r, x) in vr.iter().zip(v.iter_mut()) {
+            *x = self.values[*r as usize];
+        }
+        Ok(())
+    }
+    fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+        self.values[var.vr as usize] = v.as_f64();
+        if self.in_init {
+            // Outputs are calculated in initialization mode, as an FMU's are.
+            self.values[1] = self.values[3] * self.values[0];
+        }
+        Ok(())
+    }
+    fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+        Ok(Value::Real(self.values[var.vr as usize]))
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+        self.calls.push(format!("do_step {t} {h}"));
+        if self.fail_at == Some(self.values[2] as u64) {
+            return Err(CallError {
+                instance: self.name.clone(),
+                call: "fmi2DoStep",
+                status: "fmi2Error",
+                code: 3,
+                time: t,
+                messages: vec!["mock failure".into()],
+            });
+        }
+        self.values[1] = self.values[3] * self.values[0];
+        self.values[2] += 1.0;
+        Ok(())
+    }
+    fn terminate(&mut self) -> Result<(), CallError> {
+        self.calls.push("terminate".into());
+        Ok(())
+    }
+}

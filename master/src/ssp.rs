@@ -1,0 +1,315 @@
+//! SSP 1.0 system structure files: read `.ssd` (or a `.ssp` archive) into a
+//! [`SystemSpec`], and write one with the `ssd:`/`ssc:`/`ssv:`/`osp:`
+//! prefixes that libcosim matches literally (its base step in the
+//! `osp:FixedStepAlgorithm` annotation of the DefaultExperiment, each
+//! component's step in an `osp:StepSizeHint`).
+
+use crate::algorithm::{Connection, Stepping};
+use crate::scenario::{InstanceSpec, SystemSpec, ValueSpec};
+use crate::slave::{Value, VarInfo};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+fn child<'a>(n: roxmltree::Node<'a, 'a>, name: &str) -> Option<roxmltree::Node<'a, 'a>> {
+    n.children()
+        .find(|c| c.is_element() && c.tag_name().name() == name)
+}
+
+fn children<'a>(
+    n: roxmltree::Node<'a, 'a>,
+    name: &'a str,
+) -> impl Iterator<Item = roxmltree::Node<'a, 'a>> + 'a {
+    n.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == name)
+}
+
+/// Read an `.ssd` file or an `.ssp` archive.
+pub fn read(path: &Path) -> Result<SystemSpec, String> {
+    let f = path.display().to_string();
+    let ssd = if path.extension().and_then(|e| e.to_str()) == Some("ssp") {
+        let file = std::fs::File::open(path).map_err(|e| format!("{f}: cannot open: {e}"))?;
+        let mut z = zip::ZipArchive::new(file)
+            .map_err(|e| format!("{f}: not an SSP (zip) archive: {e}"))?;
+        let dir = tempfile::Builder::new()
+            .prefix("dp-master-ssp-")
+            .tempdir()
+            .map_err(|e| format!("{f}: {e}"))?
+            .keep();
+        z.extract(&dir)
+            .map_err(|e| format!("{f}: cannot unpack: {e}"))?;
+        let p = dir.join("SystemStructure.ssd");
+        if !p.is_file() {
+            return Err(format!("{f}: SystemStructure.ssd missing in the archive"));
+        }
+        p
+    } else {
+        path.to_path_buf()
+    };
+    let text = std::fs::read_to_string(&ssd)
+        .map_err(|e| format!("{}: cannot read: {e}", ssd.display()))?;
+    parse(&text, &ssd, &f)
+}
+
+fn attr<'a>(n: roxmltree::Node<'a, 'a>, a: &str, f: &str) -> Result<&'a str, String> {
+    n.attribute(a)
+        .ok_or_else(|| format!("{f}: <{}> has no {a} attribute", n.tag_name().name()))
+}
+
+fn num(s: &str, f: &str, what: &str) -> Result<f64, String> {
+    s.trim()
+        .parse()
+        .map_err(|_| format!("{f}: {what} = {s:?} is not a number"))
+}
+
+fn parse(text: &str, ssd: &Path, f: &str) -> Result<SystemSpec, String> {
+    let doc =
+        roxmltree::Document::parse(text).map_err(|e| format!("{f}: not well-formed XML: {e}"))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "SystemStructureDescription" {
+        return Err(format!(
+            "{f}: root element is <{}>, expected <ssd:SystemStructureDescription>",
+            root.tag_name().name()
+        ));
+    }
+    let system = child(root, "System").ok_or_else(|| format!("{f}: no <ssd:System>"))?;
+    let (mut start, mut stop, mut base) = (0.0, None, None);
+    if let Some(de) = child(root, "DefaultExperiment") {
+        if let Some(s) = de.attribute("startTime") {
+            start = num(s, f, "startTime")?;
+        }
+        if let Some(s) = de.attribute("stopTime") {
+            stop = Some(num(s, f, "stopTime")?);
+        }
+        for fa in de
+            .descendants()
+            .filter(|n| n.tag_name().name() == "FixedStepAlgorithm")
+        {
+            base = Some(num(attr(fa, "baseStepSize", f)?, f, "baseStepSize")?);
+        }
+    }
+    let base = base.ok_or_else(|| {
+        format!(
+            "{f}: no osp:FixedStepAlgorithm baseStepSize in ssd:DefaultExperiment/ssd:Annotations"
+        )
+    })?;
+    let elements = child(system, "Elements").ok_or_else(|| format!("{f}: no <ssd:Elements>"))?;
+    let mut instances = Vec::new();
+    for c in children(elements, "Component") {
+        let name = attr(c, "name", f)?.to_string();
+        let source = attr(c, "source", f)?;
+        let fmu = ssd.parent().unwrap_or(Path::new(".")).join(source);
+        let mut values = Vec::new();
+        for p in c
+            .descendants()
+            .filter(|n| n.tag_name().name() == "Parameter")
+        {
+            let pname = attr(p, "name", f)?.to_string();
+            let v = p
+                .children()
+                .find(|n| n.is_element())
+                .ok_or_else(|| format!("{f}: parameter {pname} of {name} has no value element"))?;
+            let val = attr(v, "value", f)?;
+            let spec = match v.tag_name().name() {
+                "Real" | "Integer" => ValueSpec::Num(num(val, f, &pname)?, None),
+                "Boolean" => ValueSpec::Bool(matches!(val, "true" | "1")),
+                "String" => ValueSpec::Text(val.to_string()),
+                t => {
+                    return Err(format!(
+                        "{f}: parameter {pname} of {name}: type {t} is not supported"
+                    ))
+                }
+            };
+            values.push((pname, spec));
+        }
+        let mut step = 1u64;
+        for h in c
+            .descendants()
+            .filter(|n| n.tag_name().name() == "StepSizeHint")
+        {
+            let s = num(attr(h, "value", f)?, f, "StepSizeHint")?;
+            let r = s / base;
+            if (r - r.round()).abs() > 1e-6 || r < 0.5 {
+                return Err(format!("{f}: component {name}: StepSizeHint {s} is not a whole multiple of the base step {base}"));
+            }
+            step = r.round() as u64;
+        }
+        instances.push(InstanceSpec {
+            name,
+            fmu,
+            step,
+            rollback: false,
+            values,
+        });
+    }
+    let mut connections = Vec::new();
+    if let Some(cs) = child(system, "Connections") {
+        for c in children(cs, "Connection") {
+            connections.push((
+                attr(c, "startElement", f)?.to_string(),
+                attr(c, "startConnector", f)?.to_string(),
+                attr(c, "endElement", f)?.to_string(),
+                attr(c, "endConnector", f)?.to_string(),
+            ));
+        }
+    }
+    Ok(SystemSpec {
+        name: system.attribute("name").unwrap_or("system").to_string(),
+        instances,
+        connections,
+        base_step: base,
+        start,
+        stop: stop.unwrap_or(start),
+        connect_by_name: false,
+    })
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn type_el(v: &VarInfo) -> &'static str {
+    match v.ty {
+        crate::fmi::VarType::Real => "Real",
+        crate::fmi::VarType::Integer | crate::fmi::VarType::Enumeration => "Integer",
+        crate::fmi::VarType::Boolean => "Boolean",
+        crate::fmi::VarType::String => "String",
+    }
+}
+
+/// One component to write: name, FMU source as written, step multiple,
+/// parameter values (SI) and the connectors it needs.
+pub struct ComponentOut {
+    /// Name.
+    pub name: String,
+    /// `source` attribute (a path relative to the .ssd).
+    pub source: String,
+    /// Step multiple.
+    pub step: u64,
+    /// Values.
+    pub values: Vec<(VarInfo, Value)>,
+}
+
+/// Write an SSD document for libcosim and this master.
+pub fn write(
+    name: &str,
+    comps: &[ComponentOut],
+    connections: &[Connection],
+    st: &Stepping,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        s,
+        r#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="{}">"#,
+        esc(name)
+    );
+    let _ = writeln!(s, r#"  <ssd:System name="{}">"#, esc(name));
+    let _ = writeln!(s, "    <ssd:Elements>");
+    for (ci, c) in comps.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r#"      <ssd:Component name="{}" source="{}">"#,
+            esc(&c.name),
+            esc(&c.source)
+        );
+        // Connectors: every connected variable of this component.
+        let mut conns: Vec<(&VarInfo, &str)> = Vec::new();
+        for k in connections {
+            if k.from == ci && !conns.iter().any(|(v, _)| v.name == k.from_var.name) {
+                conns.push((&k.from_var, "output"));
+            }
+            if k.to == ci && !conns.iter().any(|(v, _)| v.name == k.to_var.name) {
+                conns.push((&k.to_var, "input"));
+            }
+        }
+        if !conns.is_empty() {
+            let _ = writeln!(s, "        <ssd:Connectors>");
+            for (v, kind) in conns {
+                let _ = writeln!(
+                    s,
+                    r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{}/></ssd:Connector>"#,
+                    esc(&v.name),
+                    type_el(v)
+                );
+            }
+            let _ = writeln!(s, "        </ssd:Connectors>");
+        }
+        if !c.values.is_empty() {
+            let _ = writeln!(s, "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>");
+            let _ = writeln!(
+                s,
+                r#"              <ssv:ParameterSet version="1.0" name="initialValues">"#
+            );
+            let _ = writeln!(s, "                <ssv:Parameters>");
+            for (v, x) in &c.values {
+                let val = match x {
+                    Value::Real(r) => format!("{r:?}"),
+                    Value::Integer(i) => format!("{i}"),
+                    Value::Boolean(b) => format!("{b}"),
+                    Value::String(t) => esc(t),
+                };
+                let _ = writeln!(
+                    s,
+                    r#"                  <ssv:Parameter name="{}"><ssv:{} value="{val}"/></ssv:Parameter>"#,
+                    esc(&v.name),
+                    type_el(v)
+                );
+            }
+            let _ = writeln!(s, "                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>");
+        }
+        let _ = writeln!(
+            s,
+            r#"        <ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="{:?}"/></ssc:Annotation></ssd:Annotations>"#,
+            st.base() * c.step as f64
+        );
+        let _ = writeln!(s, "      </ssd:Component>");
+    }
+    let _ = writeln!(s, "    </ssd:Elements>");
+    let _ = writeln!(s, "    <ssd:Connections>");
+    for k in connections {
+        let _ = writeln!(
+            s,
+            r#"      <ssd:Connection startElement="{}" startConnector="{}" endElement="{}" endConnector="{}"/>"#,
+            esc(&comps[k.from].name),
+            esc(&k.from_var.name),
+            esc(&comps[k.to].name),
+            esc(&k.to_var.name)
+        );
+    }
+    let _ = writeln!(s, "    </ssd:Connections>");
+    let _ = writeln!(s, "  </ssd:System>");
+    let _ = writeln!(
+        s,
+        r#"  <ssd:DefaultExperiment startTime="{:?}" stopTime="{:?}">"#,
+        st.start,
+        st.stop()
+    );
+    let _ = writeln!(
+        s,
+        r#"    <ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="{:?}"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>"#,
+        st.base()
+    );
+    let _ = writeln!(s, "  </ssd:DefaultExperiment>");
+    let _ = writeln!(s, "</ssd:SystemStructureDescription>");
+    s
+}
+
+/// A path to `target` relative to the folder `from` (for `source`).
+pub fn relative(target: &Path, from: &Path) -> PathBuf {
+    let t = std::path::absolute(target).unwrap_or(target.to_path_buf());
+    let f = std::path::absolute(from).unwrap_or(from.to_path_buf());
+    let tc: Vec<_> = t.components().collect();
+    let fc: Vec<_> = f.components().collect();
+    let common = tc.iter().zip(fc.iter()).take_while(|(a, b)| a == b).count();
+    let mut p = PathBuf::new();
+    for _ in common..fc.len() {
+        p.push("..");
+    }
+    for c in &tc[common..] {
+        p.push(c);
+    }
+    p
+}

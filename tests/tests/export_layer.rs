@@ -1,0 +1,556 @@
+//! The export layer through the C ABI of the packaged oscillator FMU (and
+//! the two project FMUs where the property is theirs too): state machine,
+//! panics, FMU state, threads, parameter validation, logging, time.
+
+use dp_master::fmi::{Fmu, Instance};
+use dp_tests::fmu;
+use std::ffi::CString;
+
+fn vr(f: &Fmu, name: &str) -> u32 {
+    f.md.variable(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
+}
+
+fn ready(f: &Fmu, name: &str) -> Instance {
+    let mut i = f.instantiate(name, true).unwrap();
+    i.setup_experiment(0.0, Some(100.0)).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i
+}
+
+#[test]
+fn illegal_call_sequences_give_error_and_a_log_line() {
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    // DoStep before initialization.
+    let mut i = f.instantiate("a", false).unwrap();
+    let e = i.do_step(0.0, 0.1).unwrap_err();
+    assert_eq!(e.status, "fmi2Error");
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("illegal call fmi2DoStep in state Instantiated")),
+        "{e}"
+    );
+    // The instance is now in the error state and refuses to step even after a legal sequence.
+    assert!(i.enter_initialization_mode().is_err());
+    // fmi2Reset brings it back.
+    i.reset().unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+
+    // Get before EnterInitializationMode.
+    let mut j = f.instantiate("b", false).unwrap();
+    let mut x = [0.0];
+    let e = j.get_real(&[vr(&f, "x")], &mut x).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("illegal call fmi2Get* in state Instantiated")),
+        "{e}"
+    );
+
+    // Setting an output, setting a fixed parameter after initialization.
+    let mut k = ready(&f, "c");
+    let e = k.set_real(&[vr(&f, "x")], &[1.0]).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("cannot set x") && m.contains("computed by the model")),
+        "{e}"
+    );
+    let mut k = ready(&f, "d");
+    let e = k.set_real(&[vr(&f, "k")], &[2.0]).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("cannot set k") && m.contains("fixed")),
+        "{e}"
+    );
+    // A tunable parameter may be set between steps.
+    let mut k = ready(&f, "e");
+    k.set_real(&[vr(&f, "c")], &[0.5]).unwrap();
+    // A wrong type and an unknown value reference.
+    let e = k.get_real(&[vr(&f, "steps")], &mut x).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("is the Integer variable steps, not a Real")),
+        "{e}"
+    );
+    let mut k = ready(&f, "g");
+    let e = k.get_real(&[9999], &mut x).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("value reference 9999 does not exist")),
+        "{e}"
+    );
+    // Terminate twice.
+    let mut k = ready(&f, "h");
+    k.terminate().unwrap();
+    let e = k.terminate().unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("illegal call fmi2Terminate in state Terminated")),
+        "{e}"
+    );
+    // NULL component: fmi2Error, no crash.
+    let r = unsafe { (k.api().do_step)(std::ptr::null_mut(), 0.0, 0.1, 0) };
+    assert_eq!(r, 3);
+}
+
+#[test]
+fn time_is_checked_against_the_communication_points() {
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let mut i = ready(&f, "t");
+    i.do_step(0.0, 0.1).unwrap();
+    // A communication point that does not continue where the last step ended.
+    let e = i.do_step(0.3, 0.1).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("currentCommunicationPoint = 0.3 but the last step ended at 0.1")),
+        "{e}"
+    );
+    // Step size zero / negative.
+    let mut i = ready(&f, "t2");
+    let e = i.do_step(0.0, 0.0).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("communicationStepSize = 0")),
+        "{e}"
+    );
+    // Past the stop time (100 s).
+    let mut i = ready(&f, "t3");
+    let e = i.do_step(0.0, 100.5).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("would pass the stop time 100")),
+        "{e}"
+    );
+    // Accumulated float error in the importer's time is tolerated, and
+    // internal time stays start + n·h: after 10⁴ steps of 0.01 it is exact.
+    let mut i = ready(&f, "t4");
+    let mut t_importer = 0.0f64;
+    for _ in 0..10_000 {
+        i.do_step(t_importer, 0.01).unwrap();
+        t_importer += 0.01;
+    }
+    assert!(
+        (t_importer - 100.0).abs() > 1e-12,
+        "the importer's sum should have drifted for this test to mean anything"
+    );
+    assert_eq!(i.last_successful_time().unwrap(), 100.0);
+}
+
+#[test]
+fn a_panic_inside_the_model_becomes_fatal_and_the_host_survives() {
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let mut i = f.instantiate("p", true).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.set_real(&[vr(&f, "test.panic_time")], &[0.25]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    let e = i.do_step(0.2, 0.1).unwrap_err();
+    assert_eq!(e.status, "fmi2Fatal");
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("panic inside fmi2DoStep")
+                && m.contains("test.panic_time = 0.25 reached")),
+        "{e}"
+    );
+    // Every later call refuses with fatal; the process is still here.
+    let e = i.do_step(0.3, 0.1).unwrap_err();
+    assert_eq!(e.status, "fmi2Fatal");
+    assert!(i.reset().is_err());
+    // Other instances of the same binary are unaffected.
+    let mut j = ready(&f, "q");
+    j.do_step(0.0, 0.5).unwrap();
+}
+
+#[test]
+fn fmu_state_round_trips_bit_exactly() {
+    for (id, dt, outputs) in [
+        ("oscillator", 0.1, vec!["x", "v", "energy"]),
+        (
+            "dp_plant",
+            0.5,
+            vec![
+                "ship.north",
+                "ship.east",
+                "ship.heading",
+                "sensor.pos_x",
+                "power.total",
+                "load.drift_y",
+            ],
+        ),
+        ("dp_controller", 0.5, vec!["cmd.pd_bow_1", "demand.fy"]),
+    ] {
+        let f = Fmu::load(fmu(id)).unwrap();
+        let vrs: Vec<u32> = outputs.iter().map(|n| vr(&f, n)).collect();
+        let mut i = ready(&f, "s");
+        // For the controller, give it an error to work on.
+        if id == "dp_controller" {
+            i.set_real(&[vr(&f, "sensor.pos_y")], &[2.0]).unwrap();
+        }
+        let mut t = 0.0;
+        for _ in 0..20 {
+            i.do_step(t, dt).unwrap();
+            t += dt;
+        }
+        let saved = i.get_state().unwrap();
+        let bytes = i.serialize_state(&saved).unwrap();
+        let t_saved = t;
+        let run = |i: &mut Instance, mut t: f64| {
+            let mut out = Vec::new();
+            for _ in 0..20 {
+                i.do_step(t, dt).unwrap();
+                t += dt;
+                let mut v = vec![0.0; vrs.len()];
+                i.get_real(&vrs, &mut v).unwrap();
+                out.push(v);
+            }
+            out
+        };
+        let first = run(&mut i, t_saved);
+        i.set_state(&saved).unwrap();
+        let second = run(&mut i, t_saved);
+        assert_eq!(bits(&first), bits(&second), "{id}: restore and step again");
+        // Deserialized into a fresh instance: the same bits again.
+        let mut j = ready(&f, "s2");
+        let restored = j.deserialize_state(&bytes).unwrap();
+        j.set_state(&restored).unwrap();
+        let third = run(&mut j, t_saved);
+        assert_eq!(
+            bits(&first),
+            bits(&third),
+            "{id}: serialize, deserialize elsewhere, step"
+        );
+        // The steps after the save changed something (the test is not vacuous).
+        assert_ne!(
+            bits(&first[..1]),
+            bits(&first[19..]),
+            "{id}: outputs did not change"
+        );
+        i.free_state(saved).unwrap();
+        j.free_state(restored).unwrap();
+        // Garbage bytes are refused with a message.
+        let e = j
+            .deserialize_state(&[1, 2, 3])
+            .err()
+            .expect("garbage must be refused");
+        assert!(
+            e.messages
+                .iter()
+                .any(|m| m.contains("not a serialized state")),
+            "{e}"
+        );
+    }
+}
+
+fn bits(v: &[Vec<f64>]) -> Vec<Vec<u64>> {
+    v.iter()
+        .map(|r| r.iter().map(|x| x.to_bits()).collect())
+        .collect()
+}
+
+#[test]
+fn two_threads_stepping_two_instances_match_one_thread() {
+    for (id, out) in [("oscillator", "x"), ("dp_plant", "ship.north")] {
+        let f = std::sync::Arc::new(Fmu::load(fmu(id)).unwrap());
+        let run = move |f: &Fmu, name: &str, seed_or_x0: f64| -> Vec<u64> {
+            let mut i = f.instantiate(name, false).unwrap();
+            i.setup_experiment(0.0, None).unwrap();
+            if id == "oscillator" {
+                i.set_real(&[vr(f, "x0")], &[seed_or_x0]).unwrap();
+            } else {
+                i.set_integer(&[vr(f, "seed")], &[seed_or_x0 as i32])
+                    .unwrap();
+            }
+            i.enter_initialization_mode().unwrap();
+            i.exit_initialization_mode().unwrap();
+            let o = vr(f, out);
+            let mut r = Vec::new();
+            for k in 0..400 {
+                i.do_step(k as f64 * 0.5, 0.5).unwrap();
+                let mut v = [0.0];
+                i.get_real(&[o], &mut v).unwrap();
+                r.push(v[0].to_bits());
+            }
+            r
+        };
+        let a1 = run(&f, "a", 1.0);
+        let b1 = run(&f, "b", 2.0);
+        let (fa, fb) = (f.clone(), f.clone());
+        let ta = std::thread::spawn(move || run(&fa, "a", 1.0));
+        let tb = std::thread::spawn(move || run(&fb, "b", 2.0));
+        let (a2, b2) = (ta.join().unwrap(), tb.join().unwrap());
+        assert_eq!(a1, a2, "{id}");
+        assert_eq!(b1, b2, "{id}");
+        assert_ne!(
+            a1, b1,
+            "{id}: the two instances must differ for the test to mean anything"
+        );
+    }
+}
+
+#[test]
+fn bad_parameter_values_are_refused_with_name_value_and_range() {
+    let f = Fmu::load(fmu("dp_plant")).unwrap();
+    let mut i = f.instantiate("v", false).unwrap();
+    let e = i.set_real(&[vr(&f, "env.hs")], &[-1.0]).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("env.hs = -1 is outside the allowed range [0, 25] m")),
+        "{e}"
+    );
+    let mut i = f.instantiate("v2", false).unwrap();
+    let e = i
+        .set_real(&[vr(&f, "env.wind_speed")], &[f64::NAN])
+        .unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("env.wind_speed = NaN is not a finite number")),
+        "{e}"
+    );
+    let mut i = f.instantiate("v3", false).unwrap();
+    let e = i
+        .set_real(&[vr(&f, "env.current_speed")], &[f64::INFINITY])
+        .unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("env.current_speed = inf is not a finite number")),
+        "{e}"
+    );
+    // Cross-checks at the end of initialization: a sensor period that is not a multiple of the step.
+    let mut i = f.instantiate("v4", false).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.set_real(&[vr(&f, "sensor.acoustic_period")], &[0.55])
+        .unwrap();
+    i.set_real(&[vr(&f, "sim.dt")], &[0.1]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let e = i.exit_initialization_mode().unwrap_err();
+    assert!(
+        e.messages.iter().any(|m| m.contains(
+            "sensor.acoustic_period = 0.55 s must be a whole multiple of sim.dt = 0.1 s"
+        )),
+        "{e}"
+    );
+    // A missing data file names the file.
+    let mut i = f.instantiate("v5", false).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.set_string(&[vr(&f, "vessel.data")], &["vessels/nosuch/vessel.toml"])
+        .unwrap();
+    i.enter_initialization_mode().unwrap();
+    let e = i.exit_initialization_mode().unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("vessels/nosuch/vessel.toml: cannot read the vessel data set")),
+        "{e}"
+    );
+}
+
+#[test]
+fn debug_logging_honours_categories() {
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let mut i = f.instantiate("l", false).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    assert!(
+        i.take_log().iter().all(|r| r.category != "logCalls"),
+        "logCalls must be off when logging is off"
+    );
+    i.set_debug_logging(true, &["logCalls"]).unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    let log = i.take_log();
+    assert!(
+        log.iter()
+            .any(|r| r.category == "logCalls"
+                && r.message.contains("fmi2DoStep in state StepComplete")),
+        "{log:?}"
+    );
+    i.set_debug_logging(false, &[]).unwrap();
+    i.do_step(0.2, 0.1).unwrap();
+    assert!(i.take_log().is_empty());
+    // An undeclared category is an error that names the declared ones.
+    let e = i.set_debug_logging(true, &["logNoSuch"]).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("unknown log category \"logNoSuch\"") && m.contains("logEvents")),
+        "{e}"
+    );
+    // Errors are logged even with logging off.
+    let mut j = f.instantiate("m", false).unwrap();
+    let e = j.do_step(0.0, 0.1).unwrap_err();
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("illegal call fmi2DoStep")),
+        "{e}"
+    );
+}
+
+#[test]
+fn resource_locations_in_every_form_and_null() {
+    let f = Fmu::load(fmu("dp_plant")).unwrap();
+    let res = f.dir.join("resources");
+    let abs = res.display().to_string();
+    let forms = [
+        format!("file://{abs}"),
+        format!("file://{abs}/"),
+        format!("file:{abs}"),
+        format!("file://localhost{abs}"),
+        url::Url::from_directory_path(&res).unwrap().to_string(),
+    ];
+    let guid = CString::new(f.md.guid.clone()).unwrap();
+    let lib =
+        unsafe { libloading::Library::new(f.dir.join("binaries/linux64/dp_plant.so")).unwrap() };
+    type Inst = unsafe extern "C" fn(
+        *const i8,
+        i32,
+        *const i8,
+        *const i8,
+        *const std::ffi::c_void,
+        i32,
+        i32,
+    ) -> *mut std::ffi::c_void;
+    type Free = unsafe extern "C" fn(*mut std::ffi::c_void);
+    type Simple = unsafe extern "C" fn(*mut std::ffi::c_void) -> i32;
+    type Setup = unsafe extern "C" fn(*mut std::ffi::c_void, i32, f64, f64, i32, f64) -> i32;
+    let inst: libloading::Symbol<Inst> = unsafe { lib.get(b"fmi2Instantiate\0").unwrap() };
+    let free: libloading::Symbol<Free> = unsafe { lib.get(b"fmi2FreeInstance\0").unwrap() };
+    let enter: libloading::Symbol<Simple> =
+        unsafe { lib.get(b"fmi2EnterInitializationMode\0").unwrap() };
+    let exit: libloading::Symbol<Simple> =
+        unsafe { lib.get(b"fmi2ExitInitializationMode\0").unwrap() };
+    let setup: libloading::Symbol<Setup> = unsafe { lib.get(b"fmi2SetupExperiment\0").unwrap() };
+    let name = CString::new("r").unwrap();
+    for form in &forms {
+        let loc = CString::new(form.as_str()).unwrap();
+        unsafe {
+            // NULL callbacks: logging must cope with no logger at all.
+            let c = inst(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                loc.as_ptr(),
+                std::ptr::null(),
+                0,
+                0,
+            );
+            assert!(!c.is_null(), "{form}");
+            assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
+            assert_eq!(enter(c), 0);
+            assert_eq!(exit(c), 0, "{form}: the vessel data set must be found");
+            free(c);
+        }
+    }
+    // NULL resource location: instantiation works, initialization says why it cannot read the data.
+    unsafe {
+        let c = inst(
+            name.as_ptr(),
+            1,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(enter(c), 0);
+        assert_eq!(exit(c), 3);
+        free(c);
+        // Model exchange is refused; a wrong GUID is refused.
+        let loc = CString::new(forms[0].as_str()).unwrap();
+        assert!(inst(
+            name.as_ptr(),
+            0,
+            guid.as_ptr(),
+            loc.as_ptr(),
+            std::ptr::null(),
+            0,
+            0
+        )
+        .is_null());
+        let bad = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
+        assert!(inst(
+            name.as_ptr(),
+            1,
+            bad.as_ptr(),
+            loc.as_ptr(),
+            std::ptr::null(),
+            0,
+            0
+        )
+        .is_null());
+    }
+}
+
+#[test]
+fn strings_booleans_integers_through_the_abi() {
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let mut i = f.instantiate("s", false).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.set_string(&[vr(&f, "label")], &["hello world"]).unwrap();
+    i.set_integer(&[vr(&f, "substeps")], &[7]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    // Outputs are available in initialization mode.
+    assert_eq!(
+        i.get_string(&[vr(&f, "label_out")]).unwrap(),
+        vec!["hello world".to_string()]
+    );
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    let mut n = [0];
+    i.get_integer(&[vr(&f, "steps")], &mut n).unwrap();
+    assert_eq!(n[0], 1);
+    i.set_boolean(&[vr(&f, "frozen")], &[true]).unwrap();
+    let mut x1 = [0.0];
+    i.get_real(&[vr(&f, "x")], &mut x1).unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    let mut x2 = [0.0];
+    i.get_real(&[vr(&f, "x")], &mut x2).unwrap();
+    assert_eq!(x1, x2, "frozen holds the state");
+    let mut b = [false];
+    i.get_boolean(&[vr(&f, "moving")], &mut b).unwrap();
+    assert!(b[0]);
+}
+
+#[test]
+fn oscillator_matches_the_analytic_solution() {
+    // The layer's own model must be right too: free damped oscillation,
+    // RK4 with 0.01 s sub-steps, against the closed form (error ~1e-10).
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let mut i = ready(&f, "o");
+    let (m, k, c) = (1.0f64, 1.0f64, 0.1f64);
+    let wn = (k / m).sqrt();
+    let z = c / (2.0 * (k * m).sqrt());
+    let wd = wn * (1.0 - z * z).sqrt();
+    let x = vr(&f, "x");
+    for n in 0..1000 {
+        i.do_step(n as f64 * 0.01, 0.01).unwrap();
+    }
+    let t = 10.0;
+    let exact = (-z * wn * t).exp() * ((wd * t).cos() + z * wn / wd * (wd * t).sin());
+    let mut v = [0.0];
+    i.get_real(&[x], &mut v).unwrap();
+    assert!((v[0] - exact).abs() < 1e-8, "x(10) = {} vs {exact}", v[0]);
+}
