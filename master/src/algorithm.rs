@@ -58,6 +58,11 @@ pub struct System {
     pub connections: Vec<Connection>,
     /// Start values set before initialization.
     pub start_values: Vec<(usize, VarInfo, Value)>,
+    /// Per slave: whether its outputs are at the current sampling time
+    /// (its last step ended now). A slave in the middle of a longer step
+    /// already holds the values of its step's end; observers keep its
+    /// earlier values instead. Set by the algorithm before each sample.
+    pub fresh: Vec<bool>,
 }
 
 /// The stepping parameters.
@@ -229,6 +234,7 @@ fn run_inner(
             }
         }
         if m % interval == 0 || m == st.ticks {
+            sys.fresh = (0..n).map(|i| m % st.ratios[i] == 0).collect();
             for o in observers.iter_mut() {
                 o.sample(m, t, sys).map_err(RunError::Observer)?;
             }

@@ -19,13 +19,17 @@ pub struct Signal {
     pub column: String,
 }
 
-fn read(sys: &mut System, signals: &[Signal], row: &mut Vec<f64>) -> Result<(), String> {
-    row.clear();
-    for s in signals {
-        let v = sys.slaves[s.slave]
-            .get_value(&s.var)
-            .map_err(|e| e.to_string())?;
-        row.push(v.as_f64());
+/// Read the signals into `row`, keeping the previous value of slaves that
+/// are in the middle of a step (their outputs belong to its end).
+pub fn read(sys: &mut System, signals: &[Signal], row: &mut Vec<f64>) -> Result<(), String> {
+    row.resize(signals.len(), f64::NAN);
+    for (k, s) in signals.iter().enumerate() {
+        if sys.fresh.get(s.slave).copied().unwrap_or(true) || row[k].is_nan() {
+            let v = sys.slaves[s.slave]
+                .get_value(&s.var)
+                .map_err(|e| e.to_string())?;
+            row[k] = v.as_f64();
+        }
     }
     Ok(())
 }

@@ -38,6 +38,7 @@ struct Keep {
     data: Vec<Vec<f64>>,
     share: Vec<(usize, u64, u64)>,
     signals: Vec<crate::record::Signal>,
+    row: Vec<f64>,
 }
 
 impl Observer for Keep {
@@ -156,6 +157,7 @@ pub fn run_scenario(
         data: vec![vec![]; keep_cols.len()],
         share,
         signals: all_signals.clone(),
+        row: vec![],
     };
     let r = run(
         &mut b.system,

@@ -194,6 +194,7 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
         slaves: vec![Box::new(slave)],
         connections: vec![],
         start_values,
+        fresh: vec![],
     };
     let signals: Vec<Signal> = if o.outputs.is_empty() {
         md.variables

@@ -21,6 +21,7 @@ variables! {
         Label = Var::string("label", "Free text, echoed by label_out").param_str("oscillator"),
         Frozen = Var::boolean("frozen", "Hold the state constant").param(0.0).tunable(),
         PanicTime = Var::real("test.panic_time", "Test hook: panic in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
+        ErrorTime = Var::real("test.error_time", "Test hook: fail with fmi2Error in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
         DiscardStep = Var::real("test.discard_step", "Test hook: discard steps longer than this (0: never)").param(0.0).min(0.0).unit("s"),
         Force = Var::real("force", "External force").input(0.0).units("N", "kN"),
         X = Var::real("x", "Position").output().unit("m"),
@@ -108,6 +109,13 @@ impl Model for Oscillator {
         let pt = v.get(V::PanicTime);
         if pt >= 0.0 && t + h >= pt {
             panic!("test.panic_time = {pt} reached at t = {}", t + h);
+        }
+        let et = v.get(V::ErrorTime);
+        if et >= 0.0 && t + h >= et {
+            return Err(ModelError::error(format!(
+                "test.error_time = {et} reached at t = {}",
+                t + h
+            )));
         }
         let ds = v.get(V::DiscardStep);
         if ds > 0.0 && h > ds {

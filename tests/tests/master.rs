@@ -1,0 +1,334 @@
+//! The master through its command line: systems in TOML and SSP, integer
+//! time, multi-rate, bad input, campaigns.
+
+use dp_tests::{fmu, master, read_csv, root, scratch};
+use std::path::Path;
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn closed_loop_toml(stop: f64) -> String {
+    let plant = fmu("dp_plant");
+    let ctrl = fmu("dp_controller");
+    format!(
+        r#"
+stop = {stop}
+base_step = 0.1
+connect_by_name = true
+[[instance]]
+name = "plant"
+fmu = "{}"
+[instance.values]
+"env.wind_speed" = "45 kt"
+"env.wave_dir" = "150 deg"
+"seed" = 3
+[[instance]]
+name = "controller"
+fmu = "{}"
+step = 5
+[record]
+interval = 0.5
+variables = ["plant.ship.north", "plant.ship.east", "plant.ship.heading", "controller.demand.fy", "controller.cmd.pd_bow_1"]
+"#,
+        plant.display(),
+        ctrl.display()
+    )
+}
+
+#[test]
+fn toml_and_ssp_give_identical_results() {
+    let d = scratch("toml_ssp");
+    let sc = write(&d, "loop.toml", &closed_loop_toml(120.0));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "a"], &d);
+    assert!(ok, "{err}");
+    for ext in ["ssd", "ssp"] {
+        let ssp = format!("loop.{ext}");
+        let (ok, _, err) = master(&["export-ssp", sc.to_str().unwrap(), &ssp], &d);
+        assert!(ok, "{err}");
+        // The same run settings, the system from the SSP file.
+        let sc2 = write(&d, &format!("loop_{ext}.toml"), &format!(
+            "stop = 120.0\nsystem = \"{ssp}\"\n[record]\ninterval = 0.5\nvariables = [\"plant.ship.north\", \"plant.ship.east\", \"plant.ship.heading\", \"controller.demand.fy\", \"controller.cmd.pd_bow_1\"]\n"
+        ));
+        let out = format!("b_{ext}");
+        let (ok, _, err) = master(&["run", sc2.to_str().unwrap(), "--out", &out], &d);
+        assert!(ok, "{err}");
+        let a = std::fs::read_to_string(d.join("a/results.csv")).unwrap();
+        let b = std::fs::read_to_string(d.join(&out).join("results.csv")).unwrap();
+        assert_eq!(a.lines().count(), 242, "header and 241 samples");
+        assert!(a == b, "TOML and {ext} runs differ");
+    }
+    // The SSP file carries the libcosim prefixes and the multi-rate steps.
+    let ssd = std::fs::read_to_string(d.join("loop.ssd")).unwrap();
+    for needle in [
+        "<ssd:SystemStructureDescription",
+        "<ssc:Annotation type=\"com.opensimulationplatform\">",
+        "<osp:FixedStepAlgorithm baseStepSize=\"0.1\"/>",
+        "<osp:StepSizeHint value=\"0.5\"/>",
+        "<ssv:Parameter name=\"env.wind_speed\"><ssv:Real value=\"23.15",
+    ] {
+        assert!(ssd.contains(needle), "{needle} missing in\n{ssd}");
+    }
+}
+
+#[test]
+fn multi_rate_and_integer_time_for_a_day() {
+    let d = scratch("day");
+    let sc = write(&d, "day.toml", &format!(
+        "stop = 86400.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"c\" = 0.5\n[record]\ninterval = 3600.0\nvariables = [\"o.steps\"]\n",
+        fmu("oscillator").display()
+    ));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "out"], &d);
+    assert!(ok, "{err}");
+    let (_, rows) = read_csv(&d.join("out/results.csv"));
+    assert_eq!(rows.len(), 25);
+    assert_eq!(
+        rows.last().unwrap()[0],
+        86400.0,
+        "ends exactly on the stop time"
+    );
+    assert_eq!(
+        rows.last().unwrap()[1],
+        864000.0,
+        "exactly 864000 steps of 0.1 s"
+    );
+    // Multi-rate: the controller samples every 0.5 s while the plant steps at 0.1 s.
+    let sc = write(
+        &d,
+        "loop.toml",
+        &closed_loop_toml(10.0)
+            .replace("interval = 0.5", "interval = 0.1")
+            .replace(
+                "variables = [",
+                "variables = [\"controller.ctrl.samples\", ",
+            ),
+    );
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "loop"], &d);
+    assert!(ok, "{err}");
+    let (h, rows) = read_csv(&d.join("loop/results.csv"));
+    assert_eq!(h[1], "controller.ctrl.samples");
+    assert_eq!(rows.len(), 101);
+    let samples: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(samples[5], 1.0);
+    assert_eq!(samples[9], 1.0, "held between samples");
+    assert_eq!(samples[10], 2.0);
+    assert_eq!(*samples.last().unwrap(), 20.0);
+}
+
+#[test]
+fn bad_input_gives_clear_errors_and_keeps_results() {
+    let d = scratch("bad");
+    // Truncated FMU.
+    let bytes = std::fs::read(fmu("oscillator")).unwrap();
+    std::fs::write(d.join("trunc.fmu"), &bytes[..bytes.len() / 2]).unwrap();
+    let (ok, _, err) = master(&["simulate", "trunc.fmu", "--stop-time", "1"], &d);
+    assert!(!ok);
+    assert!(
+        err.contains("trunc.fmu: not a valid FMU (zip) archive"),
+        "{err}"
+    );
+    // Missing binary: an FMU with only a win64 folder.
+    let unpacked = d.join("nobin");
+    let z = zip::ZipArchive::new(std::fs::File::open(fmu("oscillator")).unwrap());
+    z.unwrap().extract(&unpacked).unwrap();
+    std::fs::remove_dir_all(unpacked.join("binaries/linux64")).unwrap();
+    std::fs::create_dir_all(unpacked.join("binaries/win64")).unwrap();
+    let (ok, _, err) = master(&["simulate", "nobin", "--stop-time", "1"], &d);
+    assert!(!ok);
+    assert!(
+        err.contains("nobin: binaries/linux64/oscillator.so missing; platforms present: win64"),
+        "{err}"
+    );
+    // Malformed model description.
+    let md = unpacked.join("modelDescription.xml");
+    let text = std::fs::read_to_string(&md).unwrap();
+    std::fs::write(
+        &md,
+        text.replace(
+            "causality=\"output\" variability=\"continuous\">\n      <Real unit=\"m\"/>",
+            "causality=\"output\" variability=\"fixed\">\n      <Real unit=\"m\"/>",
+        ),
+    )
+    .unwrap();
+    let (ok, _, err) = master(&["simulate", "nobin", "--stop-time", "1"], &d);
+    assert!(!ok);
+    assert!(
+        err.contains("variable x: causality=\"output\" with variability=\"fixed\" is not allowed"),
+        "{err}"
+    );
+    std::fs::write(&md, "<fmiModelDescription").unwrap();
+    let (ok, _, err) = master(&["simulate", "nobin", "--stop-time", "1"], &d);
+    assert!(
+        !ok && err.contains("modelDescription.xml is not well-formed XML"),
+        "{err}"
+    );
+    // Unknown variable in a scenario, with the closest names.
+    let osc = fmu("oscillator");
+    let sc = write(&d, "unknown.toml", &format!("stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"masss\" = 2.0\n", osc.display()));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "u"], &d);
+    assert!(!ok);
+    assert!(
+        err.contains("unknown variable \"masss\" in instance o (oscillator); closest: mass"),
+        "{err}"
+    );
+    // A unit that does not fit.
+    let sc = write(&d, "unit.toml", &format!("stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"x0\" = \"3 kt\"\n", osc.display()));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "u"], &d);
+    assert!(!ok);
+    assert!(
+        err.contains("o.x0: unit kt does not fit the variable's unit m"),
+        "{err}"
+    );
+    // An FMU that returns fmi2Error mid-run: message names instance, call and time; results kept.
+    let sc = write(&d, "err.toml", &format!("stop = 10.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"test.error_time\" = 5.0\n[record]\nvariables = [\"o.x\"]\n", osc.display()));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "e"], &d);
+    assert!(!ok);
+    assert!(
+        err.contains("o: fmi2DoStep returned fmi2Error at t = 4.9")
+            && err.contains("test.error_time = 5 reached"),
+        "{err}"
+    );
+    let (_, rows) = read_csv(&d.join("e/results.csv"));
+    assert_eq!(rows.len(), 50, "samples 0 .. 4.9 s are on disk");
+    assert_eq!(rows.last().unwrap()[0], 4.9);
+    let summary = std::fs::read_to_string(d.join("e/summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"error\""), "{summary}");
+    // A panic is fatal but the master reports it like an error.
+    let (ok, _, err) = master(
+        &[
+            "simulate",
+            osc.to_str().unwrap(),
+            "--stop-time",
+            "2",
+            "--step-size",
+            "0.1",
+            "--start-value",
+            "test.panic_time=1",
+            "--output",
+            "p.csv",
+        ],
+        &d,
+    );
+    assert!(!ok);
+    assert!(
+        err.contains("fmi2Fatal") && err.contains("panic inside fmi2DoStep"),
+        "{err}"
+    );
+    assert_eq!(read_csv(&d.join("p.csv")).1.len(), 10);
+}
+
+#[test]
+fn discarded_steps_are_retried_from_the_saved_state() {
+    let d = scratch("discard");
+    let osc = fmu("oscillator");
+    let mk = |rollback: bool| {
+        format!("stop = 2.0\nbase_step = 0.2\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\nrollback = {rollback}\n[instance.values]\n\"test.discard_step\" = 0.06\n[record]\nvariables = [\"o.x\", \"o.steps\"]\n", osc.display())
+    };
+    let sc = write(&d, "d.toml", &mk(true));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "r"], &d);
+    assert!(ok, "{err}");
+    let (_, rows) = read_csv(&d.join("r/results.csv"));
+    // Each 0.2 s step was split into halves twice (0.05 s steps): 4 FMU steps per master step.
+    assert_eq!(rows.last().unwrap()[2], 40.0);
+    // The result equals a run at 0.05 s without discards.
+    let sc = write(&d, "ref.toml", &format!("stop = 2.0\nbase_step = 0.05\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[record]\ninterval = 0.2\nvariables = [\"o.x\"]\n", osc.display()));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "ref"], &d);
+    assert!(ok, "{err}");
+    let (_, refr) = read_csv(&d.join("ref/results.csv"));
+    assert_eq!(
+        refr.last().unwrap()[1].to_bits(),
+        rows.last().unwrap()[1].to_bits()
+    );
+    // Without rollback the discard stops the run with a clear message.
+    let sc = write(&d, "d2.toml", &mk(false));
+    let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "nr"], &d);
+    assert!(!ok && err.contains("fmi2Discard"), "{err}");
+}
+
+#[test]
+fn campaigns_run_in_parallel_resume_and_split_across_machines() {
+    let d = scratch("campaign");
+    let osc = fmu("oscillator");
+    write(&d, "base.toml", &format!(
+        "stop = 5.0\nbase_step = 0.01\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[record]\ninterval = 0.1\nvariables = [\"o.x\", \"o.energy\"]\n[[headline]]\nname = \"max x\"\nvariable = \"o.x\"\nstat = \"max\"\n[[headline]]\nname = \"final energy std\"\nvariable = \"o.energy\"\nstat = \"std\"\n",
+        osc.display()
+    ));
+    let camp = "scenario = \"base.toml\"\noutput = \"c\"\nseed = 7\n[grid]\n\"o.c\" = [0.1, 0.5]\n\"o.x0\" = [\"1 m\", \"2 m\", \"300 cm\"]\n";
+    write(&d, "camp.toml", camp);
+    let (ok, out, err) = master(&["campaign", "run", "camp.toml", "--jobs", "2"], &d);
+    assert!(ok, "{out}{err}");
+    assert!(
+        out.contains("6 cases run, 0 already complete, 0 failed"),
+        "{out}"
+    );
+    let table = std::fs::read_to_string(d.join("c/summary.csv")).unwrap();
+    assert_eq!(table.lines().count(), 7);
+    assert!(table.lines().skip(1).all(|l| l.contains(",ok,")), "{table}");
+    // A rerun skips all complete cases.
+    let (ok, out, _) = master(&["campaign", "run", "camp.toml"], &d);
+    assert!(
+        ok && out.contains("0 cases run, 6 already complete"),
+        "{out}"
+    );
+    // A killed campaign: remove two finished cases (as if never done) and leave a stale temp folder.
+    std::fs::remove_dir_all(d.join("c/cases/case-0002")).unwrap();
+    std::fs::remove_dir_all(d.join("c/cases/case-0005")).unwrap();
+    std::fs::create_dir_all(d.join("c/cases/.case-0002.tmp-999")).unwrap();
+    let t_before = std::fs::metadata(d.join("c/cases/case-0000/summary.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let (ok, out, _) = master(&["campaign", "run", "camp.toml"], &d);
+    assert!(
+        ok && out.contains("2 cases run, 4 already complete"),
+        "{out}"
+    );
+    let t_after = std::fs::metadata(d.join("c/cases/case-0000/summary.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(t_before, t_after, "finished cases are not redone");
+    assert_eq!(
+        std::fs::read_to_string(d.join("c/summary.csv")).unwrap(),
+        table,
+        "resumed campaign gives the same table"
+    );
+    // The same campaign as a job array: plan, each index separately, collect.
+    let (ok, out, _) = master(&["campaign", "plan", "camp.toml", "--out", "c2"], &d);
+    assert!(ok && out.contains("6 cases"), "{out}");
+    for i in 0..6 {
+        let (ok, _, err) = master(
+            &[
+                "campaign",
+                "run",
+                "camp.toml",
+                "--out",
+                "c2",
+                "--index",
+                &i.to_string(),
+            ],
+            &d,
+        );
+        assert!(ok, "{err}");
+    }
+    let (ok, _, _) = master(&["campaign", "collect", "camp.toml", "--out", "c2"], &d);
+    assert!(ok);
+    assert_eq!(
+        std::fs::read_to_string(d.join("c2/summary.csv")).unwrap(),
+        table
+    );
+    // A failing case is reported and does not stop the others.
+    write(&d, "camp_fail.toml", "scenario = \"base.toml\"\noutput = \"cf\"\n[grid]\n\"o.test.error_time\" = [-1.0, 2.0, -1.0]\n");
+    let (ok, out, err) = master(&["campaign", "run", "camp_fail.toml"], &d);
+    assert!(!ok, "a failed case makes the exit code non-zero");
+    assert!(
+        out.contains("3 cases run, 0 already complete, 1 failed"),
+        "{out}{err}"
+    );
+    let t = std::fs::read_to_string(d.join("cf/summary.csv")).unwrap();
+    assert_eq!(t.lines().filter(|l| l.contains(",ok,")).count(), 2, "{t}");
+    assert!(t.contains("test.error_time = 2 reached"), "{t}");
+    let _ = root();
+}
