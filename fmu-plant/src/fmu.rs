@@ -44,6 +44,13 @@ variables! {
         InitU = Var::real("init.u", "Initial surge velocity over ground").param(0.0).range(-10.0, 10.0).units("m/s", "kt"),
         InitV = Var::real("init.v", "Initial sway velocity over ground").param(0.0).range(-10.0, 10.0).units("m/s", "kt"),
         InitR = Var::real("init.r", "Initial yaw rate").param(0.0).range(-1.0, 1.0).units("rad/s", "deg/s"),
+        InitPd_prop_1 = Var::real("init.pd_prop_1", "Initial pitch-diameter ratio of prop_1 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
+        InitPd_prop_2 = Var::real("init.pd_prop_2", "Initial pitch-diameter ratio of prop_2 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
+        InitPd_bow_1 = Var::real("init.pd_bow_1", "Initial pitch-diameter ratio of bow_1 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
+        InitPd_bow_2 = Var::real("init.pd_bow_2", "Initial pitch-diameter ratio of bow_2 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
+        InitPd_bow_3 = Var::real("init.pd_bow_3", "Initial pitch-diameter ratio of bow_3 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
+        InitPd_stern_1 = Var::real("init.pd_stern_1", "Initial pitch-diameter ratio of stern_1 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
+        InitPd_stern_2 = Var::real("init.pd_stern_2", "Initial pitch-diameter ratio of stern_2 (a restart with the propulsors already set)").param(0.0).range(-1.0, 1.0).unit("1"),
         Dt = Var::real("sim.dt", "Internal integration step (RK4); sensor periods must be multiples of it").param(0.1).range(0.001, 1.0).unit("s"),
         AcousticPeriod = Var::real("sensor.acoustic_period", "Acoustic position update period").param(0.5).range(0.001, 60.0).unit("s"),
         AcousticNoise = Var::real("sensor.acoustic_noise", "Acoustic position noise, standard deviation per axis").param(0.3).range(0.0, 100.0).unit("m"),
@@ -145,6 +152,15 @@ pub fn model_info() -> &'static ModelInfo {
     &INFO
 }
 
+const INIT_PD: [V; UNITS] = [
+    V::InitPd_prop_1,
+    V::InitPd_prop_2,
+    V::InitPd_bow_1,
+    V::InitPd_bow_2,
+    V::InitPd_bow_3,
+    V::InitPd_stern_1,
+    V::InitPd_stern_2,
+];
 const AVAIL: [V; UNITS] = [
     V::Avail_prop_1,
     V::Avail_prop_2,
@@ -242,6 +258,7 @@ pub fn params(v: &Values) -> Params {
         wind_dir_noise: v.get(V::WindDirNoise),
         avail: AVAIL.map(|a| v.get_bool(a)),
         limit: LIMIT.map(|a| v.get(a)),
+        init_pd: INIT_PD.map(|a| v.get(a)),
     }
 }
 

@@ -75,6 +75,8 @@ pub struct Params {
     pub avail: [bool; UNITS],
     /// Unit thrust limit, fraction of rated.
     pub limit: [f64; UNITS],
+    /// Initial pitch ratio per unit.
+    pub init_pd: [f64; UNITS],
 }
 
 impl Default for Params {
@@ -109,6 +111,7 @@ impl Default for Params {
             wind_dir_noise: 2.0 * d,
             avail: [true; UNITS],
             limit: [1.0; UNITS],
+            init_pd: [0.0; UNITS],
         }
     }
 }
@@ -467,6 +470,9 @@ impl Plant {
         );
         let mut x = [0.0; NX];
         x[..6].copy_from_slice(&p.init);
+        for i in 0..UNITS {
+            x[6 + 2 * i] = p.init_pd[i];
+        }
         let mut s = State {
             k: 0,
             t0,
@@ -872,8 +878,7 @@ impl Plant {
         loop {
             let next = s.t0 + (s.k + 1) as f64 * dt;
             if next <= t_end + eps {
-                let on_grid = (s.t - (s.t0 + s.k as f64 * dt)).abs() <= eps;
-                if on_grid {
+                if s.k == 0 && (s.t - s.t0).abs() <= eps {
                     self.update_valves(s, p, cmd);
                 }
                 self.rk4(s, p, cmd, next - s.t);
@@ -882,6 +887,9 @@ impl Plant {
                 if s.k % self.acoustic_every == 0 {
                     self.acoustic_fix(s, p);
                 }
+                // The on-off valves switch at grid points only, whatever the
+                // communication steps are.
+                self.update_valves(s, p, cmd);
             } else {
                 if t_end - s.t > eps {
                     self.rk4(s, p, cmd, t_end - s.t);

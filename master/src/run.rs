@@ -44,22 +44,13 @@ struct Keep {
 impl Observer for Keep {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
         self.time.push(t);
+        crate::record::read(sys, &self.signals, &mut self.row)?;
         for (k, &c) in self.cols.iter().enumerate() {
-            let s = &self.signals[c];
-            let v = sys.slaves[s.slave]
-                .get_value(&s.var)
-                .map_err(|e| e.to_string())?
-                .as_f64();
-            self.data[k].push(v);
+            self.data[k].push(self.row[c]);
         }
         for (c, n, on) in self.share.iter_mut() {
-            let s = &self.signals[*c];
-            let v = sys.slaves[s.slave]
-                .get_value(&s.var)
-                .map_err(|e| e.to_string())?
-                .as_f64();
             *n += 1;
-            if v != 0.0 {
+            if self.row[*c] != 0.0 {
                 *on += 1;
             }
         }

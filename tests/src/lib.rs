@@ -81,3 +81,93 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&p).unwrap();
     p
 }
+
+/// Recorded time series of a run.
+pub struct Series {
+    /// Column names ("instance.variable").
+    pub names: Vec<String>,
+    /// Sample times.
+    pub time: Vec<f64>,
+    /// Columns.
+    pub data: Vec<Vec<f64>>,
+}
+
+impl Series {
+    /// A column by name.
+    pub fn col(&self, name: &str) -> &[f64] {
+        let i = self
+            .names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("no column {name}; have {:?}", self.names));
+        &self.data[i]
+    }
+}
+
+struct Mem<'a>(&'a mut Series, Vec<dp_master::record::Signal>, Vec<f64>);
+
+impl dp_master::algorithm::Observer for Mem<'_> {
+    fn sample(
+        &mut self,
+        _tick: u64,
+        t: f64,
+        sys: &mut dp_master::algorithm::System,
+    ) -> Result<(), String> {
+        dp_master::record::read(sys, &self.1, &mut self.2)?;
+        self.0.time.push(t);
+        for (k, x) in self.2.iter().enumerate() {
+            self.0.data[k].push(*x);
+        }
+        Ok(())
+    }
+}
+
+/// Run a scenario given as TOML text in memory; `{plant}`, `{controller}`
+/// and `{oscillator}` stand for the packaged FMUs. Panics with the
+/// master's message on any error.
+pub fn run_toml(toml: &str) -> Series {
+    try_run_toml(toml).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// [`run_toml`] returning the error.
+pub fn try_run_toml(toml: &str) -> Result<Series, String> {
+    let text = toml
+        .replace("{plant}", &fmu("dp_plant").display().to_string())
+        .replace("{controller}", &fmu("dp_controller").display().to_string())
+        .replace("{oscillator}", &fmu("oscillator").display().to_string());
+    let sc = dp_master::scenario::Scenario::parse(&text, &root().join("tests/inline.toml"))?;
+    let mut b = dp_master::scenario::build(&sc, &[])?;
+    let mut s = Series {
+        names: b.signals.iter().map(|x| x.column.clone()).collect(),
+        time: vec![],
+        data: vec![vec![]; b.signals.len()],
+    };
+    let sig = b.signals.clone();
+    let mut m = Mem(&mut s, sig, vec![]);
+    dp_master::algorithm::run(
+        &mut b.system,
+        &b.stepping,
+        &b.events,
+        &mut [&mut m],
+        b.interval,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(s)
+}
+
+/// Mean of a slice.
+pub fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+/// Population standard deviation.
+pub fn std(x: &[f64]) -> f64 {
+    let m = mean(x);
+    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+/// The Pelican data set as TOML (for expectations computed from the data).
+pub fn pelican() -> toml::Table {
+    let p = root().join("fmu-plant/resources/vessels/pelican/vessel.toml");
+    std::fs::read_to_string(&p).unwrap().parse().unwrap()
+}
