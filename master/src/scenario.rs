@@ -33,6 +33,9 @@ impl ValueSpec {
             toml::Value::Float(x) => Ok(ValueSpec::Num(*x, None)),
             toml::Value::Integer(i) => Ok(ValueSpec::Num(*i as f64, None)),
             toml::Value::Boolean(b) => Ok(ValueSpec::Bool(*b)),
+            toml::Value::String(s) if matches!(s.trim(), "true" | "false") => {
+                Ok(ValueSpec::Bool(s.trim() == "true"))
+            }
             toml::Value::String(s) => Ok(match units::split(s) {
                 Ok((x, u)) => ValueSpec::Num(x, u),
                 Err(_) => ValueSpec::Text(s.clone()),
