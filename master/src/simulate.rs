@@ -14,6 +14,9 @@ use std::sync::Arc;
 
 /// An input table read from CSV.
 pub struct InputTable {
+    /// Start and step: inputs are interpolated at start + m·step computed
+    /// as fmpy computes it, so that both give the same bits.
+    pub clock: Option<(f64, f64)>,
     time: Vec<f64>,
     cols: Vec<(VarInfo, Vec<f64>, bool)>,
 }
@@ -86,30 +89,45 @@ impl InputTable {
         if time.is_empty() {
             return Err(format!("{f}: no rows"));
         }
-        Ok(InputTable { time, cols })
+        Ok(InputTable {
+            clock: None,
+            time,
+            cols,
+        })
     }
 
     fn value(&self, col: usize, t: f64) -> f64 {
         let (_, v, cont) = &self.cols[col];
         let n = self.time.len();
-        // Last row at or before t (the later one of repeated times).
-        let i = self.time.partition_point(|x| *x <= t);
-        if i == 0 {
+        if !cont {
+            // Discrete: the last row at or before t (the later of repeated times).
+            let i = self
+                .time
+                .partition_point(|x| *x <= t + 1e-13 * t.abs().max(1.0));
+            return v[i.max(1) - 1];
+        }
+        // Continuous: fmpy's linear interpolation, with its weights, so that
+        // both give the same bits.
+        let i0 = self.time.partition_point(|x| *x < t);
+        if i0 == 0 {
             return v[0];
         }
-        if i >= n || !cont {
-            return v[i - 1];
+        if i0 == n {
+            return v[n - 1];
         }
-        let (t0, t1) = (self.time[i - 1], self.time[i]);
-        if t1 == t0 {
-            return v[i];
-        }
-        v[i - 1] + (v[i] - v[i - 1]) * (t - t0) / (t1 - t0)
+        let (t0, t1) = (self.time[i0 - 1], self.time[i0]);
+        let w0 = (t1 - t) / (t1 - t0);
+        let w1 = 1.0 - w0;
+        w0 * v[i0 - 1] + w1 * v[i0]
     }
 }
 
 impl InputSource for InputTable {
-    fn apply(&mut self, _m: u64, t: f64, sys: &mut System) -> Result<(), CallError> {
+    fn apply(&mut self, m: u64, t: f64, sys: &mut System) -> Result<(), CallError> {
+        let t = match self.clock {
+            Some((start, step)) => start + m as f64 * step,
+            None => t,
+        };
         for k in 0..self.cols.len() {
             let x = self.value(k, t);
             let var = self.cols[k].0.clone();
@@ -227,7 +245,11 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
     };
     let mut rec = CsvRecorder::create(o.output, signals)?;
     let mut table = match o.input {
-        Some(p) => Some(InputTable::read(p, &fmu)?),
+        Some(p) => {
+            let mut t = InputTable::read(p, &fmu)?;
+            t.clock = Some((start, step));
+            Some(t)
+        }
         None => None,
     };
     let base_ns = (step * 1e9).round() as u64;

@@ -12,3 +12,83 @@ def fmu_path(name):
     if not p.is_file():
         pytest.fail(f"{p} missing: run `cargo xtask package` first (the test command does)")
     return str(p)
+
+import math
+import subprocess
+import sys
+import sysconfig
+import tomllib
+
+import numpy as np
+
+MASTER = os.environ.get("DP_MASTER", str(TARGET / "release" / "dp-master"))
+SCENARIOS = ROOT / "scenarios"
+
+UNITS = {"m": 1.0, "s": 1.0, "deg": math.pi / 180.0, "kt": 1852.0 / 3600.0, "kN": 1e3, "m/s": 1.0, "rad": 1.0}
+
+
+def si(value):
+    """'45 kt' -> 23.15 (SI); numbers and booleans pass through."""
+    if isinstance(value, str):
+        num, _, unit = value.strip().partition(" ")
+        return float(num) * UNITS[unit.strip()] if unit else float(num)
+    return value
+
+
+def storm_start_values():
+    """The plant's values of the storm scenario in SI, converted as the master
+    converts them: by the display-unit factors of the model description."""
+    from fmpy import read_model_description
+    md = read_model_description(fmu_path("dp_plant"))
+    factors = {}
+    for u in md.unitDefinitions:
+        for d in u.displayUnits:
+            factors[(u.name, d.name)] = d.factor
+    var_unit = {v.name: v.unit for v in md.modelVariables}
+    sc = tomllib.loads((SCENARIOS / "storm.toml").read_text())
+    plant = next(i for i in sc["instance"] if i["name"] == "plant")
+    out = {}
+    for k, v in plant.get("values", {}).items():
+        if isinstance(v, str):
+            num, _, unit = v.strip().partition(" ")
+            unit = unit.strip()
+            if unit and unit != var_unit[k]:
+                out[k] = float(num) / factors[(var_unit[k], unit)]
+            else:
+                out[k] = float(num)
+        else:
+            out[k] = v
+    return out
+
+
+def master_env():
+    env = dict(os.environ)
+    libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
+    env["DP_MASTER_PRELOAD"] = libpython
+    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    return env
+
+
+def master(*args, cwd=None, check=True):
+    r = subprocess.run([MASTER, *map(str, args)], capture_output=True, text=True, env=master_env(), cwd=cwd)
+    if check and r.returncode != 0:
+        pytest.fail(f"dp-master {' '.join(map(str, args))} failed:\n{r.stdout}\n{r.stderr}")
+    return r
+
+
+def read_csv(path):
+    with open(path) as f:
+        names = [n.strip('"') for n in f.readline().strip().split(",")]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return names, data
+
+
+def max_rel_diff(a, b):
+    """Largest |a-b| / max(|a|, |b|) over all entries (0 where both are 0)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    scale = np.maximum(np.abs(a), np.abs(b))
+    d = np.abs(a - b)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = np.where(scale > 0, d / scale, 0.0)
+    return float(np.max(r)) if r.size else 0.0

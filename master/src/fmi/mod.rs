@@ -72,10 +72,36 @@ fn archive_err(file: &Path, m: impl Into<String>) -> LoadError {
     }
 }
 
+/// Libraries named in `DP_MASTER_PRELOAD` (colon-separated) are opened
+/// with RTLD_GLOBAL before the first FMU binary: FMUs that expect their
+/// host to provide symbols (pythonfmu's expect libpython) then load in
+/// this master too.
+fn preload() -> Result<(), String> {
+    static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    DONE.get_or_init(|| {
+        let Ok(list) = std::env::var("DP_MASTER_PRELOAD") else {
+            return Ok(());
+        };
+        for lib in list.split(':').filter(|s| !s.is_empty()) {
+            let flags = libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL;
+            let l = unsafe { libloading::os::unix::Library::open(Some(lib), flags) }
+                .map_err(|e| format!("DP_MASTER_PRELOAD: cannot load {lib}: {e}"))?;
+            // Kept for the life of the process, as LD_PRELOAD would.
+            std::mem::forget(l);
+        }
+        Ok(())
+    })
+    .clone()
+}
+
 impl Fmu {
     /// Load a `.fmu` archive or an unpacked FMU folder.
     pub fn load(path: impl AsRef<Path>) -> Result<Fmu, LoadError> {
         let path = path.as_ref();
+        preload().map_err(|m| LoadError::Binary {
+            file: path.display().to_string(),
+            message: m,
+        })?;
         let fname = path
             .file_name()
             .map(|f| f.to_string_lossy().to_string())
