@@ -20,8 +20,9 @@ fi
 echo "== Python venv (tests/python/requirements.txt)"
 scripts/setup-python.sh
 
-echo "== formatting"
+echo "== formatting and lints"
 cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --release --quiet -- -D warnings
 
 echo "== build and package the FMUs (release), build the master"
 cargo xtask package

@@ -270,10 +270,10 @@ impl Controller {
         let a: Allocation = allocate(&self.data.unit, &p.avail, demand, p.hp_on);
         // Anti-windup: where the propulsors could not give the demand, the
         // integral does not grow further that way.
-        for k in 0..3 {
-            let excess = demand[k] - a.achieved[k];
-            if excess.abs() > 1e-9 * demand[k].abs().max(1.0) {
-                st.pid[k].saturated(excess);
+        for ((pid, d), got) in st.pid.iter_mut().zip(demand).zip(a.achieved) {
+            let excess = d - got;
+            if excess.abs() > 1e-9 * d.abs().max(1.0) {
+                pid.saturated(excess);
             }
         }
         let tp = &self.data.thrust_pitch;

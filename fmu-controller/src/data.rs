@@ -114,11 +114,8 @@ impl ControllerData {
                 2..=4 => Group::Bow,
                 _ => Group::Stern,
             };
-            if u.group != want
-                || !(u.max_thrust > 0.0)
-                || !(u.pd_max > 0.0)
-                || !(u.reverse_ratio > 0.0)
-            {
+            let positive = |x: f64| x > 0.0 && x.is_finite();
+            if u.group != want || !positive(u.max_thrust) || !positive(u.pd_max) || !positive(u.reverse_ratio) {
                 return Err(format!("{f}: unit {}: group must be {want:?} and max_thrust, pd_max, reverse_ratio positive", u.name));
             }
         }

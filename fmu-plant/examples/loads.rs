@@ -15,10 +15,10 @@ fn main() {
         let mut s = s0.clone();
         s.t = k as f64 * 3.6;
         let o = plant.outputs(&s, &p);
-        for i in 0..3 {
-            sum[0][i] += o.load_wind[i] / n as f64;
-            sum[1][i] += o.load_current[i] / n as f64;
-            sum[2][i] += o.load_drift[i] / n as f64;
+        for (acc, load) in sum.iter_mut().zip([o.load_wind, o.load_current, o.load_drift]) {
+            for (a, l) in acc.iter_mut().zip(load) {
+                *a += l / n as f64;
+            }
         }
     }
     for (name, s) in ["wind", "current", "drift"].iter().zip(sum.iter()) {

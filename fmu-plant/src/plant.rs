@@ -582,8 +582,7 @@ impl Plant {
         t: f64,
         x: &[f64; NX],
         cmd: &Commands,
-        drift: [f64; 3],
-        wind_e: [f64; 2],
+        (drift, wind_e): ([f64; 3], [f64; 2]),
     ) -> ([f64; NX], Loads) {
         let v = &self.vessel;
         let sh = &v.ship;
@@ -632,8 +631,8 @@ impl Plant {
         let dm = &v.damping.linear;
         let fade = 1.0 / (1.0 + uu2 / (v.damping.fade_speed * v.damping.fade_speed));
         let nr = [ur, vr, r];
-        for i in 0..3 {
-            ld.current[i] -= fade * (dm[i][0] * nr[0] + dm[i][1] * nr[1] + dm[i][2] * nr[2]);
+        for (c, row) in ld.current.iter_mut().zip(dm.iter()) {
+            *c -= fade * (row[0] * nr[0] + row[1] * nr[1] + row[2] * nr[2]);
         }
 
         // Wind loads on the relative wind.
@@ -811,22 +810,22 @@ impl Plant {
             |tt: f64, psi: f64, s: &State| (self.drift(s, tt, psi, p), self.wind_at(s, p, tt));
         let x0 = s.x;
         let (d1, w1) = env(t, x0[2], s);
-        let (k1, _) = self.deriv(s, p, t, &x0, cmd, d1, w1);
+        let (k1, _) = self.deriv(s, p, t, &x0, cmd, (d1, w1));
         let mut x = x0;
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k1[i];
         }
         let (d2, w2) = env(tm, x[2], s);
-        let (k2, _) = self.deriv(s, p, tm, &x, cmd, d2, w2);
+        let (k2, _) = self.deriv(s, p, tm, &x, cmd, (d2, w2));
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k2[i];
         }
-        let (k3, _) = self.deriv(s, p, tm, &x, cmd, d2, w2);
+        let (k3, _) = self.deriv(s, p, tm, &x, cmd, (d2, w2));
         for i in 0..NX {
             x[i] = x0[i] + h * k3[i];
         }
         let (d4, w4) = env(te, x[2], s);
-        let (k4, _) = self.deriv(s, p, te, &x, cmd, d4, w4);
+        let (k4, _) = self.deriv(s, p, te, &x, cmd, (d4, w4));
         for i in 0..NX {
             s.x[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -884,7 +883,7 @@ impl Plant {
                 self.rk4(s, p, cmd, next - s.t);
                 s.k += 1;
                 s.t = next;
-                if s.k % self.acoustic_every == 0 {
+                if s.k.is_multiple_of(self.acoustic_every) {
                     self.acoustic_fix(s, p);
                 }
                 // The on-off valves switch at grid points only, whatever the
@@ -905,7 +904,7 @@ impl Plant {
         let t = s.t;
         let x = &s.x;
         let (drift, wind_e) = (self.drift(s, t, x[2], p), self.wind_at(s, p, t));
-        let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], drift, wind_e);
+        let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], (drift, wind_e));
         let (wf, zeta) = self.wave_frequency(s, p, t, x[2]);
         let (sp, cp) = x[2].sin_cos();
         let north = x[0] + cp * wf[0] - sp * wf[1];

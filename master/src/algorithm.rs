@@ -315,6 +315,7 @@ mod tests {
             slaves: vec![Box::new(a), Box::new(b)],
             connections: vec![c],
             start_values: vec![],
+            fresh: vec![],
         };
         let u = sys.slaves[0].variables()[0].clone();
         sys.start_values.push((0, u, Value::Real(1.0)));

@@ -534,7 +534,7 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
     }
     // Stepping.
     let base_ns = (sys.base_step * 1e9).round();
-    if !(base_ns >= 1.0) || ((base_ns / 1e9) - sys.base_step).abs() > 1e-12 * sys.base_step.max(1.0)
+    if base_ns.is_nan() || base_ns < 1.0 || ((base_ns / 1e9) - sys.base_step).abs() > 1e-12 * sys.base_step.max(1.0)
     {
         return Err(format!(
             "{f}: base_step = {} s must be a positive whole number of nanoseconds",
@@ -544,7 +544,7 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
     let base_ns = base_ns as u64;
     let span = (sys.stop - sys.start) * 1e9 / base_ns as f64;
     let ticks = span.round();
-    if !(sys.stop > sys.start) || (span - ticks).abs() > 1e-6 {
+    if sys.stop.is_nan() || sys.stop <= sys.start || (span - ticks).abs() > 1e-6 {
         return Err(format!(
             "{f}: stop - start = {} s must be a positive whole multiple of base_step = {} s",
             sys.stop - sys.start,

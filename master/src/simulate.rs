@@ -163,7 +163,7 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
     let stop = o.stop.or(md.default_stop).unwrap_or(start + 1.0);
     let step = o.step.or(md.default_step).unwrap_or((stop - start) / 500.0);
     let fname = fmu_path.display().to_string();
-    if !(step > 0.0) || !(stop > start) {
+    if step.is_nan() || step <= 0.0 || stop.is_nan() || stop <= start {
         return Err(format!(
             "{fname}: need stop > start and step > 0 (got start {start}, stop {stop}, step {step})"
         ));

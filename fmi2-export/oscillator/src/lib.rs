@@ -155,6 +155,11 @@ impl Model for Oscillator {
     }
 }
 
+/// The model's description data (for packaging).
+pub fn model_info() -> &'static ModelInfo {
+    &INFO
+}
+
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(Oscillator);
 
@@ -166,9 +171,4 @@ mod tests {
     fn table_follows_fmi_rules() {
         fmi2_export::xml::check_table(&INFO).unwrap();
     }
-}
-
-/// The model's description data (for packaging).
-pub fn model_info() -> &'static ModelInfo {
-    &INFO
 }

@@ -319,13 +319,13 @@ fn check_variable(v: &ScalarVariable, units: &HashMap<String, UnitDef>) -> Resul
         ));
     }
     // FMI 2.0 table of legal causality/variability combinations.
-    let legal = match (var, c) {
-        ("constant", "output" | "local") => true,
-        ("fixed" | "tunable", "parameter" | "calculatedParameter" | "local") => true,
-        ("discrete" | "continuous", "input" | "output" | "local") => true,
-        ("continuous", "independent") => true,
-        _ => false,
-    };
+    let legal = matches!(
+        (var, c),
+        ("constant", "output" | "local")
+            | ("fixed" | "tunable", "parameter" | "calculatedParameter" | "local")
+            | ("discrete" | "continuous", "input" | "output" | "local")
+            | ("continuous", "independent")
+    );
     if !legal {
         return Err(format!(
             "causality=\"{c}\" with variability=\"{var}\" is not allowed in FMI 2.0"
