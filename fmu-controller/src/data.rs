@@ -115,7 +115,11 @@ impl ControllerData {
                 _ => Group::Stern,
             };
             let positive = |x: f64| x > 0.0 && x.is_finite();
-            if u.group != want || !positive(u.max_thrust) || !positive(u.pd_max) || !positive(u.reverse_ratio) {
+            if u.group != want
+                || !positive(u.max_thrust)
+                || !positive(u.pd_max)
+                || !positive(u.reverse_ratio)
+            {
                 return Err(format!("{f}: unit {}: group must be {want:?} and max_thrust, pd_max, reverse_ratio positive", u.name));
             }
         }

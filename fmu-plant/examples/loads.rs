@@ -15,7 +15,10 @@ fn main() {
         let mut s = s0.clone();
         s.t = k as f64 * 3.6;
         let o = plant.outputs(&s, &p);
-        for (acc, load) in sum.iter_mut().zip([o.load_wind, o.load_current, o.load_drift]) {
+        for (acc, load) in sum
+            .iter_mut()
+            .zip([o.load_wind, o.load_current, o.load_drift])
+        {
             for (a, l) in acc.iter_mut().zip(load) {
                 *a += l / n as f64;
             }

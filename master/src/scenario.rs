@@ -534,7 +534,9 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
     }
     // Stepping.
     let base_ns = (sys.base_step * 1e9).round();
-    if base_ns.is_nan() || base_ns < 1.0 || ((base_ns / 1e9) - sys.base_step).abs() > 1e-12 * sys.base_step.max(1.0)
+    if base_ns.is_nan()
+        || base_ns < 1.0
+        || ((base_ns / 1e9) - sys.base_step).abs() > 1e-12 * sys.base_step.max(1.0)
     {
         return Err(format!(
             "{f}: base_step = {} s must be a positive whole number of nanoseconds",

@@ -322,7 +322,10 @@ fn check_variable(v: &ScalarVariable, units: &HashMap<String, UnitDef>) -> Resul
     let legal = matches!(
         (var, c),
         ("constant", "output" | "local")
-            | ("fixed" | "tunable", "parameter" | "calculatedParameter" | "local")
+            | (
+                "fixed" | "tunable",
+                "parameter" | "calculatedParameter" | "local"
+            )
             | ("discrete" | "continuous", "input" | "output" | "local")
             | ("continuous", "independent")
     );
