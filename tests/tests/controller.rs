@@ -414,3 +414,42 @@ fn heading_priority_keeps_the_heading_when_the_bow_group_saturates() {
     assert!(with.col("controller.hp.active").iter().any(|x| *x != 0.0));
     assert!(worst(&with) < worst(&without));
 }
+
+#[test]
+fn sampling_at_period_t_whatever_the_communication_step() {
+    use dp_master::fmi::Fmu;
+    let f = Fmu::load(dp_tests::fmu("dp_controller")).unwrap();
+    let vr = |n: &str| f.md.variable(n).unwrap().vr;
+    // A step that divides T: samples exactly every 0.5 s, outputs held between.
+    let run = |h: f64, n: usize| {
+        let mut i = f.instantiate("c", true).unwrap();
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        let _ = i.take_log();
+        let mut samples = Vec::new();
+        for k in 0..n {
+            let t = k as f64 * h;
+            i.do_step(t, h).unwrap();
+            let mut s = [0];
+            i.get_integer(&[vr("ctrl.samples")], &mut s).unwrap();
+            samples.push((t, s[0]));
+        }
+        (samples, i.take_log())
+    };
+    let (s, log) = run(0.1, 30);
+    // Sampled at t = 0, 0.5, 1.0, ...: after the step from t the count is floor(t/0.5)+1.
+    for (t, n) in &s {
+        assert_eq!(*n as f64, (t / 0.5 + 1e-9).floor() + 1.0, "t = {t}");
+    }
+    assert!(!log.iter().any(|r| r.message.contains("timing is degraded")));
+    // A step of 0.3 s does not divide T: the sample happens at the first
+    // communication point at or after each instant (0, 0.6, 1.2, 1.5, 2.1, 2.7, 3.0, ...),
+    // and the degraded timing is logged once.
+    let (s, log) = run(0.3, 12);
+    let counts: Vec<i32> = s.iter().map(|x| x.1).collect();
+    assert_eq!(counts, vec![1, 1, 2, 2, 3, 4, 4, 5, 5, 6, 7, 7]);
+    let warnings: Vec<_> = log.iter().filter(|r| r.message.contains("timing is degraded")).collect();
+    assert_eq!(warnings.len(), 1, "{log:?}");
+    assert_eq!(warnings[0].category, "logStatusWarning");
+}
