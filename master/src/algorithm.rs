@@ -301,6 +301,16 @@ mod tests {
         }
     }
 
+    fn stepping(start: f64, ticks: u64, ratios: Vec<u64>, method: Method) -> Stepping {
+        Stepping {
+            start,
+            base_ns: 100_000_000,
+            ticks,
+            ratios,
+            method,
+        }
+    }
+
     fn chain() -> System {
         let a = MockSlave::new("a", 2.0);
         let b = MockSlave::new("b", 3.0);
@@ -324,13 +334,7 @@ mod tests {
 
     #[test]
     fn integer_time_ends_exactly_on_the_stop_time() {
-        let st = Stepping {
-            start: 0.0,
-            base_ns: 100_000_000,
-            ticks: 864_000,
-            ratios: vec![1],
-            method: Method::Jacobi,
-        };
+        let st = stepping(0.0, 864_000, vec![1], Method::Jacobi);
         assert_eq!(st.stop(), 86_400.0);
         assert_eq!(st.time(3), 0.3);
         let mut acc = 0.0f64;
@@ -367,13 +371,7 @@ mod tests {
         // With a changing source, Jacobi sees the value one step late.
         let mut sys = chain();
         let u = sys.slaves[0].variables()[0].clone();
-        let st = Stepping {
-            start: 0.0,
-            base_ns: 100_000_000,
-            ticks: 4,
-            ratios: vec![1, 1],
-            method: Method::Jacobi,
-        };
+        let st = stepping(0.0, 4, vec![1, 1], Method::Jacobi);
         let ev = [Event {
             tick: 1,
             slave: 0,
@@ -386,13 +384,7 @@ mod tests {
         let yb: Vec<f64> = rec.0.iter().map(|r| r.2[2]).collect();
         assert_eq!(yb, vec![6.0, 6.0, 6.0, 60.0, 60.0]);
         let mut sys = chain();
-        let st = Stepping {
-            start: 0.0,
-            base_ns: 100_000_000,
-            ticks: 4,
-            ratios: vec![1, 1],
-            method: Method::GaussSeidel(vec![0, 1]),
-        };
+        let st = stepping(0.0, 4, vec![1, 1], Method::GaussSeidel(vec![0, 1]));
         let mut rec = Rec(vec![]);
         run(&mut sys, &st, &ev, &mut [&mut rec], 1).unwrap();
         let yb: Vec<f64> = rec.0.iter().map(|r| r.2[2]).collect();
@@ -402,13 +394,7 @@ mod tests {
     #[test]
     fn multi_rate_steps_slow_slaves_at_their_ratio() {
         let mut sys = chain();
-        let st = Stepping {
-            start: 1.0,
-            base_ns: 100_000_000,
-            ticks: 10,
-            ratios: vec![1, 5],
-            method: Method::Jacobi,
-        };
+        let st = stepping(1.0, 10, vec![1, 5], Method::Jacobi);
         let mut rec = Rec(vec![]);
         run(&mut sys, &st, &[], &mut [&mut rec], 5).unwrap();
         // b stepped twice (ticks 0 and 5) with h = 0.5, a ten times.
@@ -428,13 +414,7 @@ mod tests {
         let mut b = MockSlave::new("b", 3.0);
         b.fail_at = Some(2);
         sys.slaves[1] = Box::new(b);
-        let st = Stepping {
-            start: 0.0,
-            base_ns: 100_000_000,
-            ticks: 10,
-            ratios: vec![1, 1],
-            method: Method::Jacobi,
-        };
+        let st = stepping(0.0, 10, vec![1, 1], Method::Jacobi);
         let mut rec = Rec(vec![]);
         let e = run(&mut sys, &st, &[], &mut [&mut rec], 1).unwrap_err();
         let msg = e.to_string();

@@ -449,7 +449,10 @@ fn sampling_at_period_t_whatever_the_communication_step() {
     let (s, log) = run(0.3, 12);
     let counts: Vec<i32> = s.iter().map(|x| x.1).collect();
     assert_eq!(counts, vec![1, 1, 2, 2, 3, 4, 4, 5, 5, 6, 7, 7]);
-    let warnings: Vec<_> = log.iter().filter(|r| r.message.contains("timing is degraded")).collect();
+    let warnings: Vec<_> = log
+        .iter()
+        .filter(|r| r.message.contains("timing is degraded"))
+        .collect();
     assert_eq!(warnings.len(), 1, "{log:?}");
     assert_eq!(warnings[0].category, "logStatusWarning");
 }

@@ -11,15 +11,23 @@ fn vessel() -> Vessel {
     Vessel::load(&root().join("fmu-plant/resources/vessels/pelican/vessel.toml")).unwrap()
 }
 
-/// A plant-only scenario: calm unless `values` says otherwise.
-fn plant(stop: f64, base: f64, values: &str, record: &[&str], interval: f64) -> dp_tests::Series {
-    let vars: Vec<String> = record.iter().map(|v| format!("\"p.{v}\"")).collect();
-    // Overrides go to the scenario-wide [values] (applied after the calm defaults).
-    let values: String = values
+/// `"name" = value` lines and variable names of the instance `p`, for the
+/// scenario-wide [values] (applied after the calm defaults) and [record].
+fn for_instance_p(values: &str, record: &[&str]) -> (String, Vec<String>) {
+    let values = values
         .lines()
         .filter(|l| !l.trim().is_empty())
         .map(|l| format!("\"p.{}\n", l.trim().trim_start_matches('"')))
         .collect();
+    (
+        values,
+        record.iter().map(|v| format!("\"p.{v}\"")).collect(),
+    )
+}
+
+/// A plant-only scenario: calm unless `values` says otherwise.
+fn plant(stop: f64, base: f64, values: &str, record: &[&str], interval: f64) -> dp_tests::Series {
+    let (values, vars) = for_instance_p(values, record);
     run_toml(&format!(
         "stop = {stop}\nbase_step = {base}\n[[instance]]\nname = \"p\"\nfmu = \"{{plant}}\"\n[instance.values]\n\"env.hs\" = 0.0\n\"env.wind_speed\" = 0.0\n\"env.current_speed\" = 0.0\n\"env.wind_gusts\" = false\n\"sensor.acoustic_noise\" = 0.0\n\"sensor.gyro_noise\" = 0.0\n\"sensor.wind_speed_noise\" = 0.0\n\"sensor.wind_dir_noise\" = 0.0\n[values]\n{values}\n[record]\ninterval = {interval}\nvariables = [{}]\n",
         vars.join(", ")
@@ -29,12 +37,7 @@ fn plant(stop: f64, base: f64, values: &str, record: &[&str], interval: f64) -> 
 /// The plant held on station and heading by dp_controller (so that the
 /// relative wave direction stays put), both at 0.5 s.
 fn held(stop: f64, values: &str, record: &[&str]) -> dp_tests::Series {
-    let vars: Vec<String> = record.iter().map(|v| format!("\"p.{v}\"")).collect();
-    let values: String = values
-        .lines()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| format!("\"p.{}\n", l.trim().trim_start_matches('"')))
-        .collect();
+    let (values, vars) = for_instance_p(values, record);
     run_toml(&format!(
         "stop = {stop}\nbase_step = 0.5\nconnect_by_name = true\n[[instance]]\nname = \"p\"\nfmu = \"{{plant}}\"\n[instance.values]\n\"env.wind_speed\" = 0.0\n\"env.current_speed\" = 0.0\n\"env.wind_gusts\" = false\n[[instance]]\nname = \"c\"\nfmu = \"{{controller}}\"\n[values]\n{values}\n[record]\ninterval = 0.5\nvariables = [{}]\n",
         vars.join(", ")
