@@ -31,8 +31,9 @@ pub struct Summary {
     pub wall_time: f64,
 }
 
-/// Keeps what the plots and headlines need, per recorded column.
+/// Keeps what the plots and headlines need: only those signals are read.
 struct Keep {
+    /// For each kept signal, its index among all recorded signals.
     cols: Vec<usize>,
     time: Vec<f64>,
     data: Vec<Vec<f64>>,
@@ -45,8 +46,8 @@ impl Observer for Keep {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
         self.time.push(t);
         crate::record::read(sys, &self.signals, &mut self.row)?;
-        for (k, &c) in self.cols.iter().enumerate() {
-            self.data[k].push(self.row[c]);
+        for (d, x) in self.data.iter_mut().zip(&self.row) {
+            d.push(*x);
         }
         for (c, n, on) in self.share.iter_mut() {
             *n += 1;
@@ -127,12 +128,7 @@ pub fn run_scenario(
         .cloned()
         .chain(extra.iter().cloned())
         .collect();
-    let mut keep_cols: Vec<usize> = plot_cols.clone();
-    for (h, c) in sc.headlines.iter().zip(&head_cols) {
-        if h.stat != "share_true" {
-            keep_cols.push(*c);
-        }
-    }
+    let mut keep_cols: Vec<usize> = plot_cols.iter().chain(&head_cols).copied().collect();
     keep_cols.sort();
     keep_cols.dedup();
     let share: Vec<(usize, u64, u64)> = sc
@@ -140,14 +136,14 @@ pub fn run_scenario(
         .iter()
         .zip(&head_cols)
         .filter(|(h, _)| h.stat == "share_true")
-        .map(|(_, c)| (*c, 0, 0))
+        .map(|(_, c)| (keep_cols.iter().position(|x| x == c).unwrap(), 0, 0))
         .collect();
     let mut keep = Keep {
         cols: keep_cols.clone(),
         time: vec![],
         data: vec![vec![]; keep_cols.len()],
         share,
-        signals: all_signals.clone(),
+        signals: keep_cols.iter().map(|c| all_signals[*c].clone()).collect(),
         row: vec![],
     };
     let r = run(
