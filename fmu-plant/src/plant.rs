@@ -196,6 +196,16 @@ struct Wind {
     seed: u64,
 }
 
+/// Wave phasors and gust values at recently used times: the RK4 stage at
+/// t + h is the next step's start and the output time, so each set of
+/// harmonics is evaluated once per time. A pure cache: the numbers are the
+/// same as recomputed ones, and it is not part of the saved FMU state.
+#[derive(Clone, Debug, Default)]
+struct EnvCache {
+    entries: Vec<(u64, Vec<[f64; 2]>, [f64; 2])>,
+    next: usize,
+}
+
 /// The dynamic state of the plant.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct State {
@@ -213,6 +223,8 @@ pub struct State {
     held_pos: [f64; 2],
     /// Time of the last acoustic update.
     pub last_fix: f64,
+    #[serde(skip)]
+    cache: std::cell::RefCell<EnvCache>,
 }
 
 /// Loads from one evaluation of the equations.
@@ -484,6 +496,7 @@ impl Plant {
             current_var: [cs, cd],
             held_pos: [0.0; 2],
             last_fix: t0,
+            cache: Default::default(),
         };
         self.acoustic_fix(&mut s, p);
         s
@@ -499,12 +512,37 @@ impl Plant {
         }
     }
 
-    fn wind_at(&self, s: &State, p: &Params, t: f64) -> [f64; 2] {
-        let (du, dv) = if p.wind_gusts {
-            (s.wind.u.value(t), s.wind.v.value(t))
+    /// Index of the cache entry for time t (computed if missing).
+    fn env_entry(&self, s: &State, p: &Params, t: f64) -> usize {
+        let mut c = s.cache.borrow_mut();
+        let key = t.to_bits();
+        if let Some(i) = c.entries.iter().position(|e| e.0 == key) {
+            return i;
+        }
+        let ph = s.sea.comps.iter().map(|w| {
+            let (sn, cs) = (w.we * (t - s.t0) + w.eps).sin_cos();
+            [sn, cs]
+        });
+        let gust = if p.wind_gusts {
+            [s.wind.u.value(t), s.wind.v.value(t)]
         } else {
-            (0.0, 0.0)
+            [0.0, 0.0]
         };
+        let e = (key, ph.collect(), gust);
+        if c.entries.len() < 4 {
+            c.entries.push(e);
+            c.entries.len() - 1
+        } else {
+            let i = c.next;
+            c.entries[i] = e;
+            c.next = (i + 1) % 4;
+            i
+        }
+    }
+
+    fn wind_at(&self, s: &State, p: &Params, t: f64) -> [f64; 2] {
+        let k = self.env_entry(s, p, t);
+        let [du, dv] = s.cache.borrow().entries[k].2;
         let along = p.wind_speed + du;
         let (sn, cs) = p.wind_dir.sin_cos();
         [along * cs - dv * sn, along * sn + dv * cs]
@@ -516,8 +554,9 @@ impl Plant {
         let (j, f, sign) = self.mu_index(mu);
         let mut out = [0.0; 3];
         let mut zeta = 0.0;
-        for c in &s.sea.comps {
-            let (sn, cs) = (c.we * (t - s.t0) + c.eps).sin_cos();
+        let k = self.env_entry(s, p, t);
+        let cache = s.cache.borrow();
+        for (c, &[sn, cs]) in s.sea.comps.iter().zip(&cache.entries[k].1) {
             zeta += c.a * cs;
             let (r0, r1) = (&c.rao[j], &c.rao[(j + 1).min(c.rao.len() - 1)]);
             for q in 0..3 {
@@ -550,9 +589,10 @@ impl Plant {
         let (j, f, sign) = self.mu_index(mu);
         let mut z = [[0.0f64; 2]; 3];
         let mut mean = [0.0f64; 3];
-        for c in &s.sea.comps {
+        let k = self.env_entry(s, p, t);
+        let cache = s.cache.borrow();
+        for (c, &[sn, cs]) in s.sea.comps.iter().zip(&cache.entries[k].1) {
             let (d0, d1) = (&c.drift[j], &c.drift[(j + 1).min(c.drift.len() - 1)]);
-            let (sn, cs) = (c.we * (t - s.t0) + c.eps).sin_cos();
             for q in 0..3 {
                 let d = d0[q] + f * (d1[q] - d0[q]);
                 let amp = c.a * d.abs().sqrt();
@@ -866,11 +906,13 @@ impl Plant {
             );
             self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
             s.sea = sea;
+            s.cache.borrow_mut().entries.clear();
         }
         if s.wind.key != p.wind_speed {
             let mut w = s.wind.clone();
             self.scale_wind(&mut w, p);
             s.wind = w;
+            s.cache.borrow_mut().entries.clear();
         }
         let dt = p.dt;
         let eps = 1e-9 * dt;
