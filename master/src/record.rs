@@ -123,18 +123,40 @@ pub struct Stats {
     m2: f64,
 }
 
+/// JSON has no NaN: serde_json writes it as null; read null back as NaN.
+pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// [`f64_or_nan`] for the values of a map.
+pub fn map_f64_or_nan<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<std::collections::BTreeMap<String, f64>, D::Error> {
+    use serde::Deserialize;
+    let m = std::collections::BTreeMap::<String, Option<f64>>::deserialize(d)?;
+    Ok(m.into_iter()
+        .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
+        .collect())
+}
+
 /// The summary of a signal as written to JSON.
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct SignalSummary {
     /// Minimum.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub min: f64,
     /// Maximum.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub max: f64,
     /// Mean.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub mean: f64,
     /// Standard deviation.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub std: f64,
     /// Significant double amplitude, 4σ.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub sig_double_amplitude: f64,
 }
 
@@ -195,6 +217,21 @@ mod tests {
         assert!((m.std - 2.0f64.sqrt()).abs() < 1e-2, "{m:?}");
         assert!((m.sig_double_amplitude - 4.0 * 2.0f64.sqrt()).abs() < 4e-2);
         assert!((m.max - 3.0).abs() < 1e-6 && (m.min + 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn summaries_with_nan_read_back() {
+        let s = SignalSummary {
+            min: f64::NAN,
+            max: 1.0,
+            mean: 0.5,
+            std: 0.1,
+            sig_double_amplitude: 0.4,
+        };
+        let j = serde_json::to_string(&s).unwrap();
+        assert!(j.contains("\"min\":null"), "{j}");
+        let back: SignalSummary = serde_json::from_str(&j).unwrap();
+        assert!(back.min.is_nan() && back.max == 1.0);
     }
 
     #[test]

@@ -20,12 +20,14 @@ pub struct Summary {
     /// Error message if any.
     pub error: Option<String>,
     /// Last recorded time.
+    #[serde(deserialize_with = "crate::record::f64_or_nan")]
     pub last_time: f64,
     /// Samples recorded.
     pub samples: u64,
     /// Statistics per recorded signal.
     pub signals: BTreeMap<String, SignalSummary>,
     /// Headline figures.
+    #[serde(deserialize_with = "crate::record::map_f64_or_nan")]
     pub headline: BTreeMap<String, f64>,
     /// Wall-clock time of the run, s.
     pub wall_time: f64,

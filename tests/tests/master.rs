@@ -330,5 +330,19 @@ fn campaigns_run_in_parallel_resume_and_split_across_machines() {
     let t = std::fs::read_to_string(d.join("cf/summary.csv")).unwrap();
     assert_eq!(t.lines().filter(|l| l.contains(",ok,")).count(), 2, "{t}");
     assert!(t.contains("test.error_time = 2 reached"), "{t}");
+    // A case whose FMU crashes the process (abort) is reported; the others finish.
+    write(&d, "camp_crash.toml", "scenario = \"base.toml\"\noutput = \"cc\"\n[grid]\n\"o.test.abort_time\" = [-1.0, 1.0, -1.0]\n");
+    let (ok, out, err) = master(&["campaign", "run", "camp_crash.toml"], &d);
+    assert!(!ok);
+    assert!(
+        out.contains("3 cases run, 0 already complete, 1 failed"),
+        "{out}{err}"
+    );
+    let t = std::fs::read_to_string(d.join("cc/summary.csv")).unwrap();
+    assert_eq!(t.lines().filter(|l| l.contains(",ok,")).count(), 2, "{t}");
+    assert!(
+        t.lines().nth(2).unwrap().contains(",error,") && t.contains("signal"),
+        "the crash is reported: {t}"
+    );
     let _ = root();
 }

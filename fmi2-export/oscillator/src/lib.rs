@@ -21,6 +21,7 @@ variables! {
         Label = Var::string("label", "Free text, echoed by label_out").param_str("oscillator"),
         Frozen = Var::boolean("frozen", "Hold the state constant").param(0.0).tunable(),
         PanicTime = Var::real("test.panic_time", "Test hook: panic in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
+        AbortTime = Var::real("test.abort_time", "Test hook: abort the whole process (a crashing FMU) in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
         ErrorTime = Var::real("test.error_time", "Test hook: fail with fmi2Error in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
         DiscardStep = Var::real("test.discard_step", "Test hook: discard steps longer than this (0: never)").param(0.0).min(0.0).unit("s"),
         Force = Var::real("force", "External force").input(0.0).units("N", "kN"),
@@ -109,6 +110,12 @@ impl Model for Oscillator {
         let pt = v.get(V::PanicTime);
         if pt >= 0.0 && t + h >= pt {
             panic!("test.panic_time = {pt} reached at t = {}", t + h);
+        }
+        let at = v.get(V::AbortTime);
+        if at >= 0.0 && t + h >= at {
+            // Deliberately not a panic: a crash that no boundary can catch,
+            // for testing masters and campaigns.
+            std::process::abort();
         }
         let et = v.get(V::ErrorTime);
         if et >= 0.0 && t + h >= et {
