@@ -456,3 +456,28 @@ fn sampling_at_period_t_whatever_the_communication_step() {
     assert_eq!(warnings.len(), 1, "{log:?}");
     assert_eq!(warnings[0].category, "logStatusWarning");
 }
+
+#[test]
+fn transponder_offset_and_heading_are_handled_in_ship_axes() {
+    // The transponder 20 m north and 10 m west of the well-head, the ship
+    // starting 5 m north of it at 30° heading, asked to hold 30° over the
+    // well-head (no environment: the storm's weather 60° off the bow is
+    // beyond the thrusters): the acoustic position (ship axes, relative to
+    // the transponder) must be turned correctly.
+    let v = format!(
+        "{CALM}\n\"plant.env.wind_speed\" = 0.0\n\"plant.env.current_speed\" = 0.0\n\"plant.init.north\" = 5.0\n\"plant.transponder.north\" = 20.0\n\"plant.transponder.east\" = -10.0\n\"controller.transponder.north\" = 20.0\n\"controller.transponder.east\" = -10.0\n\"plant.init.heading\" = \"30 deg\"\n\"controller.ref.heading\" = \"30 deg\""
+    );
+    let s = closed(
+        7200.0,
+        &v,
+        "",
+        &["plant.ship.north", "plant.ship.east", "plant.ship.heading"],
+    );
+    let (n, e, h) = (
+        *s.col("plant.ship.north").last().unwrap(),
+        *s.col("plant.ship.east").last().unwrap(),
+        s.col("plant.ship.heading").last().unwrap().to_degrees(),
+    );
+    println!("held at north {n:.3} m, east {e:.3} m, heading {h:.3} deg");
+    assert!(n.abs() < 0.1 && e.abs() < 0.1 && (h - 30.0).abs() < 0.1);
+}
