@@ -206,6 +206,26 @@ struct EnvCache {
     next: usize,
 }
 
+/// Wave and gust phasors on the half-step grid t0 + j·dt/2, advanced by
+/// rotation (one complex multiplication per harmonic and half step instead
+/// of a sine and a cosine). Part of the state: the numbers depend on the
+/// grid points passed, which are the same whatever the communication steps.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct GridPhasors {
+    valid: bool,
+    j: u64,
+    /// e^{i(ω_e t + ε)} per wave component, (re, im).
+    wave: Vec<[f64; 2]>,
+    wave_rot: Vec<[f64; 2]>,
+    /// e^{i(ω t + φ)} per gust harmonic, longitudinal then transverse.
+    gust: Vec<[f64; 2]>,
+    gust_rot: Vec<[f64; 2]>,
+}
+
+fn cmul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+}
+
 /// The dynamic state of the plant.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct State {
@@ -223,6 +243,7 @@ pub struct State {
     held_pos: [f64; 2],
     /// Time of the last acoustic update.
     pub last_fix: f64,
+    grid: std::cell::RefCell<GridPhasors>,
     #[serde(skip)]
     cache: std::cell::RefCell<EnvCache>,
 }
@@ -496,6 +517,7 @@ impl Plant {
             current_var: [cs, cd],
             held_pos: [0.0; 2],
             last_fix: t0,
+            grid: Default::default(),
             cache: Default::default(),
         };
         self.acoustic_fix(&mut s, p);
@@ -519,16 +541,8 @@ impl Plant {
         if let Some(i) = c.entries.iter().position(|e| e.0 == key) {
             return i;
         }
-        let ph = s.sea.comps.iter().map(|w| {
-            let (sn, cs) = (w.we * (t - s.t0) + w.eps).sin_cos();
-            [sn, cs]
-        });
-        let gust = if p.wind_gusts {
-            [s.wind.u.value(t), s.wind.v.value(t)]
-        } else {
-            [0.0, 0.0]
-        };
-        let e = (key, ph.collect(), gust);
+        let (ph, gust) = self.phasors(s, p, t);
+        let e = (key, ph, gust);
         if c.entries.len() < 4 {
             c.entries.push(e);
             c.entries.len() - 1
@@ -538,6 +552,113 @@ impl Plant {
             c.next = (i + 1) % 4;
             i
         }
+    }
+
+    /// Wave phasors (sin, cos) and gust values at t: by rotation on the
+    /// half-step grid, directly elsewhere.
+    fn phasors(&self, s: &State, p: &Params, t: f64) -> (Vec<[f64; 2]>, [f64; 2]) {
+        let half = 0.5 * p.dt;
+        let x = (t - s.t0) / half;
+        let j = x.round();
+        let on_grid = j >= 0.0 && (x - j).abs() < 1e-9;
+        let gusts = |g: &[[f64; 2]]| -> [f64; 2] {
+            if !p.wind_gusts {
+                return [0.0, 0.0];
+            }
+            let nu = s.wind.u.amp.len();
+            let su: f64 = s
+                .wind
+                .u
+                .amp
+                .iter()
+                .zip(&g[..nu])
+                .map(|(a, q)| a * q[0])
+                .sum();
+            let sv: f64 = s
+                .wind
+                .v
+                .amp
+                .iter()
+                .zip(&g[nu..])
+                .map(|(a, q)| a * q[0])
+                .sum();
+            [su, sv]
+        };
+        let direct_gust = |t: f64| -> Vec<[f64; 2]> {
+            let h = |hm: &Harmonics| {
+                hm.omega
+                    .iter()
+                    .zip(&hm.phase)
+                    .map(|(w, ph)| {
+                        let (sn, cs) = (w * t + ph).sin_cos();
+                        [cs, sn]
+                    })
+                    .collect::<Vec<_>>()
+            };
+            let mut v = h(&s.wind.u);
+            v.extend(h(&s.wind.v));
+            v
+        };
+        let direct_wave = |t: f64| -> Vec<[f64; 2]> {
+            s.sea
+                .comps
+                .iter()
+                .map(|w| {
+                    let (sn, cs) = (w.we * (t - s.t0) + w.eps).sin_cos();
+                    [cs, sn]
+                })
+                .collect()
+        };
+        if !on_grid {
+            let g = direct_gust(t);
+            return (
+                direct_wave(t).iter().map(|q| [q[1], q[0]]).collect(),
+                gusts(&g),
+            );
+        }
+        let j = j as u64;
+        let mut g = s.grid.borrow_mut();
+        if !g.valid || j < g.j {
+            let rot = |w: f64| {
+                let (sn, cs) = (w * half).sin_cos();
+                [cs, sn]
+            };
+            *g = GridPhasors {
+                valid: true,
+                j,
+                wave: direct_wave(t),
+                wave_rot: s.sea.comps.iter().map(|w| rot(w.we)).collect(),
+                gust: direct_gust(t),
+                gust_rot: s
+                    .wind
+                    .u
+                    .omega
+                    .iter()
+                    .chain(&s.wind.v.omega)
+                    .map(|w| rot(*w))
+                    .collect(),
+            };
+        }
+        while g.j < j {
+            let GridPhasors {
+                wave,
+                wave_rot,
+                gust,
+                gust_rot,
+                ..
+            } = &mut *g;
+            for (q, r) in wave.iter_mut().zip(wave_rot.iter()) {
+                *q = cmul(*q, *r);
+            }
+            for (q, r) in gust.iter_mut().zip(gust_rot.iter()) {
+                *q = cmul(*q, *r);
+            }
+            g.j += 1;
+        }
+        (
+            g.wave.iter().map(|q| [q[1], q[0]]).collect(),
+            gusts(&g.gust),
+        )
     }
 
     fn wind_at(&self, s: &State, p: &Params, t: f64) -> [f64; 2] {
@@ -907,12 +1028,14 @@ impl Plant {
             self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
             s.sea = sea;
             s.cache.borrow_mut().entries.clear();
+            s.grid.borrow_mut().valid = false;
         }
         if s.wind.key != p.wind_speed {
             let mut w = s.wind.clone();
             self.scale_wind(&mut w, p);
             s.wind = w;
             s.cache.borrow_mut().entries.clear();
+            s.grid.borrow_mut().valid = false;
         }
         let dt = p.dt;
         let eps = 1e-9 * dt;
