@@ -1,5 +1,11 @@
 //! In-process closed loop of the plant and controller models (no FMI), for
 //! tuning: prints position and heading statistics of the paper's storm.
+//!
+//!     cargo run --release -p dp-tests --example closed_loop -- SECONDS [calm] [nofilter]
+//!
+//! Knobs (environment): CUR, WIND scale current and wind; TDS, TDPSI scale
+//! the derivative times; FF=0 turns the feed-forward off; EVERY=n prints
+//! every n samples; DBG prints errors, feed-forward and thrusts.
 use dp_controller::controller::{Controller, Inputs, State as CState};
 use dp_controller::data::ControllerData;
 use dp_plant::data::Vessel;
