@@ -4,10 +4,8 @@
 //! and of the master can be read off. `cargo bench -p dp-tests --bench storm`
 //! (needs `cargo xtask package` first). Prints wall times; one core.
 
-use dp_controller::controller::{Controller, Inputs, State as CState};
-use dp_controller::data::ControllerData;
-use dp_plant::data::Vessel;
-use dp_plant::plant::{Params, Plant};
+use dp_controller::controller::State as CState;
+use dp_plant::plant::Params;
 use std::time::Instant;
 
 fn through_master(hours: f64) -> f64 {
@@ -28,13 +26,8 @@ fn through_master(hours: f64) -> f64 {
 }
 
 fn in_process(hours: f64) -> f64 {
-    let root = dp_tests::root();
-    let v = Vessel::load(&root.join("fmu-plant/resources/vessels/pelican/vessel.toml")).unwrap();
     let p = Params::default();
-    let plant = Plant::new(v, p.clone()).unwrap();
-    let cd = ControllerData::load(&root.join("fmu-controller/resources/controller.toml")).unwrap();
-    let ctrl = Controller::new(cd);
-    let cp = dp_controller::fmu::params(&fmi2_export::Values::from_table(dp_controller::fmu::VARS));
+    let (plant, ctrl, cp) = dp_tests::models(p.clone());
     let t0 = Instant::now();
     let mut s = plant.init(0.0);
     let mut cs = CState::default();
@@ -42,14 +35,7 @@ fn in_process(hours: f64) -> f64 {
     let n = (hours * 3600.0 / 0.5) as u64;
     for k in 0..n {
         let o = plant.outputs(&s, &p);
-        let i = Inputs {
-            pos: o.sensor_pos,
-            heading: o.sensor_heading,
-            wind_speed: o.sensor_wind_speed,
-            wind_dir: o.sensor_wind_dir,
-            reference: [0.0; 3],
-        };
-        ctrl.sample(&mut cs, &cp, &i);
+        ctrl.sample(&mut cs, &cp, &dp_tests::sensor_inputs(&o));
         for j in 1..=5 {
             plant.step(&mut s, &p, &cmd, (k * 5 + j) as f64 * 0.1);
             let _ = plant.outputs(&s, &p);

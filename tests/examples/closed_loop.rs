@@ -6,14 +6,10 @@
 //! Knobs (environment): CUR, WIND scale current and wind; TDS, TDPSI scale
 //! the derivative times; FF=0 turns the feed-forward off; EVERY=n prints
 //! every n samples; DBG prints errors, feed-forward and thrusts.
-use dp_controller::controller::{Controller, Inputs, State as CState};
-use dp_controller::data::ControllerData;
-use dp_plant::data::Vessel;
-use dp_plant::plant::{Params, Plant};
+use dp_controller::controller::State as CState;
+use dp_plant::plant::Params;
 
 fn main() {
-    let root = dp_tests::root();
-    let v = Vessel::load(&root.join("fmu-plant/resources/vessels/pelican/vessel.toml")).unwrap();
     let mut p = Params::default();
     let args: Vec<String> = std::env::args().collect();
     let dur: f64 = args.get(1).map(|s| s.parse().unwrap()).unwrap_or(1800.0);
@@ -29,15 +25,8 @@ fn main() {
     };
     p.current_speed *= envf("CUR", 1.0);
     p.wind_speed *= envf("WIND", 1.0);
-    let plant = Plant::new(v, p.clone()).unwrap();
+    let (plant, ctrl, mut cp) = dp_tests::models(p.clone());
     let mut s = plant.init(0.0);
-    let cd = ControllerData::load(&root.join("fmu-controller/resources/controller.toml")).unwrap();
-    let ctrl = Controller::new(cd);
-    let mut cp = {
-        let mut vals = fmi2_export::Values::from_table(dp_controller::fmu::VARS);
-        let _ = &mut vals;
-        dp_controller::fmu::params(&vals)
-    };
     if args.get(3).map(|s| s == "nofilter").unwrap_or(false) {
         cp.filter_bypass = true;
     }
@@ -59,14 +48,7 @@ fn main() {
     let (mut rmax, mut psimax, mut sum2) = (0.0f64, 0.0f64, 0.0);
     for k in 0..n {
         let o = plant.outputs(&s, &p);
-        let inp = Inputs {
-            pos: o.sensor_pos,
-            heading: o.sensor_heading,
-            wind_speed: o.sensor_wind_speed,
-            wind_dir: o.sensor_wind_dir,
-            reference: [0.0; 3],
-        };
-        ctrl.sample(&mut cs, &cp, &inp);
+        ctrl.sample(&mut cs, &cp, &dp_tests::sensor_inputs(&o));
         let next = cs.out.pitch;
         plant.step(&mut s, &p, &cmd, (k + 1) as f64 * 0.5);
         cmd = next;

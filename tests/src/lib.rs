@@ -166,8 +166,38 @@ pub fn std(x: &[f64]) -> f64 {
     (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
 }
 
-/// The Pelican data set as TOML (for expectations computed from the data).
-pub fn pelican() -> toml::Table {
-    let p = root().join("fmu-plant/resources/vessels/pelican/vessel.toml");
-    std::fs::read_to_string(&p).unwrap().parse().unwrap()
+/// The Pelican data set.
+pub fn vessel() -> dp_plant::data::Vessel {
+    dp_plant::data::Vessel::load(&root().join("fmu-plant/resources/vessels/pelican/vessel.toml"))
+        .unwrap()
+}
+
+/// The plant and controller models in-process (no FMI): the Pelican with
+/// `p`, the controller with its default parameters.
+pub fn models(
+    p: dp_plant::plant::Params,
+) -> (
+    dp_plant::plant::Plant,
+    dp_controller::controller::Controller,
+    dp_controller::controller::Params,
+) {
+    let plant = dp_plant::plant::Plant::new(vessel(), p).unwrap();
+    let data = dp_controller::data::ControllerData::load(
+        &root().join("fmu-controller/resources/controller.toml"),
+    )
+    .unwrap();
+    let cp = dp_controller::fmu::params(&fmi2_export::Values::from_table(dp_controller::fmu::VARS));
+    (plant, dp_controller::controller::Controller::new(data), cp)
+}
+
+/// The controller's inputs from the plant's outputs, as the connections by
+/// name carry them, with the reference at the well-head.
+pub fn sensor_inputs(o: &dp_plant::plant::Outputs) -> dp_controller::controller::Inputs {
+    dp_controller::controller::Inputs {
+        pos: o.sensor_pos,
+        heading: o.sensor_heading,
+        wind_speed: o.sensor_wind_speed,
+        wind_dir: o.sensor_wind_dir,
+        reference: [0.0; 3],
+    }
 }

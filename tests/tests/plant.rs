@@ -3,13 +3,8 @@
 //! determinism. Expectations are computed here from the data set and the
 //! spectra, independently of the plant's code.
 
-use dp_plant::data::Vessel;
-use dp_tests::{mean, root, run_toml, std};
+use dp_tests::{mean, run_toml, std, vessel};
 use std::f64::consts::PI;
-
-fn vessel() -> Vessel {
-    Vessel::load(&root().join("fmu-plant/resources/vessels/pelican/vessel.toml")).unwrap()
-}
 
 /// `"name" = value` lines and variable names of the instance `p`, for the
 /// scenario-wide [values] (applied after the calm defaults) and [record].
