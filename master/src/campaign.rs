@@ -209,16 +209,7 @@ impl Campaign {
         let summary = match r {
             Ok(o) => o.summary,
             Err(e) => {
-                let s = Summary {
-                    scenario: self.scenario.file.display().to_string(),
-                    status: "error".into(),
-                    error: Some(e),
-                    last_time: 0.0,
-                    samples: 0,
-                    signals: BTreeMap::new(),
-                    headline: BTreeMap::new(),
-                    wall_time: 0.0,
-                };
+                let s = Summary::failed(&self.scenario.file.display().to_string(), e);
                 std::fs::write(
                     tmp.join("summary.json"),
                     serde_json::to_string_pretty(&s).unwrap(),
@@ -290,16 +281,10 @@ impl Campaign {
                         let dir = self.case_dir(case);
                         if !dir.join("summary.json").is_file() {
                             let _ = std::fs::create_dir_all(&dir);
-                            let s = Summary {
-                                scenario: self.scenario.file.display().to_string(),
-                                status: "error".into(),
-                                error: Some(m.clone()),
-                                last_time: 0.0,
-                                samples: 0,
-                                signals: BTreeMap::new(),
-                                headline: BTreeMap::new(),
-                                wall_time: 0.0,
-                            };
+                            let s = Summary::failed(
+                                &self.scenario.file.display().to_string(),
+                                m.clone(),
+                            );
                             let _ = std::fs::write(
                                 dir.join("summary.json"),
                                 serde_json::to_string_pretty(&s).unwrap(),

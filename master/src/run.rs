@@ -33,6 +33,23 @@ pub struct Summary {
     pub wall_time: f64,
 }
 
+impl Summary {
+    /// The summary of a run that produced no results (it failed to start,
+    /// or its process died).
+    pub fn failed(scenario: &str, error: String) -> Summary {
+        Summary {
+            scenario: scenario.to_string(),
+            status: "error".into(),
+            error: Some(error),
+            last_time: 0.0,
+            samples: 0,
+            signals: BTreeMap::new(),
+            headline: BTreeMap::new(),
+            wall_time: 0.0,
+        }
+    }
+}
+
 /// Keeps what the plots and headlines need: only those signals are read.
 struct Keep {
     /// For each kept signal, its index among all recorded signals.

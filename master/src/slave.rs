@@ -128,10 +128,8 @@ impl FmuSlave {
                 self.inst.set_state(s)?;
                 self.retries += 1;
                 let half = h / 2.0;
-                let mid = self.inst.get_state()?;
-                let r = self.step_with_retry(t, half, depth + 1, Some(&mid));
-                self.inst.free_state(mid)?;
-                r?;
+                // The first half starts from the same saved state.
+                self.step_with_retry(t, half, depth + 1, Some(s))?;
                 let mid2 = self.inst.get_state()?;
                 let r = self.step_with_retry(t + half, h - half, depth + 1, Some(&mid2));
                 self.inst.free_state(mid2)?;
