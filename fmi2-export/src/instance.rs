@@ -568,8 +568,45 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetFMUstate.
+    ///
+    /// The snapshot is checked first (its shape must fit this model's
+    /// table, its state the model's own checks). When its parameters or
+    /// start time differ from the ones this instance was initialized with
+    /// (or the instance was never initialized, as after deserializing into
+    /// a fresh process), the model re-derives everything it computes from
+    /// them (data set, tables) by running its initialization on the
+    /// snapshot's values; the dynamic state is then the snapshot's. A
+    /// snapshot that cannot be applied leaves the instance as it was and
+    /// returns fmi2Error.
     pub fn set_state(&mut self, s: &Snapshot<M>) -> CallResult<()> {
         self.check(Call::SetState)?;
+        if let Err(m) = self.check_snapshot(s) {
+            return Err(self.fail(&format!(
+                "fmi2SetFMUstate: the state cannot be applied: {m}"
+            )));
+        }
+        if let Some(st) = &s.state {
+            let same =
+                self.state.is_some() && self.setup == s.setup && self.same_parameters(&s.values);
+            if !same {
+                let mut values = s.values.clone();
+                let ctx = Context {
+                    resources: self.resources.as_deref(),
+                    log: &self.log,
+                };
+                if let Err(e) = self.model.initialize(&mut values, s.setup.start, &ctx) {
+                    return Err(self.fail(&format!(
+                        "fmi2SetFMUstate: the state's parameters cannot be applied: {}",
+                        e.message
+                    )));
+                }
+            }
+            if let Err(m) = self.model.check_state(st, &s.values) {
+                return Err(self.fail(&format!(
+                    "fmi2SetFMUstate: the state cannot be applied: {m}"
+                )));
+            }
+        }
         self.mode = s.mode;
         self.values = s.values.clone();
         self.state = s.state.clone();
@@ -577,6 +614,49 @@ impl<M: Model> Instance<M> {
         self.setup = s.setup;
         self.init_dirty = s.init_dirty;
         self.last_status = s.last_status;
+        Ok(())
+    }
+
+    /// Whether every parameter value of `v` equals this instance's, bit for bit.
+    fn same_parameters(&self, v: &Values) -> bool {
+        self.info.variables.iter().enumerate().all(|(i, var)| {
+            var.causality != crate::Causality::Parameter
+                || (self.values.num[i].to_bits() == v.num[i].to_bits()
+                    && self.values.strings[i] == v.strings[i])
+        })
+    }
+
+    /// The shape of a snapshot: one value per variable of the table, a
+    /// state exactly when the mode has one, a mode a snapshot can hold.
+    fn check_snapshot(&self, s: &Snapshot<M>) -> Result<(), String> {
+        let n = self.info.variables.len();
+        if s.values.num.len() != n || s.values.strings.len() != n {
+            return Err(format!(
+                "it holds {} numeric and {} string values; {} has {n} variables",
+                s.values.num.len(),
+                s.values.strings.len(),
+                self.info.model_identifier
+            ));
+        }
+        let needs_state = matches!(
+            s.mode,
+            Mode::StepComplete | Mode::StepFailed | Mode::Terminated
+        );
+        if s.mode == Mode::Fatal {
+            return Err("it was taken in the fatal state".into());
+        }
+        if needs_state && s.state.is_none() {
+            return Err(format!(
+                "it is in mode {:?} but holds no model state",
+                s.mode
+            ));
+        }
+        if !(s.clock.h.is_finite() && s.clock.base.is_finite()) {
+            return Err(format!(
+                "its clock (base {}, step {}) is not finite",
+                s.clock.base, s.clock.h
+            ));
+        }
         Ok(())
     }
 
@@ -594,7 +674,19 @@ impl<M: Model> Instance<M> {
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
         type Wire<M> = ((String, String), Snapshot<M>);
         match bincode::deserialize::<Wire<M>>(bytes) {
-            Ok(((magic, guid), s)) if magic == MAGIC && guid == self.info.guid() => Ok(s),
+            Ok(((magic, guid), s)) if magic == MAGIC && guid == self.info.guid() => {
+                let check = self.check_snapshot(&s).and_then(|()| match &s.state {
+                    Some(st) => M::check_state_shape(st, &s.values),
+                    None => Ok(()),
+                });
+                match check {
+                    Ok(()) => Ok(s),
+                    Err(m) => Err(self.fail(&format!(
+                        "fmi2DeSerializeFMUstate: the bytes hold a state of {} that cannot be used: {m}",
+                        self.info.model_identifier
+                    ))),
+                }
+            }
             Ok(_) => Err(self.fail(&format!(
                 "fmi2DeSerializeFMUstate: the bytes are a state of another model or version (expected {} {})",
                 self.info.model_identifier,

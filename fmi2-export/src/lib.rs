@@ -173,6 +173,20 @@ pub trait Model: Sized + Send + 'static {
         h: f64,
         ctx: &Context,
     ) -> Result<(), ModelError>;
+
+    /// Check a state about to be restored against the model as it is now
+    /// initialized (after its parameters were applied): the sizes of its
+    /// vectors, for instance. The default checks only its shape
+    /// ([`Model::check_state_shape`]).
+    fn check_state(&self, state: &Self::State, values: &Values) -> Result<(), String> {
+        Self::check_state_shape(state, values)
+    }
+
+    /// Check a deserialized state on its own (no model needed): lengths of
+    /// vectors that follow from the table, finite numbers. Default: accept.
+    fn check_state_shape(_state: &Self::State, _values: &Values) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// Export the 34 FMI 2.0 Co-Simulation functions for a [`Model`].

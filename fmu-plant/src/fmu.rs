@@ -354,6 +354,17 @@ impl Model for PlantFmu {
         Ok(s)
     }
 
+    fn check_state(&self, s: &plant::State, _v: &Values) -> Result<(), String> {
+        match &self.plant {
+            Some(p) => p.check_state(s),
+            None => s.check_shape(),
+        }
+    }
+
+    fn check_state_shape(s: &plant::State, _v: &Values) -> Result<(), String> {
+        s.check_shape()
+    }
+
     fn step(
         &self,
         s: &mut plant::State,

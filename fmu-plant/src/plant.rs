@@ -300,7 +300,69 @@ pub fn noise(seed: u64, channel: u64, index: u64) -> f64 {
     r.sample(StandardNormal)
 }
 
+impl State {
+    /// Check that the vectors of a restored state fit together (a state
+    /// read from bytes may be truncated or from another build).
+    pub fn check_shape(&self) -> Result<(), String> {
+        let h = |name: &str, x: &Harmonics| -> Result<(), String> {
+            if x.amp.len() != x.omega.len() || x.amp.len() != x.phase.len() {
+                return Err(format!(
+                    "{name}: {} amplitudes, {} frequencies, {} phases",
+                    x.amp.len(),
+                    x.omega.len(),
+                    x.phase.len()
+                ));
+            }
+            Ok(())
+        };
+        h("gust (longitudinal)", &self.wind.u)?;
+        h("gust (transverse)", &self.wind.v)?;
+        h("current variation (speed)", &self.current_var[0])?;
+        h("current variation (direction)", &self.current_var[1])?;
+        let g = self.grid.borrow();
+        if g.valid {
+            let n = self.sea.comps.len();
+            let m = self.wind.u.amp.len() + self.wind.v.amp.len();
+            if g.wave.len() != n
+                || g.wave_rot.len() != n
+                || g.gust.len() != m
+                || g.gust_rot.len() != m
+            {
+                return Err(format!(
+                    "phasors: {} wave and {} gust phasors for {n} wave components and {m} gust harmonics",
+                    g.wave.len(),
+                    g.gust.len()
+                ));
+            }
+        }
+        if self.x.iter().any(|v| !v.is_finite()) {
+            return Err("the state vector holds a value that is not finite".into());
+        }
+        Ok(())
+    }
+}
+
 impl Plant {
+    /// Check a restored state against this plant: its shape, and the
+    /// direction grid of every wave component's RAO and drift tables.
+    pub fn check_state(&self, s: &State) -> Result<(), String> {
+        s.check_shape()?;
+        let n = self.mu_grid.len();
+        if let Some((i, _)) = s
+            .sea
+            .comps
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.rao.len() != n || c.drift.len() != n)
+        {
+            return Err(format!(
+                "wave component {i} has tables for {} directions; the vessel data set has {n}",
+                s.sea.comps[i].rao.len()
+            ));
+        }
+        Ok(())
+    }
+
     /// Build the plant; checks the parameters that depend on each other.
     pub fn new(vessel: Vessel, params: Params) -> Result<Plant, String> {
         let p = &params;

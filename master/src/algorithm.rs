@@ -26,6 +26,9 @@ pub struct Connection {
     pub to: usize,
     /// Target variable.
     pub to_var: VarInfo,
+    /// Unit conversion `to = a·from + b` for Real connections between
+    /// different but compatible units (kt → m/s); `None`: value as is.
+    pub convert: Option<(f64, f64)>,
 }
 
 /// A timed event: set a variable at a tick.
@@ -131,7 +134,11 @@ struct Cache {
 fn publish(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), CallError> {
     for (k, c) in sys.connections.iter().enumerate() {
         if c.from == slave {
-            cache.values[k] = sys.slaves[slave].get_value(&c.from_var)?;
+            let v = sys.slaves[slave].get_value(&c.from_var)?;
+            cache.values[k] = match (c.convert, v) {
+                (Some((a, b)), Value::Real(x)) => Value::Real(a * x + b),
+                (_, v) => v,
+            };
         }
     }
     Ok(())
@@ -320,6 +327,7 @@ mod tests {
             from_var: vi(&a, 1),
             to: 1,
             to_var: vi(&b, 0),
+            convert: None,
         };
         let mut sys = System {
             slaves: vec![Box::new(a), Box::new(b)],

@@ -42,6 +42,124 @@ pub struct Case {
     pub seed: u64,
     /// Values as written in the campaign file.
     pub values: BTreeMap<String, String>,
+    /// SHA-256 of every file the case's results depend on (scenario, SSP
+    /// system, FMUs), by role: a case folder whose recorded case differs
+    /// from the planned one in any field holds results of another case.
+    #[serde(default)]
+    pub fingerprint: BTreeMap<String, String>,
+}
+
+/// SHA-256 of a file (of a folder: of its files' names and contents, in
+/// name order), as hex.
+pub fn file_digest(path: &Path) -> Result<String, String> {
+    use sha2::{Digest, Sha256};
+    fn feed(h: &mut Sha256, p: &Path, rel: &Path) -> Result<(), String> {
+        let md = std::fs::metadata(p).map_err(|e| format!("{}: {e}", p.display()))?;
+        if md.is_dir() {
+            let mut entries: Vec<_> = std::fs::read_dir(p)
+                .map_err(|e| format!("{}: {e}", p.display()))?
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name())
+                .collect();
+            entries.sort();
+            for n in entries {
+                feed(h, &p.join(&n), &rel.join(&n))?;
+            }
+        } else {
+            h.update(rel.to_string_lossy().as_bytes());
+            h.update([0u8]);
+            use std::io::Read;
+            let mut f = std::fs::File::open(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let mut buf = vec![0u8; 1 << 16];
+            loop {
+                let n = f
+                    .read(&mut buf)
+                    .map_err(|e| format!("{}: {e}", p.display()))?;
+                if n == 0 {
+                    break;
+                }
+                h.update(&buf[..n]);
+            }
+        }
+        Ok(())
+    }
+    let mut h = Sha256::new();
+    feed(&mut h, path, Path::new(""))?;
+    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
+/// The fingerprint of a scenario: its files and its instances' FMUs.
+pub fn scenario_fingerprint(sc: &Scenario) -> Result<BTreeMap<String, String>, String> {
+    let mut m = BTreeMap::new();
+    for (k, p) in sc.sources.iter().enumerate() {
+        let role = if k == 0 {
+            "scenario".to_string()
+        } else {
+            "system".to_string()
+        };
+        m.insert(role, file_digest(p)?);
+    }
+    for i in &sc.system.instances {
+        m.insert(format!("fmu {}", i.name), file_digest(&i.fmu)?);
+    }
+    Ok(m)
+}
+
+/// How the recorded case of a folder differs from the planned one.
+fn differences(planned: &Case, recorded: &Case) -> Vec<String> {
+    let mut d = Vec::new();
+    if planned.seed != recorded.seed {
+        d.push(format!(
+            "seed {} planned, {} recorded",
+            planned.seed, recorded.seed
+        ));
+    }
+    let keys: std::collections::BTreeSet<&String> = planned
+        .values
+        .keys()
+        .chain(recorded.values.keys())
+        .collect();
+    for k in keys {
+        let (a, b) = (planned.values.get(k), recorded.values.get(k));
+        if a != b {
+            d.push(format!(
+                "{k} = {} planned, {} recorded",
+                a.map_or("(not set)", |s| s.as_str()),
+                b.map_or("(not set)", |s| s.as_str())
+            ));
+        }
+    }
+    let keys: std::collections::BTreeSet<&String> = planned
+        .fingerprint
+        .keys()
+        .chain(recorded.fingerprint.keys())
+        .collect();
+    for k in keys {
+        if planned.fingerprint.get(k) != recorded.fingerprint.get(k) {
+            d.push(format!("the {k} file changed"));
+        }
+    }
+    if planned.name != recorded.name || planned.index != recorded.index {
+        d.push(format!(
+            "folder of case {} recorded as {}",
+            planned.name, recorded.name
+        ));
+    }
+    d
+}
+
+/// What a case folder holds.
+#[derive(Debug, PartialEq)]
+pub enum CaseState {
+    /// No folder (or no summary): to run.
+    Missing,
+    /// Ran for the planned case; `ok` whether its status was "ok".
+    Done {
+        /// The run's status was "ok".
+        ok: bool,
+    },
+    /// The folder holds another case's results (the differences).
+    Stale(Vec<String>),
 }
 
 /// A campaign.
@@ -63,6 +181,13 @@ pub fn derive_seed(campaign_seed: u64, index: usize) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     (z ^ (z >> 31)) % 2_147_483_647
+}
+
+/// "env.wave_dir=150 deg, seed 123" for messages.
+fn describe(c: &Case) -> String {
+    let mut v: Vec<String> = c.values.iter().map(|(k, x)| format!("{k}={x}")).collect();
+    v.push(format!("seed {}", c.seed));
+    v.join(", ")
 }
 
 fn text(v: &toml::Value) -> String {
@@ -114,7 +239,16 @@ impl Campaign {
             }
             points = next;
         }
-        let reps = t.seeds.unwrap_or(1).max(1) as usize;
+        let reps = match t.seeds {
+            None => 1,
+            Some(0) => {
+                return Err(format!(
+                    "{f}: seeds = 0; give at least 1 repetition per grid point"
+                ))
+            }
+            Some(n) => n as usize,
+        };
+        let fingerprint = scenario_fingerprint(&scenario).map_err(|e| format!("{f}: {e}"))?;
         let cseed = t.seed.unwrap_or(1);
         let mut cases = Vec::new();
         for p in &points {
@@ -125,6 +259,7 @@ impl Campaign {
                     name: format!("case-{index:04}"),
                     seed: derive_seed(cseed, index),
                     values: p.clone(),
+                    fingerprint: fingerprint.clone(),
                 });
             }
         }
@@ -135,10 +270,27 @@ impl Campaign {
             cases,
             seed_variables: t.seed_variables,
         };
-        // Check every case's values against the FMUs now, not in the middle of a run.
-        if let Some(first) = c.cases.first() {
-            let ov = c.overrides(first)?;
-            crate::scenario::build(&c.scenario, &ov).map_err(|e| format!("{f}: {e}"))?;
+        // Check every case's values against the FMUs now, not in the
+        // middle of a campaign (the FMUs are loaded once).
+        let fmus = crate::scenario::load_fmus(&c.scenario).map_err(|e| format!("{f}: {e}"))?;
+        let mut bad = Vec::new();
+        for case in &c.cases {
+            let r = c
+                .overrides(case)
+                .and_then(|ov| crate::scenario::resolve(&c.scenario, &ov, &fmus));
+            if let Err(e) = r {
+                bad.push(format!("  {} ({}): {e}", case.name, describe(case)));
+            }
+        }
+        if !bad.is_empty() {
+            let n = bad.len();
+            bad.truncate(20);
+            return Err(format!(
+                "{f}: {n} of {} cases are invalid:\n{}{}",
+                c.cases.len(),
+                bad.join("\n"),
+                if n > 20 { "\n  ..." } else { "" }
+            ));
         }
         Ok(c)
     }
@@ -163,13 +315,58 @@ impl Campaign {
         self.out.join("cases").join(&case.name)
     }
 
-    /// Whether a case completed successfully before.
-    pub fn complete(&self, case: &Case) -> bool {
-        let p = self.case_dir(case).join("summary.json");
-        std::fs::read_to_string(p)
+    /// What the folder of a case holds: nothing yet, this case's results,
+    /// or another case's (its recorded case differs from the planned one).
+    pub fn state(&self, case: &Case) -> CaseState {
+        let dir = self.case_dir(case);
+        let summary = std::fs::read_to_string(dir.join("summary.json"))
             .ok()
-            .and_then(|s| serde_json::from_str::<Summary>(&s).ok())
-            .is_some_and(|s| s.status == "ok")
+            .and_then(|s| serde_json::from_str::<Summary>(&s).ok());
+        let Some(summary) = summary else {
+            return CaseState::Missing;
+        };
+        let recorded = std::fs::read_to_string(dir.join("case.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str::<Case>(&s).ok());
+        match recorded {
+            None => CaseState::Stale(vec!["the folder records no case (case.json)".into()]),
+            Some(r) => {
+                let d = differences(case, &r);
+                if d.is_empty() {
+                    CaseState::Done {
+                        ok: summary.status == "ok",
+                    }
+                } else {
+                    CaseState::Stale(d)
+                }
+            }
+        }
+    }
+
+    /// Whether a case completed successfully before, for this very case.
+    pub fn complete(&self, case: &Case) -> bool {
+        self.state(case) == CaseState::Done { ok: true }
+    }
+
+    /// Cases whose folders hold results of another case, with how they differ.
+    pub fn stale(&self) -> Vec<(&Case, Vec<String>)> {
+        self.cases
+            .iter()
+            .filter_map(|c| match self.state(c) {
+                CaseState::Stale(d) => Some((c, d)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Remove every case folder (`campaign run --fresh`).
+    pub fn clear(&self) -> Result<(), String> {
+        let d = self.out.join("cases");
+        match std::fs::remove_dir_all(&d) {
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+            Err(e) => Err(format!("{}: {e}", d.display())),
+        }
     }
 
     /// Write `cases.json`.
@@ -232,6 +429,24 @@ impl Campaign {
         progress: bool,
     ) -> Result<(usize, usize, Vec<String>), String> {
         self.plan()?;
+        let stale = self.stale();
+        if !stale.is_empty() {
+            let n = stale.len();
+            let list: Vec<String> = stale
+                .iter()
+                .take(10)
+                .map(|(c, d)| format!("  {}: {}", c.name, d.join("; ")))
+                .collect();
+            return Err(format!(
+                "{}: {n} case folders in {} hold results of other cases (the campaign file, the scenario or an FMU changed since they ran):\n{}{}\nTo start afresh run `dp-master campaign run {} --fresh` (removes {}), or choose another --out.",
+                self.file.display(),
+                self.out.display(),
+                list.join("\n"),
+                if n > 10 { "\n  ..." } else { "" },
+                self.file.display(),
+                self.out.join("cases").display()
+            ));
+        }
         let todo: Vec<&Case> = self.cases.iter().filter(|c| !self.complete(c)).collect();
         let skipped = self.cases.len() - todo.len();
         let bar = if progress {
@@ -286,6 +501,10 @@ impl Campaign {
                                 m.clone(),
                             );
                             let _ = std::fs::write(
+                                dir.join("case.json"),
+                                serde_json::to_string_pretty(case).unwrap(),
+                            );
+                            let _ = std::fs::write(
                                 dir.join("summary.json"),
                                 serde_json::to_string_pretty(&s).unwrap(),
                             );
@@ -306,9 +525,20 @@ impl Campaign {
         let mut rows = Vec::new();
         for c in &self.cases {
             let p = self.case_dir(c).join("summary.json");
-            let s: Option<Summary> = std::fs::read_to_string(&p)
-                .ok()
-                .and_then(|t| serde_json::from_str(&t).ok());
+            let s: Option<Summary> = match self.state(c) {
+                // Another case's results are never shown under this case's values.
+                CaseState::Stale(d) => Some(Summary::failed(
+                    &self.scenario.file.display().to_string(),
+                    format!("stale: the folder holds another case ({})", d.join("; ")),
+                ))
+                .map(|mut s| {
+                    s.status = "stale".into();
+                    s
+                }),
+                _ => std::fs::read_to_string(&p)
+                    .ok()
+                    .and_then(|t| serde_json::from_str(&t).ok()),
+            };
             if let Some(s) = &s {
                 for k in s.headline.keys() {
                     if !heads.contains(k) {
@@ -320,9 +550,11 @@ impl Campaign {
         }
         let keys: Vec<String> = self
             .cases
-            .first()
-            .map(|c| c.values.keys().cloned().collect())
-            .unwrap_or_default();
+            .iter()
+            .flat_map(|c| c.values.keys().cloned())
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
         let q = crate::record::quote;
         let mut out = String::new();
         let mut header = vec![q("index"), q("case"), q("status"), q("seed")];

@@ -84,6 +84,9 @@ enum CampaignCmd {
         /// Parallel cases (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Remove all case folders first and run every case again.
+        #[arg(long)]
+        fresh: bool,
     },
     /// Aggregate case summaries into summary.csv.
     Collect {
@@ -252,8 +255,15 @@ fn real_main() -> Result<()> {
                 out,
                 index,
                 jobs,
+                fresh,
             } => {
                 let c = Campaign::load(&file, out.as_deref()).map_err(anyhow::Error::msg)?;
+                if fresh {
+                    if index.is_some() {
+                        bail!("--fresh removes every case folder; it cannot go with --index");
+                    }
+                    c.clear().map_err(anyhow::Error::msg)?;
+                }
                 match index {
                     Some(i) => {
                         let s = c.run_case(i).map_err(anyhow::Error::msg)?;

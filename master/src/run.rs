@@ -5,7 +5,7 @@
 use crate::algorithm::{run, Observer, RunError, System};
 use crate::plot::{stacked_svg, Channel};
 use crate::record::{CsvRecorder, SignalSummary};
-use crate::scenario::{build, Scenario, ValueSpec};
+use crate::scenario::{build, Scenario, Stat, ValueSpec};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -50,30 +50,171 @@ impl Summary {
     }
 }
 
-/// Keeps what the plots and headlines need: only those signals are read.
+/// The longest plot series kept: beyond it, samples are merged into
+/// buckets that keep each bucket's first and last time and each channel's
+/// minimum and maximum, so memory stays bounded for any duration and the
+/// plot still shows every extreme.
+pub const PLOT_POINTS: usize = 4000;
+
+/// A plot series decimated as it arrives (see [`PLOT_POINTS`]).
+#[derive(Default)]
+struct Decimated {
+    /// Raw samples per bucket (a power of two).
+    width: u64,
+    /// Samples in the open bucket.
+    fill: u64,
+    /// Per bucket: first and last time.
+    time: Vec<[f64; 2]>,
+    /// Per channel, per bucket: (min, max) and which came first.
+    data: Vec<Vec<(f64, f64, bool)>>,
+}
+
+impl Decimated {
+    fn new(channels: usize) -> Decimated {
+        Decimated {
+            width: 1,
+            fill: 0,
+            time: vec![],
+            data: vec![vec![]; channels],
+        }
+    }
+    fn push(&mut self, t: f64, row: &[f64]) {
+        if self.fill == 0 {
+            self.time.push([t, t]);
+            for (d, x) in self.data.iter_mut().zip(row) {
+                d.push((*x, *x, true));
+            }
+        } else {
+            self.time.last_mut().unwrap()[1] = t;
+            for (d, x) in self.data.iter_mut().zip(row) {
+                let b = d.last_mut().unwrap();
+                merge(b, (*x, *x, true));
+            }
+        }
+        self.fill += 1;
+        if self.fill == self.width {
+            self.fill = 0;
+            if self.time.len() >= PLOT_POINTS / 2 {
+                self.halve();
+            }
+        }
+    }
+    /// Merge pairs of buckets.
+    fn halve(&mut self) {
+        let n = self.time.len() / 2;
+        for k in 0..n {
+            self.time[k] = [self.time[2 * k][0], self.time[2 * k + 1][1]];
+        }
+        self.time.truncate(n);
+        for d in &mut self.data {
+            for k in 0..n {
+                let mut a = d[2 * k];
+                merge(&mut a, d[2 * k + 1]);
+                d[k] = a;
+            }
+            d.truncate(n);
+        }
+        self.width *= 2;
+    }
+    /// Times and per-channel values to draw: one point per sample while
+    /// the series is short, else two per bucket (its extremes in the order
+    /// they occurred).
+    fn series(&self) -> (Vec<f64>, Vec<Vec<f64>>) {
+        if self.width == 1 {
+            let t = self.time.iter().map(|b| b[0]).collect();
+            let d = self
+                .data
+                .iter()
+                .map(|c| c.iter().map(|b| b.0).collect())
+                .collect();
+            return (t, d);
+        }
+        let t = self.time.iter().flat_map(|b| [b[0], b[1]]).collect();
+        let d = self
+            .data
+            .iter()
+            .map(|c| {
+                c.iter()
+                    .flat_map(|&(lo, hi, lo_first)| if lo_first { [lo, hi] } else { [hi, lo] })
+                    .collect()
+            })
+            .collect();
+        (t, d)
+    }
+}
+
+/// Merge bucket `b` (later) into `a`: min, max, and which came first.
+fn merge(a: &mut (f64, f64, bool), b: (f64, f64, bool)) {
+    let lo = if b.0 < a.0 { b.0 } else { a.0 };
+    let hi = if b.1 > a.1 { b.1 } else { a.1 };
+    // The extreme that was set later decides the order.
+    let lo_first = match (b.0 < a.0, b.1 > a.1) {
+        (true, false) => false,
+        (false, true) => true,
+        (true, true) => b.2,
+        (false, false) => a.2,
+    };
+    *a = (lo, hi, lo_first);
+}
+
+/// A headline figure accumulated as the samples arrive.
+struct Acc {
+    stats: crate::record::Stats,
+    max_abs: f64,
+    nonzero: u64,
+}
+
+impl Acc {
+    fn add(&mut self, x: f64) {
+        self.stats.add(x);
+        if x.abs() > self.max_abs || x.is_nan() {
+            self.max_abs = x.abs();
+        }
+        if x != 0.0 {
+            self.nonzero += 1;
+        }
+    }
+    fn value(&self, stat: Stat, k: f64) -> f64 {
+        if self.stats.n == 0 {
+            return f64::NAN;
+        }
+        match stat {
+            Stat::Max => k * self.stats.max,
+            Stat::Min => k * self.stats.min,
+            Stat::Mean => k * self.stats.mean,
+            Stat::Std => k.abs() * self.stats.std(),
+            Stat::MaxAbs => k.abs() * self.max_abs,
+            Stat::ShareTrue => self.nonzero as f64 / self.stats.n as f64,
+        }
+    }
+}
+
+/// Keeps what the plots and headlines need, in bounded memory: only those
+/// signals are read; headline statistics are streamed, plot series
+/// decimated.
 struct Keep {
-    /// For each kept signal, its index among all recorded signals.
-    cols: Vec<usize>,
-    time: Vec<f64>,
-    data: Vec<Vec<f64>>,
-    share: Vec<(usize, u64, u64)>,
     signals: Vec<crate::record::Signal>,
     row: Vec<f64>,
+    /// Per headline, the index of its signal in `signals`.
+    head: Vec<usize>,
+    acc: Vec<Acc>,
+    /// Per plot channel, the index of its signal in `signals`.
+    plot: Vec<usize>,
+    series: Decimated,
+    plot_row: Vec<f64>,
+    last_time: Option<f64>,
 }
 
 impl Observer for Keep {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
-        self.time.push(t);
         crate::record::read(sys, &self.signals, &mut self.row)?;
-        for (d, x) in self.data.iter_mut().zip(&self.row) {
-            d.push(*x);
+        for (a, &c) in self.acc.iter_mut().zip(&self.head) {
+            a.add(self.row[c]);
         }
-        for (c, n, on) in self.share.iter_mut() {
-            *n += 1;
-            if self.row[*c] != 0.0 {
-                *on += 1;
-            }
-        }
+        self.plot_row.clear();
+        self.plot_row.extend(self.plot.iter().map(|&c| self.row[c]));
+        self.series.push(t, &self.plot_row);
+        self.last_time = Some(t);
         Ok(())
     }
 }
@@ -86,84 +227,130 @@ pub struct RunOutput {
     pub files: Vec<PathBuf>,
 }
 
-fn display_factor(unit: Option<&str>, si: Option<&str>, md: &crate::fmi::ModelDescription) -> f64 {
-    match unit {
-        Some(u) => crate::units::to_si(1.0, u, si, md)
-            .map(|x| 1.0 / x)
-            .unwrap_or(1.0),
-        None => 1.0,
+/// Remove what an earlier run left in `out` that this run will write
+/// again, so that a run killed midway never leaves old results beside new
+/// ones.
+fn clear_outputs(sc: &Scenario, out: &Path) -> Result<(), String> {
+    let names = crate::scenario::RESERVED_OUTPUTS
+        .iter()
+        .map(|s| s.to_string())
+        .chain([".summary.json.tmp".to_string()])
+        .chain(sc.plots.iter().map(|p| p.file.clone()));
+    for n in names {
+        let p = out.join(n);
+        match std::fs::remove_file(&p) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(format!(
+                    "{}: cannot remove the earlier run's file: {e}",
+                    p.display()
+                ))
+            }
+        }
     }
+    Ok(())
+}
+
+/// Write `summary.json` atomically.
+fn write_summary(out: &Path, summary: &Summary) -> Result<PathBuf, String> {
+    let sp = out.join("summary.json");
+    let tmp = out.join(".summary.json.tmp");
+    std::fs::write(&tmp, serde_json::to_string_pretty(summary).unwrap())
+        .map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, &sp).map_err(|e| format!("{}: {e}", sp.display()))?;
+    Ok(sp)
 }
 
 /// Run a scenario with optional overrides into `out`.
+///
+/// Everything is checked before the first step; what the run computed is
+/// never lost to a later failure: a run that stops early, or whose plots
+/// cannot be written, still writes its `summary.json` with the error.
 pub fn run_scenario(
     sc: &Scenario,
     overrides: &[(String, ValueSpec)],
     out: &Path,
 ) -> Result<RunOutput, String> {
     let t0 = std::time::Instant::now();
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut b = build(sc, overrides)?;
-    let csv_path = out.join("results.csv");
-    let mut csv = CsvRecorder::create(&csv_path, b.signals.clone())?;
-    // Columns needed for plots and headlines (added to the recording if missing).
-    let mut extra = Vec::new();
-    let col_of = |name: &str,
-                  b: &crate::scenario::Built,
-                  extra: &mut Vec<crate::record::Signal>|
-     -> Result<usize, String> {
-        if let Some(i) = b.signals.iter().position(|s| s.column == name) {
+    // Columns needed for plots and headlines, resolved before the run.
+    let mut kept: Vec<crate::record::Signal> = Vec::new();
+    let mut col_of = |name: &str| -> Result<usize, String> {
+        if let Some(i) = kept.iter().position(|s| s.column == name) {
             return Ok(i);
-        }
-        if let Some(i) = extra
-            .iter()
-            .position(|s: &crate::record::Signal| s.column == name)
-        {
-            return Ok(b.signals.len() + i);
         }
         let (i, var) = b
             .lookup(name)
             .map_err(|e| format!("{}: {e}", sc.file.display()))?;
-        extra.push(crate::record::Signal {
+        kept.push(crate::record::Signal {
             slave: i,
             var,
             column: name.to_string(),
         });
-        Ok(b.signals.len() + extra.len() - 1)
+        Ok(kept.len() - 1)
     };
     let mut plot_cols = Vec::new();
     for p in &sc.plots {
         for c in &p.channels {
-            plot_cols.push(col_of(&c.variable, &b, &mut extra)?);
+            plot_cols.push(col_of(&c.variable)?);
         }
     }
     let mut head_cols = Vec::new();
     for h in &sc.headlines {
-        head_cols.push(col_of(&h.variable, &b, &mut extra)?);
+        head_cols.push(col_of(&h.variable)?);
     }
-    let all_signals: Vec<_> = b
-        .signals
-        .iter()
-        .cloned()
-        .chain(extra.iter().cloned())
-        .collect();
-    let mut keep_cols: Vec<usize> = plot_cols.iter().chain(&head_cols).copied().collect();
-    keep_cols.sort();
-    keep_cols.dedup();
-    let share: Vec<(usize, u64, u64)> = sc
-        .headlines
-        .iter()
-        .zip(&head_cols)
-        .filter(|(h, _)| h.stat == "share_true")
-        .map(|(_, c)| (keep_cols.iter().position(|x| x == c).unwrap(), 0, 0))
-        .collect();
+    // Display factors, checked now (a unit that does not fit is an error,
+    // not a figure under the wrong label).
+    let factor =
+        |what: &str, unit: Option<&str>, s: &crate::record::Signal| -> Result<f64, String> {
+            match unit {
+                Some(u) => crate::units::to_si(1.0, u, s.var.unit.as_deref(), &b.fmus[s.slave].md)
+                    .map(|x| 1.0 / x)
+                    .map_err(|e| format!("{}: {what}: {e}", sc.file.display())),
+                None => Ok(1.0),
+            }
+        };
+    let mut head_k = Vec::new();
+    for (h, &c) in sc.headlines.iter().zip(&head_cols) {
+        head_k.push(factor(
+            &format!("headline {}", h.name),
+            h.unit.as_deref(),
+            &kept[c],
+        )?);
+    }
+    let mut plot_k = Vec::new();
+    let mut pc = plot_cols.iter();
+    for p in &sc.plots {
+        for ch in &p.channels {
+            let c = *pc.next().unwrap();
+            plot_k.push(factor(
+                &format!("plot {}: {}", p.file, ch.variable),
+                ch.unit.as_deref(),
+                &kept[c],
+            )?);
+        }
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    clear_outputs(sc, out)?;
+    let csv_path = out.join("results.csv");
+    let mut csv = CsvRecorder::create(&csv_path, b.signals.clone())?;
     let mut keep = Keep {
-        cols: keep_cols.clone(),
-        time: vec![],
-        data: vec![vec![]; keep_cols.len()],
-        share,
-        signals: keep_cols.iter().map(|c| all_signals[*c].clone()).collect(),
+        signals: kept.clone(),
         row: vec![],
+        acc: head_cols
+            .iter()
+            .map(|&c| Acc {
+                stats: crate::record::Stats::new(&kept[c].column),
+                max_abs: 0.0,
+                nonzero: 0,
+            })
+            .collect(),
+        head: head_cols.clone(),
+        series: Decimated::new(plot_cols.len()),
+        plot: plot_cols.clone(),
+        plot_row: vec![],
+        last_time: None,
     };
     let r = run(
         &mut b.system,
@@ -176,7 +363,7 @@ pub fn run_scenario(
         scenario: sc.file.display().to_string(),
         status: "ok".into(),
         error: None,
-        last_time: keep.time.last().copied().unwrap_or(b.stepping.start),
+        last_time: keep.last_time.unwrap_or(b.stepping.start),
         samples: csv.rows,
         signals: csv
             .stats
@@ -193,50 +380,18 @@ pub fn run_scenario(
             RunError::Observer(o) => format!("recording: {o}"),
         });
     }
-    // Headlines.
-    let series = |c: usize| -> Option<&Vec<f64>> {
-        keep.cols
-            .iter()
-            .position(|x| *x == c)
-            .map(|k| &keep.data[k])
-    };
-    let mut share_it = keep.share.iter();
-    for (h, &c) in sc.headlines.iter().zip(&head_cols) {
-        let s = &all_signals[c];
-        let md = &b.fmus[s.slave].md;
-        let k = display_factor(h.unit.as_deref(), s.var.unit.as_deref(), md);
-        let v = if h.stat == "share_true" {
-            let (_, n, on) = share_it.next().unwrap();
-            if *n > 0 {
-                *on as f64 / *n as f64
-            } else {
-                0.0
-            }
-        } else {
-            let d = series(c).cloned().unwrap_or_default();
-            let n = d.len().max(1) as f64;
-            let mean = d.iter().sum::<f64>() / n;
-            k * match h.stat.as_str() {
-                "max" => d.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-                "min" => d.iter().cloned().fold(f64::INFINITY, f64::min),
-                "mean" => mean,
-                "std" => (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt(),
-                "max_abs" => d.iter().map(|x| x.abs()).fold(0.0, f64::max),
-                other => return Err(format!("{}: headline {}: stat {other:?}; expected max, min, mean, std, max_abs or share_true", sc.file.display(), h.name)),
-            }
-        };
-        summary.headline.insert(h.name.clone(), v);
+    for ((h, a), k) in sc.headlines.iter().zip(&keep.acc).zip(&head_k) {
+        summary.headline.insert(h.name.clone(), a.value(h.stat, *k));
     }
     let mut files = vec![csv_path];
-    // Plots.
-    let mut pc = plot_cols.iter();
+    // Plots: a failure is reported in the summary, which is written anyway.
+    let (time, data) = keep.series.series();
+    let mut k = 0;
     for p in &sc.plots {
         let mut chans = Vec::new();
         for ch in &p.channels {
-            let c = *pc.next().unwrap();
-            let s = &all_signals[c];
-            let md = &b.fmus[s.slave].md;
-            let k = display_factor(ch.unit.as_deref(), s.var.unit.as_deref(), md);
+            let s = &kept[plot_cols[k]];
+            let f = plot_k[k];
             chans.push(Channel {
                 label: ch.label.clone().unwrap_or_else(|| ch.variable.clone()),
                 unit: ch
@@ -244,26 +399,23 @@ pub fn run_scenario(
                     .clone()
                     .or_else(|| s.var.unit.clone())
                     .unwrap_or_default(),
-                values: series(c)
-                    .map(|d| d.iter().map(|x| x * k).collect())
-                    .unwrap_or_default(),
+                values: data[k].iter().map(|x| x * f).collect(),
             });
+            k += 1;
         }
-        let svg = stacked_svg(
-            p.title.as_deref().unwrap_or(&sc.description),
-            &keep.time,
-            &chans,
-        );
+        let svg = stacked_svg(p.title.as_deref().unwrap_or(&sc.description), &time, &chans);
         let path = out.join(&p.file);
-        std::fs::write(&path, svg).map_err(|e| format!("{}: {e}", path.display()))?;
-        files.push(path);
+        match std::fs::write(&path, svg) {
+            Ok(()) => files.push(path),
+            Err(e) => {
+                if summary.error.is_none() {
+                    summary.status = "error".into();
+                    summary.error = Some(format!("{}: cannot write the plot: {e}", path.display()));
+                }
+            }
+        }
     }
     summary.wall_time = t0.elapsed().as_secs_f64();
-    let sp = out.join("summary.json");
-    let tmp = out.join(".summary.json.tmp");
-    std::fs::write(&tmp, serde_json::to_string_pretty(&summary).unwrap())
-        .map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, &sp).map_err(|e| format!("{}: {e}", sp.display()))?;
-    files.push(sp);
+    files.push(write_summary(out, &summary)?);
     Ok(RunOutput { summary, files })
 }

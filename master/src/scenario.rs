@@ -27,6 +27,16 @@ pub enum ValueSpec {
 }
 
 impl ValueSpec {
+    /// The value as a person wrote it, for messages.
+    pub fn describe(&self) -> String {
+        match self {
+            ValueSpec::Num(x, None) => format!("the number {x}"),
+            ValueSpec::Num(x, Some(u)) => format!("the value \"{x} {u}\""),
+            ValueSpec::Bool(b) => format!("the Boolean {b}"),
+            ValueSpec::Text(t) => format!("the text {t:?}"),
+        }
+    }
+
     /// From a TOML value.
     pub fn from_toml(v: &toml::Value) -> Result<ValueSpec, String> {
         match v {
@@ -116,7 +126,7 @@ struct ScenarioToml {
     start: Option<f64>,
     stop: f64,
     base_step: Option<f64>,
-    method: Option<String>,
+    method: Option<MethodSpec>,
     order: Option<Vec<String>>,
     /// An SSP file (.ssd or .ssp) holding the system instead of [[instance]].
     system: Option<String>,
@@ -138,6 +148,35 @@ struct ScenarioToml {
     headline: Vec<HeadlineSpec>,
 }
 
+/// The coupling method as a scenario names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub enum MethodSpec {
+    /// "jacobi": all instances step at once, then exchange.
+    #[serde(rename = "jacobi")]
+    Jacobi,
+    /// "gauss-seidel": one after another in `order`.
+    #[serde(rename = "gauss-seidel", alias = "gauss_seidel")]
+    GaussSeidel,
+}
+
+/// The statistic a headline figure takes of its signal's samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stat {
+    /// Largest value.
+    Max,
+    /// Smallest value.
+    Min,
+    /// Mean.
+    Mean,
+    /// Standard deviation (population).
+    Std,
+    /// Largest absolute value.
+    MaxAbs,
+    /// Fraction of samples that are not 0 (for Booleans: share of time true).
+    ShareTrue,
+}
+
 /// A headline figure for the summary.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -146,8 +185,8 @@ pub struct HeadlineSpec {
     pub name: String,
     /// "instance.variable".
     pub variable: String,
-    /// max | mean | min | std | share_true (fraction of samples ≠ 0).
-    pub stat: String,
+    /// The statistic: max, min, mean, std, max_abs or share_true.
+    pub stat: Stat,
     /// Display unit.
     pub unit: Option<String>,
 }
@@ -191,12 +230,15 @@ pub struct SystemSpec {
 pub struct Scenario {
     /// The file.
     pub file: PathBuf,
+    /// Every file the scenario was read from: the scenario itself and the
+    /// SSP system file it names (the FMUs are in `system.instances`).
+    pub sources: Vec<PathBuf>,
     /// Description.
     pub description: String,
     /// The system.
     pub system: SystemSpec,
-    /// Method: "jacobi" or "gauss-seidel".
-    pub method: String,
+    /// Coupling method.
+    pub method: MethodSpec,
     /// Gauss–Seidel order (instance names).
     pub order: Vec<String>,
     /// Extra values by "instance.variable".
@@ -218,6 +260,44 @@ fn rel(base: &Path, p: &str) -> PathBuf {
     } else {
         base.parent().unwrap_or(Path::new(".")).join(q)
     }
+}
+
+/// Names the run writes itself; a plot may not take them.
+pub const RESERVED_OUTPUTS: &[&str] = &["results.csv", "summary.json"];
+
+/// A plot's `file` is a plain `.svg` file name inside the output folder:
+/// no folder part, no `..`, not absolute, not hidden, not one of the
+/// run's own files, not used twice.
+pub fn check_plot_files(plots: &[PlotSpec]) -> Result<(), String> {
+    let mut seen: Vec<&str> = Vec::new();
+    for p in plots {
+        let name = p.file.as_str();
+        let plain = !name.is_empty()
+            && !name.starts_with('.')
+            && !name.contains(['/', '\\', '\0'])
+            && Path::new(name).file_name().is_some_and(|n| n == name);
+        if !plain {
+            return Err(format!(
+                "plot file {name:?} must be a plain file name inside the output folder (no folders, no \"..\", not absolute, not hidden)"
+            ));
+        }
+        if !name.ends_with(".svg") {
+            return Err(format!("plot file {name:?} must end in .svg"));
+        }
+        if RESERVED_OUTPUTS
+            .iter()
+            .any(|r| r.eq_ignore_ascii_case(name))
+        {
+            return Err(format!(
+                "plot file {name:?} would overwrite the run's own {name}"
+            ));
+        }
+        if seen.iter().any(|s| s.eq_ignore_ascii_case(name)) {
+            return Err(format!("plot file {name:?} is used by two plots"));
+        }
+        seen.push(name);
+    }
+    Ok(())
 }
 
 fn values_of(
@@ -242,9 +322,10 @@ impl Scenario {
             let system = crate::ssp::read(path)?;
             return Ok(Scenario {
                 file: path.to_path_buf(),
+                sources: vec![path.to_path_buf()],
                 description: String::new(),
                 system,
-                method: "jacobi".into(),
+                method: MethodSpec::Jacobi,
                 order: vec![],
                 values: vec![],
                 events: vec![],
@@ -329,6 +410,7 @@ impl Scenario {
         if t.connect_by_name.is_some() {
             system.connect_by_name = t.connect_by_name.unwrap_or(false);
         }
+        check_plot_files(&t.plot).map_err(|e| format!("{f}: {e}"))?;
         let mut events = Vec::new();
         for e in &t.event {
             for (k, v) in &e.set {
@@ -340,11 +422,16 @@ impl Scenario {
                 ));
             }
         }
+        let mut sources = vec![path.to_path_buf()];
+        if let Some(s) = &t.system {
+            sources.push(rel(path, s));
+        }
         Ok(Scenario {
             file: path.to_path_buf(),
+            sources,
             description: t.description.unwrap_or_default(),
             system,
-            method: t.method.unwrap_or_else(|| "jacobi".into()),
+            method: t.method.unwrap_or(MethodSpec::Jacobi),
             order: t.order.unwrap_or_default(),
             values: values_of(&t.values, &f)?,
             events,
@@ -403,16 +490,41 @@ fn lookup(names: &[String], fmus: &[Arc<Fmu>], full: &str) -> Result<(usize, Var
     }
 }
 
+/// The largest number of base ticks a run may have: times stay exact in
+/// f64 (2^53) and tick·base_ns fits in u64 nanoseconds.
+const MAX_TICKS: f64 = 9_007_199_254_740_992.0;
+
 fn to_value(spec: &ValueSpec, var: &VarInfo, fmu: &Fmu, what: &str) -> Result<Value, String> {
     let ctx = |m: String| format!("{what}: {m}");
+    let kind = var.ty.name();
     match (var.ty, spec) {
-        (VarType::String, ValueSpec::Text(s)) => Ok(Value::String(s.clone())),
+        (VarType::String, ValueSpec::Text(s)) => {
+            if s.contains('\0') {
+                return Err(ctx(format!(
+                    "the text {s:?} holds a NUL character, which a C string cannot carry"
+                )));
+            }
+            Ok(Value::String(s.clone()))
+        }
         (VarType::String, ValueSpec::Num(x, None)) => Ok(Value::String(format!("{x}"))),
         (VarType::Boolean, ValueSpec::Bool(b)) => Ok(Value::Boolean(*b)),
         (VarType::Boolean, ValueSpec::Num(x, None)) if *x == 0.0 || *x == 1.0 => {
             Ok(Value::Boolean(*x != 0.0))
         }
-        (VarType::Integer | VarType::Enumeration, ValueSpec::Num(x, None)) if x.fract() == 0.0 => {
+        (VarType::Integer | VarType::Enumeration, ValueSpec::Num(x, None)) => {
+            if x.fract() != 0.0 || !x.is_finite() {
+                return Err(ctx(format!(
+                    "{x} is not a whole number; {} is an {kind} variable",
+                    var.name
+                )));
+            }
+            if *x < i32::MIN as f64 || *x > i32::MAX as f64 {
+                return Err(ctx(format!(
+                    "{x} is outside the range of an FMI {kind} ({} to {})",
+                    i32::MIN,
+                    i32::MAX
+                )));
+            }
             Ok(Value::Integer(*x as i32))
         }
         (VarType::Real, ValueSpec::Num(x, u)) => {
@@ -422,19 +534,21 @@ fn to_value(spec: &ValueSpec, var: &VarInfo, fmu: &Fmu, what: &str) -> Result<Va
             };
             Ok(Value::Real(si))
         }
-        (t, s) => Err(ctx(format!("{s:?} does not fit a {t:?} variable"))),
+        (_, s) => Err(ctx(format!(
+            "{} does not fit {} variable {}",
+            s.describe(),
+            var.ty.article_name(),
+            var.name
+        ))),
     }
 }
 
-/// Load the FMUs, instantiate, wire and check everything.
-pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, String> {
+/// Step 1 of [`build`]: load each instance's FMU (each file once).
+pub fn load_fmus(sc: &Scenario) -> Result<Vec<Arc<Fmu>>, String> {
     let f = sc.file.display().to_string();
-    let sys = &sc.system;
     let mut cache: BTreeMap<PathBuf, Arc<Fmu>> = BTreeMap::new();
     let mut fmus = Vec::new();
-    let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
-    let names: Vec<String> = sys.instances.iter().map(|i| i.name.clone()).collect();
-    for i in &sys.instances {
+    for i in &sc.system.instances {
         let fmu = match cache.get(&i.fmu) {
             Some(x) => x.clone(),
             None => {
@@ -445,56 +559,171 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
                 x
             }
         };
-        let s = FmuSlave::new(fmu.clone(), &i.name, i.rollback)
-            .map_err(|e| format!("{f}: instance {}: {e}", i.name))?;
-        slaves.push(Box::new(s));
         fmus.push(fmu);
     }
-    // Values: per instance, then scenario-wide, then overrides (campaigns).
-    let mut start_values = Vec::new();
+    Ok(fmus)
+}
+
+/// A scenario checked against its FMUs, before anything is instantiated:
+/// every value, connection, time, event and recorded signal resolved.
+pub struct Resolved {
+    /// Start values (instance, variable, value).
+    pub start_values: Vec<(usize, VarInfo, Value)>,
+    /// Connections.
+    pub connections: Vec<Connection>,
+    /// Stepping.
+    pub stepping: Stepping,
+    /// Events.
+    pub events: Vec<Event>,
+    /// Recorded signals.
+    pub signals: Vec<Signal>,
+    /// Recording interval in base ticks.
+    pub interval: u64,
+    /// Instance names.
+    pub names: Vec<String>,
+}
+
+/// Step 2 of [`build`]: check the scenario with `overrides` against the
+/// loaded FMUs. Everything that can be wrong in a scenario fails here,
+/// before the first step.
+pub fn resolve(
+    sc: &Scenario,
+    overrides: &[(String, ValueSpec)],
+    fmus: &[Arc<Fmu>],
+) -> Result<Resolved, String> {
+    let f = sc.file.display().to_string();
+    let names: Vec<String> = sc.system.instances.iter().map(|i| i.name.clone()).collect();
+    let start_values =
+        resolve_values(sc, overrides, &names, fmus).map_err(|e| format!("{f}: {e}"))?;
+    let connections = resolve_connections(sc, &names, fmus).map_err(|e| format!("{f}: {e}"))?;
+    let stepping = resolve_stepping(sc, &names).map_err(|e| format!("{f}: {e}"))?;
+    let events = resolve_events(sc, &names, fmus, &stepping, &connections)
+        .map_err(|e| format!("{f}: {e}"))?;
+    let signals = resolve_signals(sc, &names, fmus).map_err(|e| format!("{f}: record: {e}"))?;
+    let interval = match sc.record.interval {
+        None => 1,
+        Some(x) => {
+            let m = x * 1e9 / stepping.base_ns as f64;
+            if !(x.is_finite() && m >= 0.5 && (m - m.round()).abs() <= 1e-6) {
+                return Err(format!(
+                    "{f}: record.interval = {x} s must be a positive whole multiple of base_step = {} s",
+                    sc.system.base_step
+                ));
+            }
+            m.round() as u64
+        }
+    };
+    Ok(Resolved {
+        start_values,
+        connections,
+        stepping,
+        events,
+        signals,
+        interval,
+        names,
+    })
+}
+
+/// Values: per instance, then scenario-wide, then overrides (campaigns).
+fn resolve_values(
+    sc: &Scenario,
+    overrides: &[(String, ValueSpec)],
+    names: &[String],
+    fmus: &[Arc<Fmu>],
+) -> Result<Vec<(usize, VarInfo, Value)>, String> {
     let mut all: Vec<(String, ValueSpec)> = Vec::new();
-    for i in &sys.instances {
+    for i in &sc.system.instances {
         for (k, v) in &i.values {
             all.push((format!("{}.{k}", i.name), v.clone()));
         }
     }
     all.extend(sc.values.iter().cloned());
     all.extend(overrides.iter().cloned());
+    let mut start_values = Vec::new();
     for (k, v) in &all {
-        let (i, var) = lookup(&names, &fmus, k).map_err(|e| format!("{f}: {e}"))?;
+        let (i, var) = lookup(names, fmus, k)?;
         if !matches!(var.causality.as_str(), "parameter" | "input") {
             return Err(format!(
-                "{f}: {k} is a {} variable; only parameters and inputs can be given values",
+                "{k} is an {} variable; only parameters and inputs can be given values",
                 var.causality
             ));
         }
-        let val = to_value(v, &var, &fmus[i], &format!("{f}: {k}"))?;
+        let val = to_value(v, &var, &fmus[i], k)?;
         start_values.push((i, var, val));
     }
-    // Connections.
+    Ok(start_values)
+}
+
+/// Connections: explicit ones and, with `connect_by_name`, outputs to
+/// inputs of the same name; each checked for causality, type and unit.
+fn resolve_connections(
+    sc: &Scenario,
+    names: &[String],
+    fmus: &[Arc<Fmu>],
+) -> Result<Vec<Connection>, String> {
     let mut connections = Vec::new();
-    for (fi, fv, ti, tv) in &sys.connections {
-        let (a, av) = lookup(&names, &fmus, &format!("{fi}.{fv}"))
-            .map_err(|e| format!("{f}: connection: {e}"))?;
-        let (b, bv) = lookup(&names, &fmus, &format!("{ti}.{tv}"))
-            .map_err(|e| format!("{f}: connection: {e}"))?;
+    let mut add = |a: usize, av: VarInfo, b: usize, bv: VarInfo| -> Result<(), String> {
+        let what = format!(
+            "connection {}.{} -> {}.{}",
+            names[a], av.name, names[b], bv.name
+        );
         if av.causality != "output" || bv.causality != "input" {
-            return Err(format!("{f}: connection {fi}.{fv} -> {ti}.{tv} must go from an output to an input (it goes from {} to {})", av.causality, bv.causality));
+            return Err(format!(
+                "{what} must go from an output to an input (it goes from an {} to an {})",
+                av.causality, bv.causality
+            ));
         }
+        let compatible = av.ty == bv.ty
+            || matches!(
+                (av.ty, bv.ty),
+                (VarType::Integer, VarType::Enumeration) | (VarType::Enumeration, VarType::Integer)
+            );
+        if !compatible {
+            return Err(format!(
+                "{what}: {} {} cannot feed {} {} (SSP and libcosim connect only variables of one type)",
+                av.ty.article_name(),
+                av.name,
+                bv.ty.article_name(),
+                bv.name
+            ));
+        }
+        let convert = if av.ty == VarType::Real {
+            units::connection_conversion(
+                av.unit.as_deref(),
+                &fmus[a].md,
+                bv.unit.as_deref(),
+                &fmus[b].md,
+            )
+            .map_err(|e| format!("{what}: {e}"))?
+        } else {
+            None
+        };
         connections.push(Connection {
             from: a,
             from_var: av,
             to: b,
             to_var: bv,
+            convert,
         });
+        Ok(())
+    };
+    for (fi, fv, ti, tv) in &sc.system.connections {
+        let (a, av) =
+            lookup(names, fmus, &format!("{fi}.{fv}")).map_err(|e| format!("connection: {e}"))?;
+        let (b, bv) =
+            lookup(names, fmus, &format!("{ti}.{tv}")).map_err(|e| format!("connection: {e}"))?;
+        add(a, av, b, bv)?;
     }
-    if sys.connect_by_name {
+    let explicit: Vec<(usize, String)> = sc
+        .system
+        .connections
+        .iter()
+        .filter_map(|(_, _, ti, tv)| names.iter().position(|n| n == ti).map(|b| (b, tv.clone())))
+        .collect();
+    if sc.system.connect_by_name {
         for (b, fb) in fmus.iter().enumerate() {
             for inp in fb.md.variables.iter().filter(|v| v.causality == "input") {
-                if connections
-                    .iter()
-                    .any(|c| c.to == b && c.to_var.name == inp.name)
-                {
+                if explicit.iter().any(|(t, n)| *t == b && *n == inp.name) {
                     continue;
                 }
                 let src: Vec<usize> = (0..fmus.len())
@@ -507,16 +736,11 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
                     })
                     .collect();
                 if src.len() > 1 {
-                    return Err(format!("{f}: connect_by_name: input {}.{} has several sources ({}); connect it explicitly", names[b], inp.name, src.iter().map(|a| names[*a].clone()).collect::<Vec<_>>().join(", ")));
+                    return Err(format!("connect_by_name: input {}.{} has several sources ({}); connect it explicitly", names[b], inp.name, src.iter().map(|a| names[*a].clone()).collect::<Vec<_>>().join(", ")));
                 }
                 if let Some(&a) = src.first() {
                     let av = VarInfo::from(fmus[a].md.variable(&inp.name).unwrap());
-                    connections.push(Connection {
-                        from: a,
-                        from_var: av,
-                        to: b,
-                        to_var: VarInfo::from(inp),
-                    });
+                    add(a, av, b, VarInfo::from(inp))?;
                 }
             }
         }
@@ -527,89 +751,163 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
             .any(|d| d.to == c.to && d.to_var.vr == c.to_var.vr && d.to_var.ty == c.to_var.ty)
         {
             return Err(format!(
-                "{f}: input {}.{} is connected twice",
+                "input {}.{} is connected twice",
                 names[c.to], c.to_var.name
             ));
         }
     }
-    // Stepping.
+    Ok(connections)
+}
+
+/// Times: finite, positive where they must be, on the nanosecond grid,
+/// representable as an integer tick count; every instance's step divides
+/// the span; the coupling method and its order.
+fn resolve_stepping(sc: &Scenario, names: &[String]) -> Result<Stepping, String> {
+    let sys = &sc.system;
     let base_ns = (sys.base_step * 1e9).round();
-    if base_ns.is_nan()
-        || base_ns < 1.0
-        || ((base_ns / 1e9) - sys.base_step).abs() > 1e-12 * sys.base_step.max(1.0)
+    if !(sys.base_step.is_finite()
+        && base_ns >= 1.0
+        && base_ns < MAX_TICKS
+        && ((base_ns / 1e9) - sys.base_step).abs() <= 1e-12 * sys.base_step.max(1.0))
     {
         return Err(format!(
-            "{f}: base_step = {} s must be a positive whole number of nanoseconds",
+            "base_step = {} s must be a positive, finite whole number of nanoseconds",
             sys.base_step
         ));
     }
-    let base_ns = base_ns as u64;
-    let span = (sys.stop - sys.start) * 1e9 / base_ns as f64;
+    if !sys.start.is_finite() {
+        return Err(format!("start = {} s must be a finite number", sys.start));
+    }
+    let span = (sys.stop - sys.start) * 1e9 / base_ns;
     let ticks = span.round();
-    if sys.stop.is_nan() || sys.stop <= sys.start || (span - ticks).abs() > 1e-6 {
+    if !(sys.stop.is_finite() && sys.stop > sys.start) {
         return Err(format!(
-            "{f}: stop - start = {} s must be a positive whole multiple of base_step = {} s",
+            "stop = {} s must be a finite time after start = {} s",
+            sys.stop, sys.start
+        ));
+    }
+    if !(ticks < MAX_TICKS) || ticks * base_ns >= u64::MAX as f64 {
+        return Err(format!(
+            "stop - start = {} s is {ticks:e} base steps of {} s, more than a run can count exactly ({MAX_TICKS:e})",
             sys.stop - sys.start,
             sys.base_step
         ));
     }
-    let ratios: Vec<u64> = sys.instances.iter().map(|i| i.step.max(1)).collect();
-    let method = match sc.method.as_str() {
-        "jacobi" => Method::Jacobi,
-        "gauss-seidel" | "gauss_seidel" => {
-            let mut order = Vec::new();
+    if !((span - ticks).abs() <= 1e-6) || ticks < 1.0 {
+        return Err(format!(
+            "stop - start = {} s must be a positive whole multiple of base_step = {} s",
+            sys.stop - sys.start,
+            sys.base_step
+        ));
+    }
+    let ticks = ticks as u64;
+    let mut ratios = Vec::new();
+    for i in &sys.instances {
+        if i.step == 0 {
+            return Err(format!(
+                "instance {}: step = 0; it must be a whole number of base steps, at least 1",
+                i.name
+            ));
+        }
+        if ticks % i.step != 0 {
+            return Err(format!(
+                "instance {}: its step ({} × base_step = {} s) does not divide stop - start = {} s ({ticks} base steps); choose a stop time that is a multiple of it",
+                i.name,
+                i.step,
+                i.step as f64 * base_ns / 1e9,
+                sys.stop - sys.start
+            ));
+        }
+        ratios.push(i.step);
+    }
+    let method = match sc.method {
+        MethodSpec::Jacobi => {
+            if !sc.order.is_empty() {
+                return Err("order is given but method is jacobi (all instances step at once); remove order or set method = \"gauss-seidel\"".into());
+            }
+            Method::Jacobi
+        }
+        MethodSpec::GaussSeidel => {
             let names_in = if sc.order.is_empty() {
-                names.clone()
+                names.to_vec()
             } else {
                 sc.order.clone()
             };
+            let mut order = Vec::new();
             for n in &names_in {
                 let i = names.iter().position(|x| x == n).ok_or_else(|| {
                     format!(
-                        "{f}: order: unknown instance {n:?}; instances: {}",
+                        "order: unknown instance {n:?}; instances: {}",
                         names.join(", ")
                     )
                 })?;
+                if order.contains(&i) {
+                    return Err(format!("order names instance {n:?} twice"));
+                }
                 order.push(i);
             }
             if order.len() != names.len() {
                 return Err(format!(
-                    "{f}: order must name every instance once ({})",
+                    "order must name every instance once ({})",
                     names.join(", ")
                 ));
             }
             Method::GaussSeidel(order)
         }
-        m => {
-            return Err(format!(
-                "{f}: method = {m:?}; expected \"jacobi\" or \"gauss-seidel\""
-            ))
-        }
     };
-    let stepping = Stepping {
+    Ok(Stepping {
         start: sys.start,
-        base_ns,
-        ticks: ticks as u64,
+        base_ns: base_ns as u64,
+        ticks,
         ratios,
         method,
-    };
-    // Events.
+    })
+}
+
+/// Events: on the base grid, within the run, on a variable that can
+/// change during a run and that no connection overwrites.
+fn resolve_events(
+    sc: &Scenario,
+    names: &[String],
+    fmus: &[Arc<Fmu>],
+    st: &Stepping,
+    connections: &[Connection],
+) -> Result<Vec<Event>, String> {
     let mut events = Vec::new();
     for (t, k, v) in &sc.events {
-        let (i, var) = lookup(&names, &fmus, k).map_err(|e| format!("{f}: event at {t} s: {e}"))?;
+        let ctx = format!("event at {t} s");
+        if !t.is_finite() || *t < st.start || *t > st.stop() {
+            return Err(format!(
+                "{ctx}: the time must be a finite time from start = {} s to stop = {} s",
+                st.start,
+                st.stop()
+            ));
+        }
+        let (i, var) = lookup(names, fmus, k).map_err(|e| format!("{ctx}: {e}"))?;
         let tunable = var.causality == "input"
             || (var.causality == "parameter" && var.variability == "tunable");
         if !tunable {
-            return Err(format!("{f}: event at {t} s: {k} is {} {}; only inputs and tunable parameters can change during a run", var.causality, var.variability));
-        }
-        let m = (t - sys.start) * 1e9 / base_ns as f64;
-        if (m - m.round()).abs() > 1e-6 || m < 0.0 {
             return Err(format!(
-                "{f}: event at {t} s is not on the base step grid ({} s)",
-                sys.base_step
+                "{ctx}: {k} is {} {}; only inputs and tunable parameters can change during a run",
+                var.causality, var.variability
             ));
         }
-        let value = to_value(v, &var, &fmus[i], &format!("{f}: event at {t} s: {k}"))?;
+        if connections
+            .iter()
+            .any(|c| c.to == i && c.to_var.vr == var.vr && c.to_var.ty == var.ty)
+        {
+            return Err(format!(
+                "{ctx}: {k} is connected to an output, which sets it before every step; the event would have no effect"
+            ));
+        }
+        let m = (t - st.start) * 1e9 / st.base_ns as f64;
+        if (m - m.round()).abs() > 1e-6 {
+            return Err(format!(
+                "{ctx} is not on the base step grid ({} s)",
+                st.base()
+            ));
+        }
+        let value = to_value(v, &var, &fmus[i], &format!("{ctx}: {k}"))?;
         events.push(Event {
             tick: m.round() as u64,
             slave: i,
@@ -617,12 +915,25 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
             value,
         });
     }
-    // Recording.
+    Ok(events)
+}
+
+/// Recorded signals: the listed variables, or every non-String output.
+fn resolve_signals(
+    sc: &Scenario,
+    names: &[String],
+    fmus: &[Arc<Fmu>],
+) -> Result<Vec<Signal>, String> {
     let mut signals = Vec::new();
     match &sc.record.variables {
         Some(vs) => {
             for k in vs {
-                let (i, var) = lookup(&names, &fmus, k).map_err(|e| format!("{f}: record: {e}"))?;
+                let (i, var) = lookup(names, fmus, k)?;
+                if var.ty == VarType::String {
+                    return Err(format!(
+                        "{k} is a String variable; results.csv records numbers (Real, Integer, Boolean)"
+                    ));
+                }
                 signals.push(Signal {
                     slave: i,
                     var,
@@ -647,31 +958,37 @@ pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, 
             }
         }
     }
-    let interval = match sc.record.interval {
-        None => 1,
-        Some(x) => {
-            let m = x * 1e9 / base_ns as f64;
-            if (m - m.round()).abs() > 1e-6 || m < 0.5 {
-                return Err(format!(
-                    "{f}: record.interval = {x} s must be a whole multiple of base_step = {} s",
-                    sys.base_step
-                ));
-            }
-            m.round() as u64
-        }
-    };
+    Ok(signals)
+}
+
+/// Load the FMUs, check everything ([`resolve`]), then instantiate.
+pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, String> {
+    let fmus = load_fmus(sc)?;
+    let r = resolve(sc, overrides, &fmus)?;
+    instantiate(sc, r, fmus)
+}
+
+/// Step 3 of [`build`]: one slave per instance.
+pub fn instantiate(sc: &Scenario, r: Resolved, fmus: Vec<Arc<Fmu>>) -> Result<Built, String> {
+    let f = sc.file.display().to_string();
+    let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
+    for (i, fmu) in sc.system.instances.iter().zip(&fmus) {
+        let s = FmuSlave::new(fmu.clone(), &i.name, i.rollback)
+            .map_err(|e| format!("{f}: instance {}: {e}", i.name))?;
+        slaves.push(Box::new(s));
+    }
     Ok(Built {
         system: System {
             slaves,
-            connections,
-            start_values,
+            connections: r.connections,
+            start_values: r.start_values,
             fresh: vec![],
         },
-        stepping,
-        events,
-        signals,
-        interval,
+        stepping: r.stepping,
+        events: r.events,
+        signals: r.signals,
+        interval: r.interval,
         fmus,
-        names,
+        names: r.names,
     })
 }

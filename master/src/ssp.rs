@@ -96,6 +96,14 @@ fn parse(text: &str, ssd: &Path, f: &str) -> Result<SystemSpec, String> {
     let mut instances = Vec::new();
     for c in children(elements, "Component") {
         let name = attr(c, "name", f)?.to_string();
+        if name.is_empty() || name.contains('.') {
+            return Err(format!(
+                "{f}: component name {name:?} must be non-empty and contain no '.' (variables are named \"component.variable\")"
+            ));
+        }
+        if instances.iter().any(|x: &InstanceSpec| x.name == name) {
+            return Err(format!("{f}: component name {name:?} is used twice"));
+        }
         let source = attr(c, "source", f)?;
         let fmu = ssd.parent().unwrap_or(Path::new(".")).join(source);
         let mut values = Vec::new();
@@ -128,7 +136,7 @@ fn parse(text: &str, ssd: &Path, f: &str) -> Result<SystemSpec, String> {
         {
             let s = num(attr(h, "value", f)?, f, "StepSizeHint")?;
             let r = s / base;
-            if (r - r.round()).abs() > 1e-6 || r < 0.5 {
+            if !(s.is_finite() && r >= 0.5 && (r - r.round()).abs() <= 1e-6) {
                 return Err(format!("{f}: component {name}: StepSizeHint {s} is not a whole multiple of the base step {base}"));
             }
             step = r.round() as u64;

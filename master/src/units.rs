@@ -26,6 +26,85 @@ const BUILTIN: &[(&str, &str, f64)] = &[
     ("%", "1", 0.01),
 ];
 
+/// SI units (and the built-in display units above) by name: exponents of
+/// kg, m, s, A, K, mol, cd, rad and the factor to the SI base units. Used
+/// to decide whether a connection between two units converts.
+fn known_unit(name: &str) -> Option<([i32; 8], f64)> {
+    const SI: &[(&str, [i32; 8])] = &[
+        ("1", [0; 8]),
+        ("kg", [1, 0, 0, 0, 0, 0, 0, 0]),
+        ("m", [0, 1, 0, 0, 0, 0, 0, 0]),
+        ("s", [0, 0, 1, 0, 0, 0, 0, 0]),
+        ("A", [0, 0, 0, 1, 0, 0, 0, 0]),
+        ("K", [0, 0, 0, 0, 1, 0, 0, 0]),
+        ("rad", [0, 0, 0, 0, 0, 0, 0, 1]),
+        ("m/s", [0, 1, -1, 0, 0, 0, 0, 0]),
+        ("m/s2", [0, 1, -2, 0, 0, 0, 0, 0]),
+        ("rad/s", [0, 0, -1, 0, 0, 0, 0, 1]),
+        ("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1]),
+        ("Hz", [0, 0, -1, 0, 0, 0, 0, 0]),
+        ("N", [1, 1, -2, 0, 0, 0, 0, 0]),
+        ("N.m", [1, 2, -2, 0, 0, 0, 0, 0]),
+        ("J", [1, 2, -2, 0, 0, 0, 0, 0]),
+        ("W", [1, 2, -3, 0, 0, 0, 0, 0]),
+        ("Pa", [1, -1, -2, 0, 0, 0, 0, 0]),
+        ("N/m", [1, 0, -2, 0, 0, 0, 0, 0]),
+        ("N.s/m", [1, 0, -1, 0, 0, 0, 0, 0]),
+        ("kg/m3", [1, -3, 0, 0, 0, 0, 0, 0]),
+    ];
+    if let Some((_, e)) = SI.iter().find(|(n, _)| *n == name) {
+        return Some((*e, 1.0));
+    }
+    let (_, base, f) = BUILTIN.iter().find(|(n, _, _)| *n == name)?;
+    let (e, g) = known_unit(base)?;
+    Some((e, f * g))
+}
+
+/// A unit as (exponents, factor, offset) to SI base units: from the model
+/// description's `<BaseUnit>` if it has one, else from the built-in table.
+fn base_of(unit: &str, md: &ModelDescription) -> Option<([i32; 8], f64, f64)> {
+    if let Some(b) = md.units.get(unit).and_then(|d| d.base) {
+        return Some(b);
+    }
+    known_unit(unit).map(|(e, f)| (e, f, 0.0))
+}
+
+/// How a value travels over a connection from a variable in `from` (of
+/// the FMU `fm`) to one in `to` (of `tm`): `None` when no conversion is
+/// needed (same unit, or a side without a declared unit), `Some((a, b))`
+/// for `to = a·from + b`, or an error when the units measure different
+/// quantities or cannot be compared.
+pub fn connection_conversion(
+    from: Option<&str>,
+    fm: &ModelDescription,
+    to: Option<&str>,
+    tm: &ModelDescription,
+) -> Result<Option<(f64, f64)>, String> {
+    let (Some(fu), Some(tu)) = (from, to) else {
+        return Ok(None);
+    };
+    if fu == tu {
+        return Ok(None);
+    }
+    let (Some((fe, ff, fo)), Some((te, tf, to))) = (base_of(fu, fm), base_of(tu, tm)) else {
+        return Err(format!(
+            "cannot tell whether unit {fu} converts to unit {tu} (neither the model descriptions' BaseUnit nor the built-in table defines both)"
+        ));
+    };
+    if fe != te {
+        return Err(format!(
+            "unit {fu} does not convert to unit {tu}: they measure different quantities"
+        ));
+    }
+    let a = ff / tf;
+    let b = (fo - to) / tf;
+    if a == 1.0 && b == 0.0 {
+        Ok(None)
+    } else {
+        Ok(Some((a, b)))
+    }
+}
+
 /// Split "45 kt" into (45, Some("kt")); a bare number has no unit.
 pub fn split(text: &str) -> Result<(f64, Option<String>), String> {
     let t = text.trim();
@@ -132,5 +211,45 @@ mod tests {
             "{e}"
         );
         assert!(split("fast").is_err());
+    }
+
+    #[test]
+    fn connections_convert_compatible_units_and_refuse_others() {
+        let md = md();
+        // kt -> m/s by the built-in table, m/s -> kt back.
+        let (a, b) = connection_conversion(Some("kt"), &md, Some("m/s"), &md)
+            .unwrap()
+            .unwrap();
+        assert!((a - 0.514_444_444_444_444_5).abs() < 1e-15 && b == 0.0);
+        let (a, _) = connection_conversion(Some("m/s"), &md, Some("kt"), &md)
+            .unwrap()
+            .unwrap();
+        assert!((a * 0.514_444_444_444_444_5 - 1.0).abs() < 1e-12);
+        // A unit defined by the model description's BaseUnit (degC).
+        let xml = r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="2.0" modelName="m" guid="g">
+<CoSimulation modelIdentifier="m"/>
+<UnitDefinitions><Unit name="degC"><BaseUnit K="1" offset="273.15"/></Unit></UnitDefinitions>
+<ModelVariables><ScalarVariable name="v" valueReference="0" causality="parameter" variability="fixed"><Real start="1" unit="degC"/></ScalarVariable></ModelVariables>
+<ModelStructure/></fmiModelDescription>"#;
+        let mc = ModelDescription::parse(xml, "m").unwrap();
+        assert_eq!(
+            connection_conversion(Some("degC"), &mc, Some("K"), &md).unwrap(),
+            Some((1.0, 273.15))
+        );
+        assert_eq!(
+            connection_conversion(Some("m"), &md, Some("m"), &md).unwrap(),
+            None
+        );
+        assert_eq!(
+            connection_conversion(None, &md, Some("N"), &md).unwrap(),
+            None
+        );
+        let e = connection_conversion(Some("m/s"), &md, Some("N"), &md).unwrap_err();
+        assert!(
+            e.contains("m/s") && e.contains("different quantities"),
+            "{e}"
+        );
+        let e = connection_conversion(Some("furlong"), &md, Some("m"), &md).unwrap_err();
+        assert!(e.contains("cannot tell"), "{e}");
     }
 }

@@ -554,3 +554,108 @@ fn oscillator_matches_the_analytic_solution() {
     i.get_real(&[x], &mut v).unwrap();
     assert!((v[0] - exact).abs() < 1e-8, "x(10) = {} vs {exact}", v[0]);
 }
+
+/// Issue 11 item 5: a state restored into an instance with other fixed
+/// parameters (or into one never initialized, as in a fresh process)
+/// continues exactly as the instance it was taken from: the state carries
+/// the parameters and the model re-derives what it computed from them.
+#[test]
+fn restored_state_uses_the_parameters_it_carries() {
+    let f = Fmu::load(fmu("dp_plant")).unwrap();
+    let outs: Vec<u32> = ["sensor.pos_x", "sensor.pos_y", "ship.north", "ship.east"]
+        .iter()
+        .map(|n| vr(&f, n))
+        .collect();
+    let (noise, dt) = (vr(&f, "sensor.acoustic_noise"), vr(&f, "sim.dt"));
+    let dt_out = 0.5;
+    let run = |i: &mut Instance, mut t: f64| {
+        let mut out = Vec::new();
+        for _ in 0..40 {
+            i.do_step(t, dt_out).unwrap();
+            t += dt_out;
+            let mut v = vec![0.0; outs.len()];
+            i.get_real(&outs, &mut v).unwrap();
+            out.push(v);
+        }
+        out
+    };
+    let mut a = ready(&f, "a");
+    let mut t = 0.0;
+    for _ in 0..20 {
+        a.do_step(t, dt_out).unwrap();
+        t += dt_out;
+    }
+    let saved = a.get_state().unwrap();
+    let bytes = a.serialize_state(&saved).unwrap();
+    let first = run(&mut a, t);
+    // Another instance with other fixed parameters.
+    let mut b = f.instantiate("b", true).unwrap();
+    b.setup_experiment(0.0, Some(100.0)).unwrap();
+    b.set_real(&[noise, dt], &[3.0, 0.05]).unwrap();
+    b.enter_initialization_mode().unwrap();
+    b.exit_initialization_mode().unwrap();
+    let own = run(&mut b, 0.0);
+    let restored = b.deserialize_state(&bytes).unwrap();
+    b.set_state(&restored).unwrap();
+    let mut back = [0.0; 2];
+    b.get_real(&[noise, dt], &mut back).unwrap();
+    assert_eq!(
+        back,
+        [0.3, 0.1],
+        "the restored parameters are the saved ones"
+    );
+    let second = run(&mut b, t);
+    assert_eq!(
+        bits(&first),
+        bits(&second),
+        "other parameters before the restore"
+    );
+    assert_ne!(
+        bits(&own[..5]),
+        bits(&first[..5]),
+        "the parameters matter (test not vacuous)"
+    );
+    // An instance that was only instantiated (a fresh process).
+    let mut c = f.instantiate("c", true).unwrap();
+    let restored_c = c.deserialize_state(&bytes).unwrap();
+    c.set_state(&restored_c).unwrap();
+    let third = run(&mut c, t);
+    assert_eq!(bits(&first), bits(&third), "restored into a fresh instance");
+    for (i, s) in [(&mut a, saved), (&mut b, restored), (&mut c, restored_c)] {
+        i.free_state(s).unwrap();
+    }
+}
+
+/// Issue 11 item 19: a serialized state with a valid header but the wrong
+/// number of values is refused at deserialization (fmi2Error), never
+/// accepted to fail later.
+#[test]
+fn structurally_invalid_serialized_state_is_refused() {
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let mut i = ready(&f, "s");
+    i.do_step(0.0, 0.1).unwrap();
+    let s = i.get_state().unwrap();
+    let bytes = i.serialize_state(&s).unwrap();
+    // bincode: (magic: String, guid: String), then mode (u32), then the
+    // numeric values' length (u64) and data.
+    let magic_len = u64::from_le_bytes(bytes[0..8].try_into().unwrap()) as usize;
+    let g = 8 + magic_len;
+    let guid_len = u64::from_le_bytes(bytes[g..g + 8].try_into().unwrap()) as usize;
+    let off = g + 8 + guid_len + 4;
+    let n = u64::from_le_bytes(bytes[off..off + 8].try_into().unwrap());
+    assert_eq!(n as usize, f.md.variables.len(), "layout as assumed");
+    let mut bad = bytes[..off].to_vec();
+    bad.extend_from_slice(&(n - 1).to_le_bytes());
+    bad.extend_from_slice(&bytes[off + 16..]);
+    let e = i
+        .deserialize_state(&bad)
+        .err()
+        .expect("a state with one value too few must be refused");
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| m.contains("cannot be used") && m.contains("variables")),
+        "{e}"
+    );
+    i.free_state(s).unwrap();
+}

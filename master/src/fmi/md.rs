@@ -20,6 +20,26 @@ pub enum VarType {
     Enumeration,
 }
 
+impl VarType {
+    /// The type's name as the FMI standard writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+            VarType::Enumeration => "Enumeration",
+        }
+    }
+    /// "a Real", "an Integer", ... for messages.
+    pub fn article_name(self) -> String {
+        match self {
+            VarType::Integer | VarType::Enumeration => format!("an {}", self.name()),
+            _ => format!("a {}", self.name()),
+        }
+    }
+}
+
 /// One scalar variable.
 #[derive(Clone, Debug)]
 pub struct ScalarVariable {
@@ -52,6 +72,9 @@ pub struct ScalarVariable {
 pub struct UnitDef {
     /// Display units: name → (factor, offset), display = factor·SI + offset.
     pub display: HashMap<String, (f64, f64)>,
+    /// `<BaseUnit>`: exponents of kg, m, s, A, K, mol, cd, rad and
+    /// (factor, offset) with value in SI base units = factor·value + offset.
+    pub base: Option<([i32; 8], f64, f64)>,
 }
 
 /// The parts of a model description a master uses.
@@ -158,6 +181,24 @@ impl ModelDescription {
                     let f = attr_f64(&d, "factor", file)?.unwrap_or(1.0);
                     let o = attr_f64(&d, "offset", file)?.unwrap_or(0.0);
                     def.display.insert(dn.to_string(), (f, o));
+                }
+                if let Some(b) = u.children().find(|n| n.has_tag_name("BaseUnit")) {
+                    let mut e = [0i32; 8];
+                    for (k, n) in ["kg", "m", "s", "A", "K", "mol", "cd", "rad"]
+                        .iter()
+                        .enumerate()
+                    {
+                        if let Some(x) = b.attribute(*n) {
+                            e[k] = x.trim().parse().map_err(|_| {
+                                err(format!(
+                                    "unit {name}: BaseUnit {n}=\"{x}\" is not a whole number"
+                                ))
+                            })?;
+                        }
+                    }
+                    let f = attr_f64(&b, "factor", file)?.unwrap_or(1.0);
+                    let o = attr_f64(&b, "offset", file)?.unwrap_or(0.0);
+                    def.base = Some((e, f, o));
                 }
                 units.insert(name.to_string(), def);
             }
