@@ -281,9 +281,6 @@ pub fn check_plot_files(plots: &[PlotSpec]) -> Result<(), String> {
                 "plot file {name:?} must be a plain file name inside the output folder (no folders, no \"..\", not absolute, not hidden)"
             ));
         }
-        if !name.ends_with(".svg") {
-            return Err(format!("plot file {name:?} must end in .svg"));
-        }
         if RESERVED_OUTPUTS
             .iter()
             .any(|r| r.eq_ignore_ascii_case(name))
@@ -291,6 +288,9 @@ pub fn check_plot_files(plots: &[PlotSpec]) -> Result<(), String> {
             return Err(format!(
                 "plot file {name:?} would overwrite the run's own {name}"
             ));
+        }
+        if !name.ends_with(".svg") {
+            return Err(format!("plot file {name:?} must end in .svg"));
         }
         if seen.iter().any(|s| s.eq_ignore_ascii_case(name)) {
             return Err(format!("plot file {name:?} is used by two plots"));
@@ -495,6 +495,41 @@ fn lookup(names: &[String], fmus: &[Arc<Fmu>], full: &str) -> Result<(usize, Var
 const MAX_TICKS: f64 = 9_007_199_254_740_992.0;
 
 fn to_value(spec: &ValueSpec, var: &VarInfo, fmu: &Fmu, what: &str) -> Result<Value, String> {
+    let v = to_value_unchecked(spec, var, fmu, what)?;
+    // The model description's range, checked here so that a campaign's
+    // plan finds it (the FMU checks it again).
+    let x = match &v {
+        Value::Real(x) => *x,
+        Value::Integer(i) => *i as f64,
+        _ => return Ok(v),
+    };
+    if let Some(sv) = fmu.md.variable(&var.name) {
+        let below = sv.min.is_some_and(|m| x < m);
+        let above = sv.max.is_some_and(|m| x > m);
+        if below || above || x.is_nan() {
+            let unit = var
+                .unit
+                .as_deref()
+                .map(|u| format!(" {u}"))
+                .unwrap_or_default();
+            return Err(format!(
+                "{what}: {}{unit} is outside the range of {} [{}, {}]",
+                x,
+                var.name,
+                sv.min.map_or("-inf".into(), |m| m.to_string()),
+                sv.max.map_or("+inf".into(), |m| m.to_string())
+            ));
+        }
+    }
+    Ok(v)
+}
+
+fn to_value_unchecked(
+    spec: &ValueSpec,
+    var: &VarInfo,
+    fmu: &Fmu,
+    what: &str,
+) -> Result<Value, String> {
     let ctx = |m: String| format!("{what}: {m}");
     let kind = var.ty.name();
     match (var.ty, spec) {
