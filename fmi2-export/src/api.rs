@@ -137,6 +137,13 @@ pub unsafe fn instantiate<M: Model>(
             );
             return std::ptr::null_mut();
         }
+        if guid.is_null() {
+            log.log(
+                Category::Error,
+                &format!("{id}: fmi2Instantiate: fmuGUID is NULL; it must be the GUID of modelDescription.xml ({})", info.guid()),
+            );
+            return std::ptr::null_mut();
+        }
         if let Some(g) = opt_str(guid) {
             if g != info.guid() {
                 log.log(
@@ -385,10 +392,24 @@ pub unsafe fn set_string<M: Model>(
         let (Some(vrs), Some(vals)) = (slice(vr, n), slice(v, n)) else {
             return Err(null_arg(i, "fmi2SetString"));
         };
-        let s: Vec<String> = vals
-            .iter()
-            .map(|p| opt_str(*p).unwrap_or("").to_string())
-            .collect();
+        let mut s: Vec<String> = Vec::with_capacity(vals.len());
+        for (k, p) in vals.iter().enumerate() {
+            if p.is_null() {
+                return Err(i.fail(&format!(
+                    "fmi2SetString: value {k} (value reference {}) is NULL",
+                    vrs[k]
+                )));
+            }
+            match CStr::from_ptr(*p).to_str() {
+                Ok(t) => s.push(t.to_string()),
+                Err(e) => {
+                    return Err(i.fail(&format!(
+                        "fmi2SetString: value {k} (value reference {}) is not UTF-8 text ({e}); FMI 2.0 strings are UTF-8",
+                        vrs[k]
+                    )))
+                }
+            }
+        }
         i.set_str(vrs, &s)
     })
 }

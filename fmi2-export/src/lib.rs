@@ -137,6 +137,47 @@ impl Context<'_> {
     }
 }
 
+/// The largest data file a model reads (vessel data, controller data):
+/// far above any real data set, far below what would exhaust memory.
+pub const MAX_DATA_FILE_BYTES: u64 = 64 << 20;
+
+/// Read a model's data file as text: only a regular file (never a device,
+/// FIFO or folder, which could hang or never end), at most
+/// [`MAX_DATA_FILE_BYTES`]; every error names the file and `what` it is.
+pub fn read_data_file(path: &Path, what: &str) -> Result<String, String> {
+    use std::io::Read;
+    let f = path.display();
+    let md = std::fs::metadata(path).map_err(|e| format!("{f}: cannot read the {what}: {e}"))?;
+    if !md.is_file() {
+        return Err(format!(
+            "{f}: the {what} must be a regular file (this is a {})",
+            if md.is_dir() {
+                "folder"
+            } else {
+                "device, FIFO or socket"
+            }
+        ));
+    }
+    if md.len() > MAX_DATA_FILE_BYTES {
+        return Err(format!(
+            "{f}: the {what} has {} bytes, more than the limit of {MAX_DATA_FILE_BYTES}",
+            md.len()
+        ));
+    }
+    let file =
+        std::fs::File::open(path).map_err(|e| format!("{f}: cannot read the {what}: {e}"))?;
+    let mut text = String::new();
+    file.take(MAX_DATA_FILE_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| format!("{f}: cannot read the {what}: {e}"))?;
+    if text.len() as u64 > MAX_DATA_FILE_BYTES {
+        return Err(format!(
+            "{f}: the {what} grew past the limit of {MAX_DATA_FILE_BYTES} bytes while read"
+        ));
+    }
+    Ok(text)
+}
+
 /// A model that can be exported as an FMI 2.0 Co-Simulation FMU.
 ///
 /// Call order (enforced by the export layer): `instantiate` once per

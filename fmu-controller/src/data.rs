@@ -99,8 +99,7 @@ impl ControllerData {
     /// Read and check.
     pub fn load(path: &Path) -> Result<ControllerData, String> {
         let f = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{f}: cannot read the controller data: {e}"))?;
+        let text = fmi2_export::read_data_file(path, "controller data")?;
         let d: ControllerData = toml::from_str(&text).map_err(|e| format!("{f}: {e}"))?;
         let names: Vec<&str> = d.unit.iter().map(|u| u.name.as_str()).collect();
         if names != UNIT_NAMES {

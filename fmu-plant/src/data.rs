@@ -296,8 +296,7 @@ impl Vessel {
     /// Read and check a data set.
     pub fn load(path: &Path) -> Result<Vessel, String> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{file}: cannot read the vessel data set: {e}"))?;
+        let text = fmi2_export::read_data_file(path, "vessel data set")?;
         Vessel::parse(&text, &file)
     }
 

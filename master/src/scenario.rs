@@ -223,6 +223,9 @@ pub struct SystemSpec {
     pub stop: f64,
     /// Connect outputs to inputs of equal name.
     pub connect_by_name: bool,
+    /// The folder an .ssp archive was unpacked into (removed when the
+    /// last copy of the system is dropped).
+    pub unpacked: Option<Arc<tempfile::TempDir>>,
 }
 
 /// A scenario as read from its file, not yet instantiated.
@@ -405,6 +408,7 @@ impl Scenario {
                 start: t.start.unwrap_or(0.0),
                 stop: t.stop,
                 connect_by_name: t.connect_by_name.unwrap_or(false),
+                unpacked: None,
             }
         };
         if t.connect_by_name.is_some() {

@@ -26,28 +26,66 @@ fn children<'a>(
 /// Read an `.ssd` file or an `.ssp` archive.
 pub fn read(path: &Path) -> Result<SystemSpec, String> {
     let f = path.display().to_string();
-    let ssd = if path.extension().and_then(|e| e.to_str()) == Some("ssp") {
-        let file = std::fs::File::open(path).map_err(|e| format!("{f}: cannot open: {e}"))?;
-        let mut z = zip::ZipArchive::new(file)
-            .map_err(|e| format!("{f}: not an SSP (zip) archive: {e}"))?;
+    let (ssd, unpacked) = if path.extension().and_then(|e| e.to_str()) == Some("ssp") {
+        // Removed when the last copy of the system is dropped (the FMUs
+        // are unpacked from it into folders of their own by then).
         let dir = tempfile::Builder::new()
             .prefix("dp-master-ssp-")
             .tempdir()
-            .map_err(|e| format!("{f}: {e}"))?
-            .keep();
-        z.extract(&dir)
-            .map_err(|e| format!("{f}: cannot unpack: {e}"))?;
-        let p = dir.join("SystemStructure.ssd");
+            .map_err(|e| format!("{f}: cannot create a folder to unpack into: {e}"))?;
+        crate::fmi::unpack(path, dir.path()).map_err(|e| format!("{f}: {e}"))?;
+        let p = dir.path().join("SystemStructure.ssd");
         if !p.is_file() {
             return Err(format!("{f}: SystemStructure.ssd missing in the archive"));
         }
-        p
+        (p, Some(std::sync::Arc::new(dir)))
     } else {
-        path.to_path_buf()
+        (path.to_path_buf(), None)
     };
-    let text = std::fs::read_to_string(&ssd)
-        .map_err(|e| format!("{}: cannot read: {e}", ssd.display()))?;
-    parse(&text, &ssd, &f)
+    let text = crate::fmi::read_description(&ssd).map_err(|e| format!("{f}: {e}"))?;
+    let mut sys = parse(&text, &ssd, &f, unpacked.is_some())?;
+    sys.unpacked = unpacked;
+    Ok(sys)
+}
+
+/// Where a component's `source` points: a URI reference relative to the
+/// SSD (percent-encoding decoded; `file:` URIs allowed for a plain .ssd),
+/// and for an .ssp archive always inside the archive.
+fn resolve_source(source: &str, ssd: &Path, in_archive: bool, f: &str) -> Result<PathBuf, String> {
+    let dir = ssd
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let abs_dir = std::path::absolute(dir).map_err(|e| format!("{f}: {}: {e}", dir.display()))?;
+    let base = url::Url::from_directory_path(&abs_dir).map_err(|_| {
+        format!(
+            "{f}: {} cannot be a base for component sources",
+            dir.display()
+        )
+    })?;
+    let is_uri = source.contains(':') && url::Url::parse(source).is_ok();
+    if in_archive && (is_uri || source.starts_with('/')) {
+        return Err(format!(
+            "{f}: component source {source:?} must be a path inside the .ssp archive"
+        ));
+    }
+    let u = base
+        .join(source)
+        .map_err(|e| format!("{f}: component source {source:?} is not a URI reference: {e}"))?;
+    if u.scheme() != "file" {
+        return Err(format!(
+            "{f}: component source {source:?}: only file: URIs and relative paths are supported"
+        ));
+    }
+    let p = u
+        .to_file_path()
+        .map_err(|_| format!("{f}: component source {source:?} is not a local file"))?;
+    if in_archive && !p.starts_with(&abs_dir) {
+        return Err(format!(
+            "{f}: component source {source:?} points outside the .ssp archive"
+        ));
+    }
+    Ok(p)
 }
 
 fn attr<'a>(n: roxmltree::Node<'a, 'a>, a: &str, f: &str) -> Result<&'a str, String> {
@@ -61,7 +99,9 @@ fn num(s: &str, f: &str, what: &str) -> Result<f64, String> {
         .map_err(|_| format!("{f}: {what} = {s:?} is not a number"))
 }
 
-fn parse(text: &str, ssd: &Path, f: &str) -> Result<SystemSpec, String> {
+fn parse(text: &str, ssd: &Path, f: &str, in_archive: bool) -> Result<SystemSpec, String> {
+    crate::fmi::check_xml_depth(text, crate::fmi::MAX_XML_DEPTH)
+        .map_err(|e| format!("{f}: {e}"))?;
     let doc =
         roxmltree::Document::parse(text).map_err(|e| format!("{f}: not well-formed XML: {e}"))?;
     let root = doc.root_element();
@@ -105,7 +145,7 @@ fn parse(text: &str, ssd: &Path, f: &str) -> Result<SystemSpec, String> {
             return Err(format!("{f}: component name {name:?} is used twice"));
         }
         let source = attr(c, "source", f)?;
-        let fmu = ssd.parent().unwrap_or(Path::new(".")).join(source);
+        let fmu = resolve_source(source, ssd, in_archive, f)?;
         let mut values = Vec::new();
         for p in c
             .descendants()
@@ -168,6 +208,7 @@ fn parse(text: &str, ssd: &Path, f: &str) -> Result<SystemSpec, String> {
         start,
         stop: stop.unwrap_or(start),
         connect_by_name: false,
+        unpacked: None,
     })
 }
 

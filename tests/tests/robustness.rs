@@ -424,3 +424,328 @@ fn silent_coercions_are_errors() {
         );
     }
 }
+
+/// Copy an FMU archive, changing entries: `edit(name, bytes)` returns the
+/// new bytes (or `None` to drop the entry); `extra` entries are appended.
+fn repack(
+    src: &Path,
+    dst: &Path,
+    edit: &dyn Fn(&str, Vec<u8>) -> Option<Vec<u8>>,
+    extra: &[(&str, Vec<u8>)],
+) {
+    use std::io::{Read, Write};
+    let mut z = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut w = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    let o = zip::write::SimpleFileOptions::default();
+    for k in 0..z.len() {
+        let mut e = z.by_index(k).unwrap();
+        let name = e.name().to_string();
+        if e.is_dir() {
+            continue;
+        }
+        let mut b = Vec::new();
+        e.read_to_end(&mut b).unwrap();
+        if let Some(b) = edit(&name, b) {
+            w.start_file(name, o).unwrap();
+            w.write_all(&b).unwrap();
+        }
+    }
+    for (n, b) in extra {
+        w.start_file(*n, o).unwrap();
+        w.write_all(b).unwrap();
+    }
+    w.finish().unwrap();
+}
+
+fn info(dir: &Path, fmu: &Path, env: &[(&str, &str)]) -> (bool, String) {
+    let o = Command::new(master_exe())
+        .args(["info", fmu.to_str().unwrap()])
+        .current_dir(dir)
+        .envs(env.iter().copied())
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ),
+    )
+}
+
+/// Items 9, 11, 14, 15: archives and descriptions that would crash the
+/// master, exhaust the machine or load code from outside the FMU.
+#[test]
+fn hostile_fmu_archives_are_refused() {
+    let d = scratch("robust_archives");
+    let osc = fmu("oscillator");
+    let md_of = |f: &dyn Fn(String) -> String, out: &str| {
+        let p = d.join(out);
+        repack(
+            &osc,
+            &p,
+            &|n, b| {
+                if n == "modelDescription.xml" {
+                    Some(f(String::from_utf8(b).unwrap()).into_bytes())
+                } else {
+                    Some(b)
+                }
+            },
+            &[],
+        );
+        p
+    };
+    // 9: 20,000 nested elements.
+    let deep = md_of(
+        &|t| {
+            let nest = "<a>".repeat(20_000) + &"</a>".repeat(20_000);
+            t.replace(
+                "<ModelVariables>",
+                &format!("<VendorAnnotations>{nest}</VendorAnnotations><ModelVariables>"),
+            )
+        },
+        "deep.fmu",
+    );
+    let (ok, out) = info(&d, &deep, &[]);
+    assert!(!ok && out.contains("nested more than 64 levels"), "{out}");
+    // 14: a modelIdentifier that leaves the binaries folder.
+    let evil = md_of(
+        &|t| {
+            t.replace(
+                "modelIdentifier=\"oscillator\"",
+                "modelIdentifier=\"../../evil\"",
+            )
+        },
+        "evil.fmu",
+    );
+    let (ok, out) = info(&d, &evil, &[]);
+    assert!(
+        !ok && out.contains("\"../../evil\" is not a C identifier"),
+        "{out}"
+    );
+    // 11: size and entry limits, raised or lowered by the environment.
+    let big = d.join("big.fmu");
+    repack(
+        &osc,
+        &big,
+        &|_, b| Some(b),
+        &[("resources/zeros.bin", vec![0u8; 20 << 20])],
+    );
+    let (ok, out) = info(&d, &big, &[("DP_MASTER_MAX_UNPACKED", "10000000")]);
+    assert!(
+        !ok && out.contains("more than the limit of 10000000 bytes")
+            && out.contains("resources/zeros.bin"),
+        "{out}"
+    );
+    let (ok, out) = info(&d, &big, &[]);
+    assert!(ok, "the default limit admits 20 MB: {out}");
+    let (ok, out) = info(&d, &osc, &[("DP_MASTER_MAX_ENTRIES", "2")]);
+    assert!(!ok && out.contains("more than the limit of 2"), "{out}");
+    let (ok, out) = info(&d, &osc, &[("DP_MASTER_MAX_MD_BYTES", "1000")]);
+    assert!(
+        !ok && out.contains("modelDescription.xml is larger than the limit of 1000 bytes"),
+        "{out}"
+    );
+    // 15: a symbolic link entry.
+    let link = d.join("link.fmu");
+    {
+        use std::io::Write;
+        let src = std::fs::read(&osc).unwrap();
+        std::fs::write(&link, &src).unwrap();
+        let mut w = zip::ZipWriter::new_append(
+            std::fs::File::options()
+                .read(true)
+                .write(true)
+                .open(&link)
+                .unwrap(),
+        )
+        .unwrap();
+        w.add_symlink(
+            "resources/outside",
+            "/etc/passwd",
+            zip::write::SimpleFileOptions::default(),
+        )
+        .unwrap();
+        w.start_file("resources/x", zip::write::SimpleFileOptions::default())
+            .unwrap();
+        w.write_all(b"x").unwrap();
+        w.finish().unwrap();
+    }
+    let (ok, out) = info(&d, &link, &[]);
+    assert!(
+        !ok && out.contains("\"resources/outside\" is a symbolic link"),
+        "{out}"
+    );
+    // 15: a duplicate entry (the last one used to win): two entries whose
+    // names differ in one byte, then patched to the same name.
+    let dup = d.join("dup.fmu");
+    repack(
+        &osc,
+        &dup,
+        &|_, b| Some(b),
+        &[("modelDescription.xmX", b"<x/>".to_vec())],
+    );
+    let mut bytes = std::fs::read(&dup).unwrap();
+    let pat = b"modelDescription.xmX";
+    let mut k = 0;
+    while let Some(p) = bytes[k..].windows(pat.len()).position(|w| w == pat) {
+        bytes[k + p + pat.len() - 1] = b'l';
+        k += p + pat.len();
+    }
+    std::fs::write(&dup, bytes).unwrap();
+    let (ok, out) = info(&d, &dup, &[]);
+    assert!(
+        !ok && out.contains("an entry name occurs twice"),
+        "{out}"
+    );
+}
+
+/// Item 12: the FMUs read only regular files, with a size limit.
+#[test]
+fn data_files_must_be_regular_files() {
+    let d = scratch("robust_data_files");
+    let fifo = d.join("fifo");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let sc = format!(
+        "stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n",
+        fmu("dp_plant").display()
+    );
+    write(&d, "s.toml", &sc);
+    for (file, expect) in [
+        (
+            "/dev/zero",
+            "must be a regular file (this is a device, FIFO or socket)",
+        ),
+        (fifo.to_str().unwrap(), "must be a regular file"),
+        ("/tmp", "must be a regular file (this is a folder)"),
+    ] {
+        let set = format!("plant.vessel.data={file}");
+        let (ok, out) = master_within(&["run", "s.toml", "--out", "o", "--set", &set], &d, 30);
+        assert!(
+            !ok && out.contains(file) && out.contains(expect),
+            "{file}: {out}"
+        );
+    }
+}
+
+/// Item 16: an .ssp's components stay inside the archive; an .ssd's
+/// sources are URI references (percent-encoding, file: URIs).
+#[test]
+fn ssp_sources_are_resolved_as_uris_and_confined() {
+    let d = scratch("robust_ssp_sources");
+    let osc = fmu("oscillator");
+    std::fs::copy(&osc, d.join("my osc.fmu")).unwrap();
+    let ssd = |source: &str| {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="s">
+  <ssd:System name="s">
+    <ssd:Elements>
+      <ssd:Component name="o" source="{source}"/>
+    </ssd:Elements>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1">
+    <ssd:Annotations><ssc:Annotation xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="0.01"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>"#
+        )
+    };
+    // .ssd: percent-encoded and file: sources load.
+    for src in [
+        "my%20osc.fmu".to_string(),
+        format!("file://{}", d.join("my%20osc.fmu").display()),
+    ] {
+        write(&d, "s.ssd", &ssd(&src));
+        let (ok, out) = run(&d, &["run", "s.ssd", "--out", "o"]);
+        assert!(ok, "{src}: {out}");
+    }
+    // .ssp: sources outside the archive are refused.
+    for src in [
+        "../my%20osc.fmu",
+        "/etc/x.fmu",
+        "file:///etc/x.fmu",
+        "resources/../../x.fmu",
+    ] {
+        let p = d.join("s.ssp");
+        {
+            use std::io::Write;
+            let mut w = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
+            w.start_file(
+                "SystemStructure.ssd",
+                zip::write::SimpleFileOptions::default(),
+            )
+            .unwrap();
+            w.write_all(ssd(src).as_bytes()).unwrap();
+            w.finish().unwrap();
+        }
+        let (ok, out) = run(&d, &["run", "s.ssp", "--out", "o"]);
+        assert!(
+            !ok && out.contains(src)
+                && (out.contains("outside the .ssp archive")
+                    || out.contains("must be a path inside")),
+            "{src}: {out}"
+        );
+    }
+    // A deeply nested SSD is refused before parsing.
+    let deep = ssd("my%20osc.fmu").replace(
+        "<ssd:Elements>",
+        &format!(
+            "<ssd:Elements>{}{}",
+            "<a>".repeat(20_000),
+            "</a>".repeat(20_000)
+        ),
+    );
+    write(&d, "deep.ssd", &deep);
+    let (ok, out) = run(&d, &["run", "deep.ssd", "--out", "o"]);
+    assert!(!ok && out.contains("nested more than 64 levels"), "{out}");
+}
+
+/// Items 17, 18: the importer's safe wrappers check buffer lengths; the
+/// FMUs refuse a NULL GUID and non-UTF-8 strings.
+#[test]
+fn abi_misuse_is_refused_on_both_sides() {
+    use dp_master::fmi::Fmu;
+    let f = Fmu::load(fmu("oscillator")).unwrap();
+    let vr = |n: &str| f.md.variable(n).unwrap().vr;
+    let mut i = f.instantiate("i", true).unwrap();
+    let mut one = [0i32; 1];
+    let e = i
+        .get_integer(&[vr("substeps"), vr("substeps")], &mut one)
+        .err()
+        .expect("length mismatch refused");
+    assert!(
+        e.to_string().contains("2 value references but 1 values"),
+        "{e}"
+    );
+    assert!(i.set_integer(&[vr("substeps")], &[]).is_err());
+    assert!(i
+        .set_boolean(&[vr("frozen"), vr("frozen")], &[true])
+        .is_err());
+    assert!(i.get_boolean(&[vr("frozen")], &mut []).is_err());
+    assert!(i.set_string(&[vr("label"), vr("label")], &["a"]).is_err());
+    let e = i
+        .set_string(&[vr("label")], &["a\0b"])
+        .err()
+        .expect("NUL refused");
+    assert!(e.to_string().contains("NUL"), "{e}");
+    // Non-UTF-8 through the C ABI: fmi2Error with a message.
+    let bad = [0xffu8, 0xfe, 0];
+    let p = [bad.as_ptr() as *const std::os::raw::c_char];
+    let r = unsafe { (i.api().set_string)(i.raw(), [vr("label")].as_ptr(), 1, p.as_ptr()) };
+    assert_eq!(r, 3, "non-UTF-8 fmi2SetString is fmi2Error");
+    assert!(i.take_log().iter().any(|m| m.message.contains("not UTF-8")));
+    // NULL fmuGUID.
+    let e = f
+        .instantiate_with_guid("g", true, None)
+        .err()
+        .expect("NULL GUID refused");
+    assert!(
+        e.messages.iter().any(|m| m.contains("fmuGUID is NULL")),
+        "{e:?}"
+    );
+}

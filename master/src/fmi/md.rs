@@ -40,6 +40,69 @@ impl VarType {
     }
 }
 
+/// The deepest element nesting a description may have: FMI and SSP files
+/// need fewer than ten levels; the limit keeps a hostile file from
+/// exhausting the parser's stack.
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// Check the element nesting of an XML text before parsing it.
+pub fn check_xml_depth(text: &str, max: usize) -> Result<(), String> {
+    let b = text.as_bytes();
+    let find = |from: usize, pat: &[u8]| -> usize {
+        b[from..]
+            .windows(pat.len())
+            .position(|w| w == pat)
+            .map_or(b.len(), |p| from + p + pat.len())
+    };
+    let (mut depth, mut i) = (0usize, 0usize);
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = find(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = find(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = find(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") || rest.starts_with(b"</") {
+            if rest.starts_with(b"</") {
+                depth = depth.saturating_sub(1);
+            }
+            i = find(i + 2, b">");
+        } else {
+            // A start tag: to its '>' outside quotes.
+            let mut j = i + 1;
+            let mut quote = 0u8;
+            while j < b.len() {
+                let c = b[j];
+                if quote != 0 {
+                    if c == quote {
+                        quote = 0;
+                    }
+                } else if c == b'"' || c == b'\'' {
+                    quote = c;
+                } else if c == b'>' {
+                    break;
+                }
+                j += 1;
+            }
+            if j <= b.len() && b.get(j.wrapping_sub(1)) != Some(&b'/') {
+                depth += 1;
+                if depth > max {
+                    return Err(format!(
+                        "elements are nested more than {max} levels deep; a model or system description needs far fewer"
+                    ));
+                }
+            }
+            i = j + 1;
+        }
+    }
+    Ok(())
+}
+
 /// One scalar variable.
 #[derive(Clone, Debug)]
 pub struct ScalarVariable {
@@ -140,6 +203,7 @@ impl ModelDescription {
             file: file.into(),
             message: m,
         };
+        check_xml_depth(text, MAX_XML_DEPTH).map_err(&err)?;
         let doc = roxmltree::Document::parse(text)
             .map_err(|e| err(format!("modelDescription.xml is not well-formed XML: {e}")))?;
         let root = doc.root_element();
@@ -167,6 +231,18 @@ impl ModelDescription {
             .attribute("modelIdentifier")
             .ok_or_else(|| err("<CoSimulation> has no modelIdentifier".into()))?
             .to_string();
+        let c_ident = model_identifier
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && model_identifier
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !c_ident {
+            return Err(err(format!(
+                "modelIdentifier {model_identifier:?} is not a C identifier (letters, digits and _; FMI 2.0 section 2.2.1): it names the binary and its functions"
+            )));
+        }
         let mut units = HashMap::new();
         if let Some(ud) = root.children().find(|n| n.has_tag_name("UnitDefinitions")) {
             for u in ud.children().filter(|n| n.has_tag_name("Unit")) {

@@ -4,7 +4,7 @@
 pub mod md;
 pub mod raw;
 
-pub use md::{MdError, ModelDescription, ScalarVariable, VarType};
+pub use md::{check_xml_depth, MdError, ModelDescription, ScalarVariable, VarType, MAX_XML_DEPTH};
 pub use raw::{Api, CallbackFunctions};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
@@ -72,6 +72,158 @@ fn archive_err(file: &Path, m: impl Into<String>) -> LoadError {
     }
 }
 
+/// Limits on what unpacking an archive (FMU or SSP) may cost. Each can be
+/// raised with an environment variable (a whole number of bytes or
+/// entries): `DP_MASTER_MAX_UNPACKED` (total bytes written, default
+/// 1 GiB), `DP_MASTER_MAX_ENTRIES` (default 10,000) and
+/// `DP_MASTER_MAX_MD_BYTES` (modelDescription.xml or an SSD, default
+/// 16 MiB).
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// Total bytes unpacked.
+    pub unpacked: u64,
+    /// Entries in the archive.
+    pub entries: usize,
+    /// Size of a model description or system description.
+    pub md_bytes: u64,
+}
+
+impl Limits {
+    /// The limits in force (defaults, or the environment's).
+    pub fn current() -> Result<Limits, String> {
+        fn var(name: &str, default: u64) -> Result<u64, String> {
+            match std::env::var(name) {
+                Err(_) => Ok(default),
+                Ok(v) => v.trim().parse().map_err(|_| {
+                    format!("{name}={v:?}: expected a whole number (bytes or entries)")
+                }),
+            }
+        }
+        Ok(Limits {
+            unpacked: var("DP_MASTER_MAX_UNPACKED", 1 << 30)?,
+            entries: var("DP_MASTER_MAX_ENTRIES", 10_000)? as usize,
+            md_bytes: var("DP_MASTER_MAX_MD_BYTES", 16 << 20)?,
+        })
+    }
+}
+
+/// Unpack a zip archive into `dir`, refusing what could reach outside it
+/// or exhaust the machine: entries whose names leave the folder, symbolic
+/// links, duplicate names, more entries or bytes than [`Limits`] allow. A
+/// damaged entry (CRC error) is named.
+pub fn unpack(archive: &Path, dir: &Path) -> Result<(), String> {
+    use std::io::Read;
+    let lim = Limits::current()?;
+    let f = std::fs::File::open(archive).map_err(|e| format!("cannot open: {e}"))?;
+    let mut z = zip::ZipArchive::new(f).map_err(|e| format!("not a valid zip archive: {e}"))?;
+    if z.len() > lim.entries {
+        return Err(format!(
+            "{} entries, more than the limit of {} (raise it with DP_MASTER_MAX_ENTRIES)",
+            z.len(),
+            lim.entries
+        ));
+    }
+    // The zip reader keeps one entry per name (the last); the archive's own
+    // count tells whether a name occurred twice.
+    if let Some(n) = central_directory_count(archive) {
+        if n != z.len() {
+            return Err(format!(
+                "{n} entries in the central directory but {} distinct names: an entry name occurs twice",
+                z.len()
+            ));
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    let mut total: u64 = 0;
+    let mut buf = vec![0u8; 1 << 16];
+    for k in 0..z.len() {
+        let mut e = z.by_index(k).map_err(|e| format!("entry {k}: {e}"))?;
+        let name = e.name().to_string();
+        let Some(rel) = e.enclosed_name() else {
+            return Err(format!(
+                "entry {name:?} points outside the archive's folder"
+            ));
+        };
+        if e.is_symlink() {
+            return Err(format!(
+                "entry {name:?} is a symbolic link; links are refused"
+            ));
+        }
+        let key = rel.to_string_lossy().trim_end_matches('/').to_string();
+        if !seen.insert(key.clone()) {
+            return Err(format!("entry {name:?} occurs twice"));
+        }
+        let out = dir.join(&rel);
+        if e.is_dir() {
+            std::fs::create_dir_all(&out).map_err(|x| format!("{}: {x}", out.display()))?;
+            continue;
+        }
+        if let Some(p) = out.parent() {
+            std::fs::create_dir_all(p).map_err(|x| format!("{}: {x}", p.display()))?;
+        }
+        let is_md = key == "modelDescription.xml" || key.ends_with(".ssd");
+        let mut w = std::fs::File::create(&out).map_err(|x| format!("{}: {x}", out.display()))?;
+        let mut written: u64 = 0;
+        loop {
+            let n = e
+                .read(&mut buf)
+                .map_err(|x| format!("entry {name:?} is damaged: {x}"))?;
+            if n == 0 {
+                break;
+            }
+            written += n as u64;
+            total += n as u64;
+            if total > lim.unpacked {
+                return Err(format!(
+                    "unpacking writes more than the limit of {} bytes (at entry {name:?}; raise it with DP_MASTER_MAX_UNPACKED)",
+                    lim.unpacked
+                ));
+            }
+            if is_md && written > lim.md_bytes {
+                return Err(format!(
+                    "{name} is larger than the limit of {} bytes (raise it with DP_MASTER_MAX_MD_BYTES)",
+                    lim.md_bytes
+                ));
+            }
+            std::io::Write::write_all(&mut w, &buf[..n])
+                .map_err(|x| format!("{}: {x}", out.display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// The entry count of a zip's end-of-central-directory record (`None`
+/// for ZIP64 archives or when the record cannot be found).
+fn central_directory_count(archive: &Path) -> Option<usize> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = std::fs::File::open(archive).ok()?;
+    let len = f.metadata().ok()?.len();
+    let tail = len.min(65_557);
+    f.seek(SeekFrom::Start(len - tail)).ok()?;
+    let mut b = vec![0u8; tail as usize];
+    f.read_exact(&mut b).ok()?;
+    let p = b.windows(4).rposition(|w| w == [0x50, 0x4b, 0x05, 0x06])?;
+    let n = u16::from_le_bytes([*b.get(p + 10)?, *b.get(p + 11)?]);
+    (n != 0xffff).then_some(n as usize)
+}
+
+/// Read a description file (modelDescription.xml, SSD) within the size limit.
+pub fn read_description(path: &Path) -> Result<String, String> {
+    let lim = Limits::current()?;
+    let md = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    if !md.is_file() {
+        return Err("is not a regular file".into());
+    }
+    if md.len() > lim.md_bytes {
+        return Err(format!(
+            "{} bytes, more than the limit of {} (raise it with DP_MASTER_MAX_MD_BYTES)",
+            md.len(),
+            lim.md_bytes
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))
+}
+
 /// Libraries named in `DP_MASTER_PRELOAD` (colon-separated) are opened
 /// with RTLD_GLOBAL before the first FMU binary: FMUs that expect their
 /// host to provide symbols (pythonfmu's expect libpython) then load in
@@ -109,25 +261,29 @@ impl Fmu {
         let (dir, tmp) = if path.is_dir() {
             (path.to_path_buf(), None)
         } else {
-            let f = std::fs::File::open(path)
-                .map_err(|e| archive_err(path, format!("cannot open: {e}")))?;
-            let mut z = zip::ZipArchive::new(f)
-                .map_err(|e| archive_err(path, format!("not a valid FMU (zip) archive: {e}")))?;
             let tmp = tempfile::Builder::new()
                 .prefix("dp-master-fmu-")
                 .tempdir()
                 .map_err(|e| {
                     archive_err(path, format!("cannot create a folder to unpack into: {e}"))
                 })?;
-            z.extract(tmp.path())
-                .map_err(|e| archive_err(path, format!("cannot unpack: {e}")))?;
+            unpack(path, tmp.path()).map_err(|e| {
+                archive_err(
+                    path,
+                    if e.starts_with("not a valid zip") {
+                        e.replace("zip archive", "FMU (zip) archive")
+                    } else {
+                        format!("cannot unpack: {e}")
+                    },
+                )
+            })?;
             (tmp.path().to_path_buf(), Some(tmp))
         };
         let mdp = dir.join("modelDescription.xml");
         if !mdp.is_file() {
             return Err(archive_err(path, "modelDescription.xml missing"));
         }
-        let text = std::fs::read_to_string(&mdp)
+        let text = read_description(&mdp)
             .map_err(|e| archive_err(path, format!("modelDescription.xml: {e}")))?;
         let md = ModelDescription::parse(&text, &format!("{fname}: modelDescription.xml"))?;
         let rel = format!("binaries/linux64/{}.so", md.model_identifier);
@@ -181,12 +337,23 @@ impl Fmu {
 
     /// Create an instance.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance, CallError> {
+        let guid = CString::new(self.md.guid.clone()).unwrap_or_default();
+        self.instantiate_with_guid(name, logging_on, Some(&guid))
+    }
+
+    /// fmi2Instantiate with another fmuGUID than the model description's
+    /// (`None` passes NULL): for testing an FMU's own checks.
+    pub fn instantiate_with_guid(
+        &self,
+        name: &str,
+        logging_on: bool,
+        guid: Option<&CStr>,
+    ) -> Result<Instance, CallError> {
         let sink = Arc::new(LogSink {
             records: Mutex::new(Vec::new()),
             echo: false,
         });
         let cname = CString::new(name).unwrap_or_default();
-        let guid = CString::new(self.md.guid.clone()).unwrap_or_default();
         let res = CString::new(self.resource_uri()).unwrap_or_default();
         let callbacks = Box::new(CallbackFunctions {
             logger: dp_master_logger as *const c_void,
@@ -199,7 +366,7 @@ impl Fmu {
             (self.api.instantiate)(
                 cname.as_ptr(),
                 1,
-                guid.as_ptr(),
+                guid.map_or(std::ptr::null(), |g| g.as_ptr()),
                 res.as_ptr(),
                 &*callbacks,
                 0,
@@ -339,6 +506,25 @@ pub struct FmuState {
 unsafe impl Send for FmuState {}
 
 impl Instance {
+    /// A call refused before it reaches the FMU: the value buffer does not
+    /// have one entry per value reference (the FMU would read or write
+    /// past it).
+    fn lengths(&self, call: &'static str, vrs: usize, values: usize) -> Result<(), CallError> {
+        if vrs == values {
+            return Ok(());
+        }
+        Err(CallError {
+            instance: self.name.clone(),
+            call,
+            status: "fmi2Error",
+            code: 3,
+            time: self.time,
+            messages: vec![format!(
+                "{call} not called: {vrs} value references but {values} values"
+            )],
+        })
+    }
+
     fn check(&self, call: &'static str, code: i32) -> Result<(), CallError> {
         if code == 0 || code == 1 {
             return Ok(());
@@ -419,28 +605,31 @@ impl Instance {
     }
     /// fmi2GetReal.
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
-        assert_eq!(vr.len(), out.len());
+        self.lengths("fmi2GetReal", vr.len(), out.len())?;
         let r = unsafe { (self.api.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", r)
     }
     /// fmi2SetReal.
     pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
-        assert_eq!(vr.len(), v.len());
+        self.lengths("fmi2SetReal", vr.len(), v.len())?;
         let r = unsafe { (self.api.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetReal", r)
     }
     /// fmi2GetInteger.
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
+        self.lengths("fmi2GetInteger", vr.len(), out.len())?;
         let r = unsafe { (self.api.get_integer)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetInteger", r)
     }
     /// fmi2SetInteger.
     pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<(), CallError> {
+        self.lengths("fmi2SetInteger", vr.len(), v.len())?;
         let r = unsafe { (self.api.set_integer)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetInteger", r)
     }
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), CallError> {
+        self.lengths("fmi2GetBoolean", vr.len(), out.len())?;
         let mut b = vec![0i32; vr.len()];
         let r = unsafe { (self.api.get_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_mut_ptr()) };
         self.check("fmi2GetBoolean", r)?;
@@ -451,6 +640,7 @@ impl Instance {
     }
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<(), CallError> {
+        self.lengths("fmi2SetBoolean", vr.len(), v.len())?;
         let b: Vec<i32> = v.iter().map(|x| *x as i32).collect();
         let r = unsafe { (self.api.set_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_ptr()) };
         self.check("fmi2SetBoolean", r)
@@ -472,10 +662,25 @@ impl Instance {
     }
     /// fmi2SetString.
     pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<(), CallError> {
-        let cs: Vec<CString> = v
-            .iter()
-            .map(|s| CString::new(*s).unwrap_or_default())
-            .collect();
+        self.lengths("fmi2SetString", vr.len(), v.len())?;
+        let mut cs: Vec<CString> = Vec::with_capacity(v.len());
+        for s in v {
+            match CString::new(*s) {
+                Ok(c) => cs.push(c),
+                Err(_) => {
+                    return Err(CallError {
+                        instance: self.name.clone(),
+                        call: "fmi2SetString",
+                        status: "fmi2Error",
+                        code: 3,
+                        time: self.time,
+                        messages: vec![format!(
+                            "fmi2SetString not called: the text {s:?} holds a NUL character, which a C string cannot carry"
+                        )],
+                    })
+                }
+            }
+        }
         let ps: Vec<*const c_char> = cs.iter().map(|c| c.as_ptr()).collect();
         let r = unsafe { (self.api.set_string)(self.c, vr.as_ptr(), vr.len(), ps.as_ptr()) };
         self.check("fmi2SetString", r)
