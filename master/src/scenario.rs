@@ -683,7 +683,12 @@ fn resolve_values(
         let (i, var) = lookup(names, fmus, k)?;
         if !matches!(var.causality.as_str(), "parameter" | "input") {
             return Err(format!(
-                "{k} is an {} variable; only parameters and inputs can be given values",
+                "{k} is {} {} variable; only parameters and inputs can be given values",
+                if var.causality.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                    "an"
+                } else {
+                    "a"
+                },
                 var.causality
             ));
         }
@@ -805,8 +810,7 @@ fn resolve_stepping(sc: &Scenario, names: &[String]) -> Result<Stepping, String>
     let sys = &sc.system;
     let base_ns = (sys.base_step * 1e9).round();
     if !(sys.base_step.is_finite()
-        && base_ns >= 1.0
-        && base_ns < MAX_TICKS
+        && (1.0..MAX_TICKS).contains(&base_ns)
         && ((base_ns / 1e9) - sys.base_step).abs() <= 1e-12 * sys.base_step.max(1.0))
     {
         return Err(format!(
@@ -825,14 +829,14 @@ fn resolve_stepping(sc: &Scenario, names: &[String]) -> Result<Stepping, String>
             sys.stop, sys.start
         ));
     }
-    if !(ticks < MAX_TICKS) || ticks * base_ns >= u64::MAX as f64 {
+    if ticks.is_nan() || ticks >= MAX_TICKS || ticks * base_ns >= u64::MAX as f64 {
         return Err(format!(
             "stop - start = {} s is {ticks:e} base steps of {} s, more than a run can count exactly ({MAX_TICKS:e})",
             sys.stop - sys.start,
             sys.base_step
         ));
     }
-    if !((span - ticks).abs() <= 1e-6) || ticks < 1.0 {
+    if (span - ticks).abs().is_nan() || (span - ticks).abs() > 1e-6 || ticks < 1.0 {
         return Err(format!(
             "stop - start = {} s must be a positive whole multiple of base_step = {} s",
             sys.stop - sys.start,
@@ -848,7 +852,7 @@ fn resolve_stepping(sc: &Scenario, names: &[String]) -> Result<Stepping, String>
                 i.name
             ));
         }
-        if ticks % i.step != 0 {
+        if !ticks.is_multiple_of(i.step) {
             return Err(format!(
                 "instance {}: its step ({} × base_step = {} s) does not divide stop - start = {} s ({ticks} base steps); choose a stop time that is a multiple of it",
                 i.name,

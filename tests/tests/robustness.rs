@@ -425,14 +425,12 @@ fn silent_coercions_are_errors() {
     }
 }
 
+/// An edit of an archive entry: new bytes, or `None` to drop it.
+type Edit<'a> = &'a dyn Fn(&str, Vec<u8>) -> Option<Vec<u8>>;
+
 /// Copy an FMU archive, changing entries: `edit(name, bytes)` returns the
 /// new bytes (or `None` to drop the entry); `extra` entries are appended.
-fn repack(
-    src: &Path,
-    dst: &Path,
-    edit: &dyn Fn(&str, Vec<u8>) -> Option<Vec<u8>>,
-    extra: &[(&str, Vec<u8>)],
-) {
+fn repack(src: &Path, dst: &Path, edit: Edit, extra: &[(&str, Vec<u8>)]) {
     use std::io::{Read, Write};
     let mut z = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
     let mut w = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
@@ -595,10 +593,7 @@ fn hostile_fmu_archives_are_refused() {
     }
     std::fs::write(&dup, bytes).unwrap();
     let (ok, out) = info(&d, &dup, &[]);
-    assert!(
-        !ok && out.contains("an entry name occurs twice"),
-        "{out}"
-    );
+    assert!(!ok && out.contains("an entry name occurs twice"), "{out}");
 }
 
 /// Item 12: the FMUs read only regular files, with a size limit.
@@ -716,8 +711,7 @@ fn abi_misuse_is_refused_on_both_sides() {
     let mut one = [0i32; 1];
     let e = i
         .get_integer(&[vr("substeps"), vr("substeps")], &mut one)
-        .err()
-        .expect("length mismatch refused");
+        .expect_err("length mismatch refused");
     assert!(
         e.to_string().contains("2 value references but 1 values"),
         "{e}"
@@ -730,8 +724,7 @@ fn abi_misuse_is_refused_on_both_sides() {
     assert!(i.set_string(&[vr("label"), vr("label")], &["a"]).is_err());
     let e = i
         .set_string(&[vr("label")], &["a\0b"])
-        .err()
-        .expect("NUL refused");
+        .expect_err("NUL refused");
     assert!(e.to_string().contains("NUL"), "{e}");
     // Non-UTF-8 through the C ABI: fmi2Error with a message.
     let bad = [0xffu8, 0xfe, 0];
@@ -748,4 +741,62 @@ fn abi_misuse_is_refused_on_both_sides() {
         e.messages.iter().any(|m| m.contains("fmuGUID is NULL")),
         "{e:?}"
     );
+}
+
+/// Peak resident memory (kB) of a master run, sampled from /proc while it runs.
+fn peak_rss_kb(args: &[&str], dir: &Path) -> (bool, u64) {
+    let mut child = Command::new(master_exe())
+        .args(args)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let status = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    let t0 = Instant::now();
+    loop {
+        // VmHWM is the kernel's own high-water mark: sampling late is enough.
+        if let Ok(s) = std::fs::read_to_string(&status) {
+            if let Some(l) = s.lines().find(|l| l.starts_with("VmHWM:")) {
+                let kb: u64 = l.split_whitespace().nth(1).unwrap().parse().unwrap();
+                peak = peak.max(kb);
+            }
+        }
+        if let Some(st) = child.try_wait().unwrap() {
+            return (st.success(), peak);
+        }
+        assert!(t0.elapsed() < Duration::from_secs(120), "run too long");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Item 13: memory stays bounded for any duration: headline statistics
+/// are streamed and plot series decimated (keeping each bucket's extremes).
+#[test]
+fn memory_does_not_grow_with_simulated_time() {
+    let d = scratch("robust_memory");
+    let sc = |stop: &str| {
+        format!(
+            "stop = {stop}\nbase_step = 1.0\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\nc = 0.0\nk = 0.01\n[record]\nvariables = [\"o.x\"]\n[[headline]]\nname = \"max v\"\nvariable = \"o.v\"\nstat = \"max\"\n[[headline]]\nname = \"std e\"\nvariable = \"o.energy\"\nstat = \"std\"\n[[plot]]\nfile = \"p.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n[[plot.channels]]\nvariable = \"o.v\"\n[[plot.channels]]\nvariable = \"o.energy\"\n",
+            fmu("oscillator").display()
+        )
+    };
+    write(&d, "short.toml", &sc("20000.0"));
+    write(&d, "long.toml", &sc("1000000.0"));
+    let (ok, short) = peak_rss_kb(&["run", "short.toml", "--out", "s"], &d);
+    assert!(ok);
+    let (ok, long) = peak_rss_kb(&["run", "long.toml", "--out", "l"], &d);
+    assert!(ok);
+    // 10^6 samples of 4 kept series would be 32 MB; allow 8 MB of noise
+    // (allocator, page cache of the CSV is not resident memory).
+    println!("peak RSS: 2e4 s {short} kB, 1e6 s {long} kB");
+    assert!(
+        long < short + 8_000,
+        "peak RSS grew from {short} kB to {long} kB"
+    );
+    // The decimated plot still shows the extremes: the velocity amplitude
+    // of the undamped oscillator (x0 = 1 m, ω = 0.1 rad/s) is 0.1 m/s.
+    let s = std::fs::read_to_string(d.join("l/summary.json")).unwrap();
+    assert!(s.contains("\"max v\": 0.0999"), "{s}");
 }
