@@ -359,6 +359,30 @@ impl Campaign {
             .collect()
     }
 
+    /// Remove the temporary folders (`cases/.case-NNNN.tmp-PID`) of case
+    /// runs whose process is gone (killed jobs); a live one is left alone.
+    pub fn sweep_partial(&self) -> Vec<PathBuf> {
+        let mut removed = Vec::new();
+        let Ok(rd) = std::fs::read_dir(self.out.join("cases")) else {
+            return removed;
+        };
+        for e in rd.filter_map(|e| e.ok()) {
+            let name = e.file_name().to_string_lossy().to_string();
+            let Some(pid) = name
+                .strip_prefix(".case-")
+                .and_then(|r| r.split_once(".tmp-"))
+                .and_then(|(_, p)| p.parse::<u32>().ok())
+            else {
+                continue;
+            };
+            let alive = pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
+            if !alive && std::fs::remove_dir_all(e.path()).is_ok() {
+                removed.push(e.path());
+            }
+        }
+        removed
+    }
+
     /// Remove every case folder (`campaign run --fresh`).
     pub fn clear(&self) -> Result<(), String> {
         let d = self.out.join("cases");
@@ -429,6 +453,7 @@ impl Campaign {
         progress: bool,
     ) -> Result<(usize, usize, Vec<String>), String> {
         self.plan()?;
+        self.sweep_partial();
         let stale = self.stale();
         if !stale.is_empty() {
             let n = stale.len();

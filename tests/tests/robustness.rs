@@ -82,6 +82,18 @@ fn a_changed_campaign_never_reports_old_results() {
         ok && out.contains("2 cases run, 0 already complete"),
         "{out}"
     );
+    // A killed job's partial folder is swept by the next run (item 20).
+    let partial = d.join("c/cases/.case-0001.tmp-2147483646");
+    std::fs::create_dir_all(&partial).unwrap();
+    let (ok, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "1"]);
+    assert!(
+        ok && out.contains("0 cases run, 2 already complete"),
+        "{out}"
+    );
+    assert!(
+        !partial.exists(),
+        "partial folder of a dead process removed"
+    );
     // The grid changes: case 0 is now x0 = 3.
     write(
         &d,
