@@ -37,7 +37,12 @@ pub fn read(sys: &mut System, signals: &[Signal], row: &mut Vec<f64>) -> Result<
 /// Writes `time` and the signals to a CSV file as the run goes.
 pub struct CsvRecorder {
     path: PathBuf,
-    out: std::io::BufWriter<std::fs::File>,
+    /// Unbuffered: each row is one write, so what is on disk is always
+    /// whole rows (a kill or a full disk never leaves half a row).
+    out: std::fs::File,
+    /// Bytes of complete lines written.
+    good_len: u64,
+    line: String,
     signals: Vec<Signal>,
     row: Vec<f64>,
     /// Statistics of every signal over the recorded samples.
@@ -61,22 +66,43 @@ impl CsvRecorder {
         }
         let f = std::fs::File::create(path)
             .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
-        let mut out = std::io::BufWriter::new(f);
         let header: Vec<String> = std::iter::once(quote("time"))
             .chain(signals.iter().map(|s| quote(&s.column)))
             .collect();
-        writeln!(out, "{}", header.join(","))
-            .and_then(|_| out.flush())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
         let stats = signals.iter().map(|s| Stats::new(&s.column)).collect();
-        Ok(CsvRecorder {
+        let mut rec = CsvRecorder {
             path: path.to_path_buf(),
-            out,
+            out: f,
+            good_len: 0,
             signals,
             row: Vec::new(),
             stats,
             rows: 0,
-        })
+            line: String::new(),
+        };
+        rec.write_line(&format!("{}\n", header.join(",")))?;
+        Ok(rec)
+    }
+
+    /// Write one whole line with one call. If the write fails (a full
+    /// disk), the file is cut back to its last complete line, so it never
+    /// ends in a partial row.
+    fn write_line(&mut self, line: &str) -> Result<(), String> {
+        match self.out.write_all(line.as_bytes()) {
+            Ok(()) => {
+                self.good_len += line.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.out.set_len(self.good_len);
+                let _ = std::io::Seek::seek(&mut self.out, std::io::SeekFrom::Start(self.good_len));
+                Err(format!(
+                    "{}: cannot write ({e}); the file keeps its {} complete rows",
+                    self.path.display(),
+                    self.rows
+                ))
+            }
+        }
     }
     /// The signals.
     pub fn signals(&self) -> &[Signal] {
@@ -86,16 +112,21 @@ impl CsvRecorder {
 
 impl Observer for CsvRecorder {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
+        use std::fmt::Write as _;
         read(sys, &self.signals, &mut self.row)?;
-        let mut line = format!("{t}");
+        let mut line = std::mem::take(&mut self.line);
+        line.clear();
+        let _ = write!(line, "{t}");
+        for x in &self.row {
+            let _ = write!(line, ",{x}");
+        }
+        line.push('\n');
+        let r = self.write_line(&line);
+        self.line = line;
+        r?;
         for (x, st) in self.row.iter().zip(self.stats.iter_mut()) {
-            line.push(',');
-            line.push_str(&format!("{x}"));
             st.add(*x);
         }
-        writeln!(self.out, "{line}")
-            .and_then(|_| self.out.flush())
-            .map_err(|e| format!("{}: {e}", self.path.display()))?;
         self.rows += 1;
         Ok(())
     }

@@ -416,6 +416,16 @@ pub fn run_scenario(
         }
     }
     summary.wall_time = t0.elapsed().as_secs_f64();
-    files.push(write_summary(out, &summary)?);
+    match write_summary(out, &summary) {
+        Ok(p) => files.push(p),
+        // The first failure is the one to report (a full disk fails the
+        // CSV first, then everything after it).
+        Err(e) => {
+            return Err(match &summary.error {
+                Some(first) => format!("{first} (then also: {e})"),
+                None => e,
+            })
+        }
+    }
     Ok(RunOutput { summary, files })
 }

@@ -4,11 +4,13 @@
 //! Co-Simulation (t_n = start + n·h; inputs applied at the start of each
 //! step, continuous Real inputs interpolated linearly, others held).
 
-use crate::algorithm::{run_with, InputSource, Method, Stepping, System};
+use crate::algorithm::{run_with, InputSource, System};
 use crate::fmi::{CallError, Fmu, VarType};
 use crate::record::{CsvRecorder, Signal};
-use crate::scenario::ValueSpec;
-use crate::slave::{FmuSlave, Value, VarInfo};
+use crate::scenario::{
+    instantiate, resolve, InstanceSpec, MethodSpec, RecordSpec, Scenario, SystemSpec, ValueSpec,
+};
+use crate::slave::{Value, VarInfo};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -156,6 +158,9 @@ pub struct SimulateOptions<'a> {
 }
 
 /// Run one FMU. Returns the number of rows written.
+///
+/// The run is a one-instance scenario made from the options, so values and
+/// times are checked exactly as `run` checks them.
 pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
     let fmu = Arc::new(Fmu::load(fmu_path).map_err(|e| e.to_string())?);
     let md = &fmu.md;
@@ -163,86 +168,70 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
     let stop = o.stop.or(md.default_stop).unwrap_or(start + 1.0);
     let step = o.step.or(md.default_step).unwrap_or((stop - start) / 500.0);
     let fname = fmu_path.display().to_string();
-    if step.is_nan() || step <= 0.0 || stop.is_nan() || stop <= start {
-        return Err(format!(
-            "{fname}: need stop > start and step > 0 (got start {start}, stop {stop}, step {step})"
-        ));
-    }
-    let n = ((stop - start) / step).round();
-    if ((stop - start) / step - n).abs() > 1e-6 {
-        return Err(format!(
-            "{fname}: (stop − start) = {} is not a whole multiple of the step {step}",
-            stop - start
-        ));
-    }
-    let mut start_values = Vec::new();
+    let name = md.model_identifier.clone();
+    let mut values = Vec::new();
     for (k, v) in &o.start_values {
-        let var = md.variable(k).ok_or_else(|| {
-            format!(
-                "{fname}: --start-value {k}: no such variable; closest: {}",
-                md.closest_names(k, 4).join(", ")
-            )
-        })?;
         let spec = ValueSpec::from_toml(&toml::Value::String(v.clone()))
-            .map_err(|e| format!("{fname}: {k}: {e}"))?;
-        let vi = VarInfo::from(var);
-        let val = match (&spec, vi.ty) {
-            (ValueSpec::Num(x, u), VarType::Real) => Value::Real(match u {
-                Some(u) => crate::units::to_si(*x, u, vi.unit.as_deref(), md)
-                    .map_err(|e| format!("{fname}: {k}: {e}"))?,
-                None => *x,
-            }),
-            (ValueSpec::Num(x, None), VarType::Integer | VarType::Enumeration) => {
-                Value::Integer(*x as i32)
-            }
-            (ValueSpec::Num(x, None), VarType::Boolean) => Value::Boolean(*x != 0.0),
-            (_, VarType::Boolean) => Value::Boolean(matches!(v.as_str(), "true" | "True" | "1")),
-            (_, VarType::String) => Value::String(v.clone()),
-            (s, t) => {
-                return Err(format!(
-                    "{fname}: {k} = {s:?} does not fit a {t:?} variable"
-                ))
-            }
-        };
-        start_values.push((0usize, vi, val));
+            .map_err(|e| format!("{fname}: --start-value {k}: {e}"))?;
+        values.push((format!("{name}.{k}"), spec));
     }
-    let slave = FmuSlave::new(fmu.clone(), md.model_identifier.as_str(), false)
-        .map_err(|e| e.to_string())?;
-    let mut sys = System {
-        slaves: vec![Box::new(slave)],
-        connections: vec![],
-        start_values,
-        fresh: vec![],
-    };
-    let signals: Vec<Signal> = if o.outputs.is_empty() {
+    let outputs: Vec<String> = if o.outputs.is_empty() {
         md.variables
             .iter()
             .filter(|v| v.causality == "output" && v.ty != VarType::String)
-            .map(|v| Signal {
-                slave: 0,
-                var: VarInfo::from(v),
-                column: v.name.clone(),
-            })
+            .map(|v| format!("{name}.{}", v.name))
             .collect()
     } else {
-        o.outputs
-            .iter()
-            .map(|n| {
-                md.variable(n)
-                    .map(|v| Signal {
-                        slave: 0,
-                        var: VarInfo::from(v),
-                        column: v.name.clone(),
-                    })
-                    .ok_or_else(|| {
-                        format!(
-                            "{fname}: output {n:?}: no such variable; closest: {}",
-                            md.closest_names(n, 4).join(", ")
-                        )
-                    })
-            })
-            .collect::<Result<_, _>>()?
+        o.outputs.iter().map(|n| format!("{name}.{n}")).collect()
     };
+    let sc = Scenario {
+        file: fmu_path.to_path_buf(),
+        sources: vec![],
+        description: String::new(),
+        system: SystemSpec {
+            name: name.clone(),
+            instances: vec![InstanceSpec {
+                name: name.clone(),
+                fmu: fmu_path.to_path_buf(),
+                step: 1,
+                rollback: false,
+                values: vec![],
+            }],
+            connections: vec![],
+            base_step: step,
+            start,
+            stop,
+            connect_by_name: false,
+            unpacked: None,
+        },
+        method: MethodSpec::Jacobi,
+        order: vec![],
+        values,
+        events: vec![],
+        record: RecordSpec {
+            interval: None,
+            variables: Some(outputs),
+        },
+        plots: vec![],
+        headlines: vec![],
+    };
+    // Errors name the FMU and the value as `instance.variable`; base_step
+    // is the --step-size.
+    let r = resolve(&sc, &[], std::slice::from_ref(&fmu))
+        .map_err(|e| e.replace("base_step", "the step size (base_step)"))?;
+    let st = r.stepping.clone();
+    // Columns are the variable names (no instance prefix), as fmpy writes them.
+    let signals: Vec<Signal> = r
+        .signals
+        .iter()
+        .cloned()
+        .map(|mut s| {
+            s.column = s.var.name.clone();
+            s
+        })
+        .collect();
+    let built = instantiate(&sc, r, vec![fmu.clone()])?;
+    let mut sys = built.system;
     let mut rec = CsvRecorder::create(o.output, signals)?;
     let mut table = match o.input {
         Some(p) => {
@@ -251,14 +240,6 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
             Some(t)
         }
         None => None,
-    };
-    let base_ns = (step * 1e9).round() as u64;
-    let st = Stepping {
-        start,
-        base_ns,
-        ticks: n as u64,
-        ratios: vec![1],
-        method: Method::Jacobi,
     };
     let mut inputs: Vec<&mut dyn InputSource> = Vec::new();
     if let Some(t) = table.as_mut() {

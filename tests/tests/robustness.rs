@@ -812,3 +812,60 @@ fn memory_does_not_grow_with_simulated_time() {
     let s = std::fs::read_to_string(d.join("l/summary.json")).unwrap();
     assert!(s.contains("\"max v\": 0.0999"), "{s}");
 }
+
+/// Item 24: when the disk fills mid-run the error names the CSV (the first
+/// failure), and the CSV ends in a whole row. Needs root for a small tmpfs
+/// (the test command runs as root on CI); elsewhere it says it is skipped.
+#[test]
+fn a_full_disk_is_reported_first_and_leaves_whole_rows() {
+    let d = scratch("robust_disk_full");
+    let mnt = d.join("small");
+    std::fs::create_dir_all(&mnt).unwrap();
+    let uid = std::fs::read_to_string("/proc/self/status")
+        .unwrap()
+        .lines()
+        .find(|l| l.starts_with("Uid:"))
+        .and_then(|l| l.split_whitespace().nth(1).map(str::to_string))
+        .unwrap();
+    if uid != "0" {
+        println!("SKIPPED: mounting a tmpfs needs root (uid {uid})");
+        return;
+    }
+    let ok = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs"])
+        .arg(&mnt)
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "mount a 64 kB tmpfs as root");
+    struct Unmount(PathBuf);
+    impl Drop for Unmount {
+        fn drop(&mut self) {
+            let _ = Command::new("umount").arg(&self.0).status();
+        }
+    }
+    let _guard = Unmount(mnt.clone());
+    let plot = "[[plot]]\nfile = \"fig.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n";
+    write(
+        &d,
+        "s.toml",
+        &osc_scenario("100.0", plot).replace("interval = 0.1", "interval = 0.01"),
+    );
+    let (ok, out) = run(
+        &d,
+        &["run", "s.toml", "--out", mnt.join("out").to_str().unwrap()],
+    );
+    assert!(!ok, "{out}");
+    let first = out.lines().find(|l| l.starts_with("error")).unwrap_or("");
+    assert!(
+        first.contains("results.csv: cannot write") && !first.starts_with("error: fig.svg"),
+        "the CSV's failure is reported first: {out}"
+    );
+    let csv = std::fs::read_to_string(mnt.join("out/results.csv")).unwrap();
+    assert!(csv.ends_with('\n') && csv.len() > 1000, "whole rows only");
+    let cols = csv.lines().next().unwrap().split(',').count();
+    assert!(
+        csv.lines().all(|l| l.split(',').count() == cols),
+        "no partial row"
+    );
+}
