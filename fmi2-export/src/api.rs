@@ -591,7 +591,8 @@ pub unsafe fn get_integer_status<M: Model>(
     })
 }
 
-/// fmi2GetBooleanStatus: fmi2Terminated (this FMU never asks to stop).
+/// fmi2GetBooleanStatus: fmi2Terminated (true after a step in which the
+/// model ended the simulation).
 pub unsafe fn get_boolean_status<M: Model>(
     c: fmi2Component,
     k: fmi2StatusKind,
@@ -604,7 +605,11 @@ pub unsafe fn get_boolean_status<M: Model>(
                 "fmi2GetBooleanStatus: status kind {k} is not available (only fmi2Terminated)"
             )));
         }
-        *v = FMI2_FALSE;
+        *v = if i.terminated() {
+            FMI2_TRUE
+        } else {
+            FMI2_FALSE
+        };
         Ok(())
     })
 }

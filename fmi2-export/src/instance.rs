@@ -159,6 +159,7 @@ pub struct Instance<M: Model> {
     init_dirty: bool,
     resources: Option<PathBuf>,
     last_status: i32,
+    terminated: bool,
     /// Strings handed out by fmi2GetString, valid until the next call.
     pub(crate) string_cache: Vec<std::ffi::CString>,
 }
@@ -189,6 +190,7 @@ impl<M: Model> Instance<M> {
             init_dirty: true,
             resources,
             last_status: 0,
+            terminated: false,
             string_cache: Vec::new(),
         })
     }
@@ -379,6 +381,7 @@ impl<M: Model> Instance<M> {
         self.init_dirty = true;
         self.mode = Mode::Instantiated;
         self.last_status = 0;
+        self.terminated = false;
         Ok(())
     }
 
@@ -530,6 +533,19 @@ impl<M: Model> Instance<M> {
                 self.clock = clock;
                 self.last_status = 0;
                 Ok(())
+            }
+            Err(ModelError {
+                kind: ErrorKind::Terminate,
+                message,
+            }) => {
+                self.log.log(
+                    Category::Discard,
+                    &format!("fmi2DoStep at t = {now}: the model ends the simulation: {message}"),
+                );
+                self.mode = Mode::StepFailed;
+                self.last_status = 2;
+                self.terminated = true;
+                Err(Status::Discard)
             }
             Err(ModelError {
                 kind: ErrorKind::Discard,
@@ -703,6 +719,10 @@ impl<M: Model> Instance<M> {
     /// fmi2GetStatus(fmi2DoStepStatus) and the other status queries.
     pub fn status_check(&mut self) -> CallResult<()> {
         self.check(Call::GetStatus)
+    }
+    /// Whether the model ended the simulation (fmi2Terminated).
+    pub fn terminated(&self) -> bool {
+        self.terminated
     }
     /// Status of the last step (0 OK, 2 Discard, 3 Error).
     pub fn last_status(&self) -> i32 {

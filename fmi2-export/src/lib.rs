@@ -82,6 +82,10 @@ pub enum ErrorKind {
     Discard,
     /// The instance cannot go on (fmi2Error).
     Error,
+    /// The model ends the simulation here (fmi2Discard, and
+    /// fmi2GetBooleanStatus(fmi2Terminated) answers true): a master stops
+    /// normally with the results up to this step.
+    Terminate,
 }
 
 /// A failure inside a model, with a message for the importer's log.
@@ -99,6 +103,14 @@ impl ModelError {
     pub fn error(message: impl Into<String>) -> ModelError {
         ModelError {
             kind: ErrorKind::Error,
+            message: message.into(),
+        }
+    }
+    /// The end of the simulation, requested by the model (see
+    /// [`ErrorKind::Terminate`]).
+    pub fn terminate(message: impl Into<String>) -> ModelError {
+        ModelError {
+            kind: ErrorKind::Terminate,
             message: message.into(),
         }
     }

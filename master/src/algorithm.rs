@@ -115,6 +115,26 @@ pub trait InputSource {
     fn apply(&mut self, m: u64, t: f64, sys: &mut System) -> Result<(), CallError>;
 }
 
+/// How a run that did not fail ended.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outcome {
+    /// Set when an FMU ended the simulation before the stop time
+    /// (fmi2Discard with fmi2Terminated true, as the FMI standard allows):
+    /// results up to `time` are complete.
+    pub ended: Option<Ended>,
+}
+
+/// An FMU ended the simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ended {
+    /// Instance name.
+    pub instance: String,
+    /// Time of the last complete step of the system.
+    pub time: f64,
+    /// What the FMU logged with it.
+    pub message: String,
+}
+
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -161,7 +181,7 @@ pub fn run(
     events: &[Event],
     observers: &mut [&mut dyn Observer],
     interval: u64,
-) -> Result<(), RunError> {
+) -> Result<Outcome, RunError> {
     run_with(sys, st, events, &mut [], observers, interval)
 }
 
@@ -173,7 +193,7 @@ pub fn run_with(
     inputs: &mut [&mut dyn InputSource],
     observers: &mut [&mut dyn Observer],
     interval: u64,
-) -> Result<(), RunError> {
+) -> Result<Outcome, RunError> {
     let r = run_inner(sys, st, events, inputs, observers, interval.max(1));
     let mut fin = Ok(());
     for o in observers.iter_mut() {
@@ -181,7 +201,7 @@ pub fn run_with(
             fin = Err(RunError::Observer(e));
         }
     }
-    r.and(fin)
+    r.and_then(|o| fin.map(|()| o))
 }
 
 fn run_inner(
@@ -191,8 +211,9 @@ fn run_inner(
     inputs: &mut [&mut dyn InputSource],
     observers: &mut [&mut dyn Observer],
     interval: u64,
-) -> Result<(), RunError> {
+) -> Result<Outcome, RunError> {
     let n = sys.slaves.len();
+    let mut outcome = Outcome::default();
     let stop = st.stop();
     for s in sys.slaves.iter_mut() {
         s.setup(st.start, Some(stop))?;
@@ -267,7 +288,7 @@ fn run_inner(
                 for &i in &order {
                     if m % st.ratios[i] == 0 {
                         let h = st.time(m + st.ratios[i]) - t;
-                        sys.slaves[i].do_step(t, h)?;
+                        step(sys, i, t, h, &mut outcome)?;
                     }
                 }
             }
@@ -276,17 +297,43 @@ fn run_inner(
                     if m % st.ratios[i] == 0 {
                         feed(sys, &cache, i)?;
                         let h = st.time(m + st.ratios[i]) - t;
-                        sys.slaves[i].do_step(t, h)?;
+                        step(sys, i, t, h, &mut outcome)?;
+                        if outcome.ended.is_some() {
+                            break;
+                        }
                         publish(sys, &mut cache, i)?;
                     }
                 }
             }
         }
+        if outcome.ended.is_some() {
+            // Everything up to t_m was sampled; the system ends there.
+            break;
+        }
     }
     for s in sys.slaves.iter_mut() {
         s.terminate()?;
     }
-    Ok(())
+    Ok(outcome)
+}
+
+/// Step one slave; a discard with fmi2Terminated is the FMU ending the
+/// simulation, recorded in `outcome`, not an error.
+fn step(sys: &mut System, i: usize, t: f64, h: f64, outcome: &mut Outcome) -> Result<(), RunError> {
+    match sys.slaves[i].do_step(t, h) {
+        Ok(()) => Ok(()),
+        Err(e) if e.code == 2 && sys.slaves[i].terminated() => {
+            if outcome.ended.is_none() {
+                outcome.ended = Some(Ended {
+                    instance: sys.slaves[i].name().to_string(),
+                    time: t,
+                    message: e.messages.join(" | "),
+                });
+            }
+            Ok(())
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 #[cfg(test)]

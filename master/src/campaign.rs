@@ -29,6 +29,9 @@ struct CampaignToml {
     /// Explicit cases (each a table of values), crossed with the grid.
     #[serde(default)]
     case: Vec<BTreeMap<String, toml::Value>>,
+    /// Wall-clock limit of one case, s: a case still running then is
+    /// killed and reported (a hanging FMU never stalls the campaign).
+    case_timeout: Option<f64>,
 }
 
 /// One case of a campaign.
@@ -172,7 +175,30 @@ pub struct Campaign {
     pub out: PathBuf,
     /// Cases.
     pub cases: Vec<Case>,
+    /// Wall-clock limit of one case (`case_timeout`, s).
+    pub case_timeout: Option<std::time::Duration>,
     seed_variables: Vec<String>,
+}
+
+/// Set for a case's child process: the parent's process id.
+pub const PARENT_ENV: &str = "DP_MASTER_CAMPAIGN_PARENT";
+
+/// In a case's child process: die with the parent. Asks the kernel for
+/// SIGKILL when the parent exits, then checks that the parent is still
+/// the one that started it (it may have died before the request).
+pub fn die_with_parent() {
+    let Some(parent) = std::env::var(PARENT_ENV)
+        .ok()
+        .and_then(|p| p.parse::<i32>().ok())
+    else {
+        return;
+    };
+    unsafe {
+        libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL, 0, 0, 0);
+        if libc::getppid() != parent {
+            libc::_exit(3);
+        }
+    }
 }
 
 /// SplitMix64: a seed per case from the campaign seed and the index.
@@ -263,11 +289,21 @@ impl Campaign {
                 });
             }
         }
+        let case_timeout = match t.case_timeout {
+            None => None,
+            Some(x) if x.is_finite() && x > 0.0 => Some(std::time::Duration::from_secs_f64(x)),
+            Some(x) => {
+                return Err(format!(
+                    "{f}: case_timeout = {x} s must be a positive, finite number of seconds"
+                ))
+            }
+        };
         let c = Campaign {
             file: path.to_path_buf(),
             scenario,
             out,
             cases,
+            case_timeout,
             seed_variables: t.seed_variables,
         };
         // Check every case's values against the FMUs now, not in the
@@ -445,6 +481,83 @@ impl Campaign {
         Ok(summary)
     }
 
+    /// Run one case in a child process (`campaign run --index I`), killed
+    /// after the case timeout; the child dies with this process (it asks
+    /// the kernel for SIGKILL when its parent goes). `Ok(None)`: success;
+    /// `Ok(Some(why))`: the case failed, crashed or timed out.
+    fn run_child(&self, exe: &Path, case: &Case) -> std::io::Result<Option<String>> {
+        use std::io::{Read, Seek};
+        let mut err = tempfile::tempfile()?;
+        let mut child = std::process::Command::new(exe)
+            .args(["campaign", "run"])
+            .arg(&self.file)
+            .arg("--out")
+            .arg(&self.out)
+            .args(["--index", &case.index.to_string()])
+            .env(PARENT_ENV, std::process::id().to_string())
+            .stdout(std::process::Stdio::null())
+            .stderr(err.try_clone()?)
+            .spawn()?;
+        let t0 = std::time::Instant::now();
+        let status = loop {
+            if let Some(st) = child.try_wait()? {
+                break Some(st);
+            }
+            if self.case_timeout.is_some_and(|lim| t0.elapsed() > lim) {
+                let _ = child.kill();
+                let _ = child.wait();
+                break None;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let mut text = String::new();
+        err.rewind()?;
+        let _ = err.read_to_string(&mut text);
+        Ok(match status {
+            Some(st) if st.success() => None,
+            Some(st) => Some(format!("{st} {}", text.trim())),
+            None => Some(format!(
+                "timed out after {:.0} s (case_timeout) and was killed {}",
+                self.case_timeout.unwrap_or_default().as_secs_f64(),
+                text.trim()
+            )),
+        })
+    }
+
+    /// Take the campaign's lock (`.campaign.lock` in the output folder):
+    /// two `campaign run`s on one folder would run the same cases twice.
+    /// Held until the returned file is dropped (or the process ends).
+    pub fn lock(&self) -> Result<std::fs::File, String> {
+        use std::io::Write;
+        std::fs::create_dir_all(&self.out).map_err(|e| format!("{}: {e}", self.out.display()))?;
+        let p = self.out.join(".campaign.lock");
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&p)
+            .map_err(|e| format!("{}: {e}", p.display()))?;
+        match f.try_lock() {
+            Ok(()) => {
+                let _ = f.set_len(0);
+                let _ = writeln!(f, "{}", std::process::id());
+                Ok(f)
+            }
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&p).unwrap_or_default();
+                Err(format!(
+                    "{}: another `campaign run` (process {}) is running on this folder; wait for it or choose another --out",
+                    self.out.display(),
+                    holder.trim()
+                ))
+            }
+            Err(std::fs::TryLockError::Error(e)) => {
+                Err(format!("{}: cannot lock: {e}", p.display()))
+            }
+        }
+    }
+
     /// Run all incomplete cases in child processes, `jobs` at a time.
     pub fn run_all(
         &self,
@@ -452,6 +565,7 @@ impl Campaign {
         jobs: usize,
         progress: bool,
     ) -> Result<(usize, usize, Vec<String>), String> {
+        let _lock = self.lock()?;
         self.plan()?;
         self.sweep_partial();
         let stale = self.stale();
@@ -494,22 +608,11 @@ impl Campaign {
                     let Some(case) = queue.lock().unwrap().next() else {
                         break;
                     };
-                    let out = std::process::Command::new(exe)
-                        .args(["campaign", "run"])
-                        .arg(&self.file)
-                        .arg("--out")
-                        .arg(&self.out)
-                        .args(["--index", &case.index.to_string()])
-                        .output();
+                    let out = self.run_child(exe, case);
                     ran.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     let msg = match out {
-                        Ok(o) if o.status.success() => None,
-                        Ok(o) => Some(format!(
-                            "{}: {} {}",
-                            case.name,
-                            o.status,
-                            String::from_utf8_lossy(&o.stderr).trim()
-                        )),
+                        Ok(None) => None,
+                        Ok(Some(m)) => Some(format!("{}: {m}", case.name)),
                         Err(e) => Some(format!(
                             "{}: cannot start {}: {e}",
                             case.name,

@@ -44,6 +44,9 @@ enum Cmd {
         /// Output CSV.
         #[arg(long, default_value = "out.csv")]
         output: PathBuf,
+        /// FMU messages shown: error, warning (default), info, debug.
+        #[arg(long, default_value = "warning")]
+        log_level: dp_master::fmi::LogLevel,
     },
     /// Run a scenario (TOML, or an SSP .ssd/.ssp) into a folder.
     Run {
@@ -54,6 +57,10 @@ enum Cmd {
         /// Override a value: "instance.variable=VALUE".
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// FMU messages shown: error, warning, info, debug (default: the
+        /// scenario's log_level, else warning).
+        #[arg(long)]
+        log_level: Option<dp_master::fmi::LogLevel>,
     },
     /// Write the system of a scenario as SSP (.ssd, or .ssp with the FMUs inside).
     ExportSsp { scenario: PathBuf, output: PathBuf },
@@ -180,6 +187,7 @@ fn real_main() -> Result<()> {
             start_values,
             output_variables,
             output,
+            log_level,
         } => {
             let sv = start_values
                 .iter()
@@ -193,12 +201,21 @@ fn real_main() -> Result<()> {
                 start_values: sv,
                 outputs: output_variables,
                 output: &output,
+                log_level,
             };
             let rows = simulate(&fmu, &o).map_err(anyhow::Error::msg)?;
             println!("wrote {} ({rows} rows)", output.display());
         }
-        Cmd::Run { scenario, out, set } => {
-            let sc = Scenario::load(&scenario).map_err(anyhow::Error::msg)?;
+        Cmd::Run {
+            scenario,
+            out,
+            set,
+            log_level,
+        } => {
+            let mut sc = Scenario::load(&scenario).map_err(anyhow::Error::msg)?;
+            if let Some(l) = log_level {
+                sc.log_level = l;
+            }
             let mut ov = Vec::new();
             for s in &set {
                 let (k, v) = kv(s)?;
@@ -219,6 +236,9 @@ fn real_main() -> Result<()> {
                 "simulated {} s in {:.2} s wall time",
                 r.summary.last_time, r.summary.wall_time
             );
+            if let Some(e) = &r.summary.ended {
+                println!("{e}; the results up to then are complete");
+            }
             if let Some(e) = &r.summary.error {
                 bail!("the run stopped early: {e}");
             }
@@ -266,6 +286,7 @@ fn real_main() -> Result<()> {
                 }
                 match index {
                     Some(i) => {
+                        dp_master::campaign::die_with_parent();
                         let s = c.run_case(i).map_err(anyhow::Error::msg)?;
                         if let Some(e) = s.error {
                             bail!("case {i} failed: {e}");

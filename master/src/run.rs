@@ -2,7 +2,7 @@
 //! `summary.json` and the plots. Results up to the last good step are on
 //! disk whatever happens.
 
-use crate::algorithm::{run, Observer, RunError, System};
+use crate::algorithm::{run, Observer, Outcome, RunError, System};
 use crate::plot::{stacked_svg, Channel};
 use crate::record::{CsvRecorder, SignalSummary};
 use crate::scenario::{build, Scenario, Stat, ValueSpec};
@@ -31,6 +31,10 @@ pub struct Summary {
     pub headline: BTreeMap<String, f64>,
     /// Wall-clock time of the run, s.
     pub wall_time: f64,
+    /// Set when an FMU ended the simulation before the stop time (a normal
+    /// end: the results up to `last_time` are complete).
+    #[serde(default)]
+    pub ended: Option<String>,
 }
 
 impl Summary {
@@ -46,6 +50,7 @@ impl Summary {
             signals: BTreeMap::new(),
             headline: BTreeMap::new(),
             wall_time: 0.0,
+            ended: None,
         }
     }
 }
@@ -372,7 +377,20 @@ pub fn run_scenario(
             .collect(),
         headline: BTreeMap::new(),
         wall_time: 0.0,
+        ended: None,
     };
+    if let Ok(Outcome { ended: Some(e) }) = &r {
+        summary.ended = Some(format!(
+            "instance {} ended the simulation at t = {} s{}",
+            e.instance,
+            e.time,
+            if e.message.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", e.message)
+            }
+        ));
+    }
     if let Err(e) = &r {
         summary.status = "error".into();
         summary.error = Some(match e {

@@ -141,6 +141,8 @@ struct ScenarioToml {
     #[serde(default)]
     event: Vec<EventToml>,
     record: Option<RecordSpec>,
+    /// How much of the FMUs' logging to show: error, warning (default), info, debug.
+    log_level: Option<crate::fmi::LogLevel>,
     #[serde(default)]
     plot: Vec<PlotSpec>,
     /// Headline figures: derived statistics for the summary.
@@ -254,6 +256,9 @@ pub struct Scenario {
     pub plots: Vec<PlotSpec>,
     /// Headline figures.
     pub headlines: Vec<HeadlineSpec>,
+    /// How much of the FMUs' logging the run shows (`log_level`; the
+    /// command line's `--log-level` overrides it).
+    pub log_level: crate::fmi::LogLevel,
 }
 
 fn rel(base: &Path, p: &str) -> PathBuf {
@@ -335,6 +340,7 @@ impl Scenario {
                 record: RecordSpec::default(),
                 plots: vec![],
                 headlines: vec![],
+                log_level: Default::default(),
             });
         }
         let text = std::fs::read_to_string(path).map_err(|e| format!("{f}: cannot read: {e}"))?;
@@ -442,6 +448,7 @@ impl Scenario {
             record: t.record.unwrap_or_default(),
             plots: t.plot,
             headlines: t.headline,
+            log_level: t.log_level.unwrap_or_default(),
         })
     }
 }
@@ -1016,7 +1023,7 @@ pub fn instantiate(sc: &Scenario, r: Resolved, fmus: Vec<Arc<Fmu>>) -> Result<Bu
     let f = sc.file.display().to_string();
     let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
     for (i, fmu) in sc.system.instances.iter().zip(&fmus) {
-        let s = FmuSlave::new(fmu.clone(), &i.name, i.rollback)
+        let s = FmuSlave::with_log(fmu.clone(), &i.name, i.rollback, sc.log_level)
             .map_err(|e| format!("{f}: instance {}: {e}", i.name))?;
         slaves.push(Box::new(s));
     }

@@ -155,6 +155,8 @@ pub struct SimulateOptions<'a> {
     pub outputs: Vec<String>,
     /// Output CSV.
     pub output: &'a Path,
+    /// How much of the FMU's logging to show.
+    pub log_level: crate::fmi::LogLevel,
 }
 
 /// Run one FMU. Returns the number of rows written.
@@ -214,6 +216,7 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
         },
         plots: vec![],
         headlines: vec![],
+        log_level: o.log_level,
     };
     // Errors name the FMU and the value as `instance.variable`; base_step
     // is the --step-size.

@@ -86,6 +86,11 @@ pub trait Slave: Send {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError>;
     /// fmi2Terminate.
     fn terminate(&mut self) -> Result<(), CallError>;
+    /// After a discarded step: whether the slave ended the simulation
+    /// (fmi2GetBooleanStatus(fmi2Terminated)).
+    fn terminated(&mut self) -> bool {
+        false
+    }
 }
 
 /// An FMU instance as a slave, with optional rollback on fmi2Discard.
@@ -102,7 +107,17 @@ impl FmuSlave {
     /// Instantiate `fmu` as `name`. With `rollback` (and canGetAndSetFMUstate)
     /// a discarded step is retried from the saved state in halves.
     pub fn new(fmu: Arc<Fmu>, name: &str, rollback: bool) -> Result<FmuSlave, CallError> {
-        let inst = fmu.instantiate(name, false)?;
+        FmuSlave::with_log(fmu, name, rollback, crate::fmi::LogLevel::Warning)
+    }
+
+    /// [`FmuSlave::new`] at a log level (see [`Fmu::instantiate_logged`]).
+    pub fn with_log(
+        fmu: Arc<Fmu>,
+        name: &str,
+        rollback: bool,
+        level: crate::fmi::LogLevel,
+    ) -> Result<FmuSlave, CallError> {
+        let inst = fmu.instantiate_logged(name, level)?;
         let vars = fmu.md.variables.iter().map(VarInfo::from).collect();
         let rollback = rollback && fmu.md.can_get_and_set_fmu_state;
         Ok(FmuSlave {
@@ -207,6 +222,9 @@ impl Slave for FmuSlave {
     }
     fn terminate(&mut self) -> Result<(), CallError> {
         self.inst.terminate()
+    }
+    fn terminated(&mut self) -> bool {
+        self.inst.terminated_status().unwrap_or(false)
     }
 }
 

@@ -869,3 +869,207 @@ fn a_full_disk_is_reported_first_and_leaves_whole_rows() {
         "no partial row"
     );
 }
+
+/// Item 22: an FMU that ends the simulation (fmi2Discard with
+/// fmi2Terminated, as the Reference FMU Stair does) ends the run normally.
+#[test]
+fn an_fmu_that_ends_the_simulation_ends_the_run_cleanly() {
+    let d = scratch("robust_terminated");
+    write(&d, "s.toml", &osc_scenario("1.0", ""));
+    let (ok, out) = run(
+        &d,
+        &[
+            "run",
+            "s.toml",
+            "--out",
+            "o",
+            "--set",
+            "o.test.end_time=0.5",
+        ],
+    );
+    assert!(ok, "{out}");
+    assert!(
+        out.contains("instance o ended the simulation at t = 0.5 s")
+            && out.contains("test.end_time = 0.5 reached")
+            && out.contains("complete"),
+        "{out}"
+    );
+    let s = std::fs::read_to_string(d.join("o/summary.json")).unwrap();
+    assert!(
+        s.contains("\"status\": \"ok\"") && s.contains("\"last_time\": 0.5"),
+        "{s}"
+    );
+    let csv = std::fs::read_to_string(d.join("o/results.csv")).unwrap();
+    assert_eq!(
+        csv.lines().last().unwrap().split(',').next(),
+        Some("0.5"),
+        "{csv}"
+    );
+}
+
+/// Item 23: FMU warnings reach the user by default, with a log level in the
+/// CLI and the scenario; a discard is reported with its reason.
+#[test]
+fn fmu_messages_reach_the_user_at_the_chosen_level() {
+    let d = scratch("robust_log_level");
+    // The controller samples every 0.5 s; a 0.3 s step degrades its timing.
+    let sc = format!(
+        "stop = 3.0\nbase_step = 0.1\nconnect_by_name = true\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n[[instance]]\nname = \"controller\"\nfmu = \"{}\"\nstep = 3\n",
+        fmu("dp_plant").display(),
+        fmu("dp_controller").display()
+    );
+    write(&d, "s.toml", &sc);
+    let (ok, out) = run(&d, &["run", "s.toml", "--out", "o"]);
+    assert!(ok, "{out}");
+    assert!(
+        out.contains("[controller] warning") && out.contains("degraded"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("[plant] info"),
+        "no info messages by default: {out}"
+    );
+    let (ok, out) = run(&d, &["run", "s.toml", "--out", "o", "--log-level", "error"]);
+    assert!(ok && !out.contains("[controller] warning"), "{out}");
+    let (ok, out) = run(&d, &["run", "s.toml", "--out", "o", "--log-level", "info"]);
+    assert!(ok && out.contains("[plant] info (logEvents)"), "{out}");
+    write(&d, "q.toml", &format!("log_level = \"error\"\n{sc}"));
+    let (ok, out) = run(&d, &["run", "q.toml", "--out", "o"]);
+    assert!(ok && !out.contains("[controller] warning"), "{out}");
+    let (ok, out) = run(&d, &["run", "s.toml", "--out", "o", "--log-level", "loud"]);
+    assert!(!ok && out.contains("loud"), "{out}");
+    // A discard without rollback: the error carries the FMU's reason.
+    write(&d, "o.toml", &osc_scenario("1.0", ""));
+    let (ok, out) = run(
+        &d,
+        &[
+            "run",
+            "o.toml",
+            "--out",
+            "o",
+            "--set",
+            "o.test.discard_step=0.001",
+        ],
+    );
+    assert!(
+        !ok && out.contains("fmi2Discard") && out.contains("longer than test.discard_step"),
+        "{out}"
+    );
+}
+
+/// Faulty FMUs inside a campaign: one that segfaults, one that hangs
+/// (killed by the case timeout), one that returns fmi2Fatal: each is
+/// reported, the rest complete, the completed cases are not touched.
+#[test]
+fn faulty_fmus_in_a_campaign_are_reported_and_the_rest_complete() {
+    let d = scratch("robust_faulty_campaign");
+    write(&d, "base.toml", &osc_scenario("1.0", ""));
+    write(
+        &d,
+        "camp.toml",
+        "scenario = \"base.toml\"\noutput = \"c\"\ncase_timeout = 5.0\n[[case]]\n\"o.x0\" = 1.0\n[[case]]\n\"o.test.segv_time\" = 0.5\n[[case]]\n\"o.test.hang_time\" = 0.5\n[[case]]\n\"o.test.panic_time\" = 0.5\n[[case]]\n\"o.x0\" = 2.0\n",
+    );
+    let t0 = Instant::now();
+    let (ok, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "2"]);
+    assert!(!ok, "{out}");
+    assert!(
+        t0.elapsed() < Duration::from_secs(30),
+        "the hang was cut off"
+    );
+    assert!(
+        out.contains("5 cases run, 0 already complete, 3 failed"),
+        "{out}"
+    );
+    let table = std::fs::read_to_string(d.join("c/summary.csv")).unwrap();
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert!(
+        rows[0].contains(",ok,") && rows[4].contains(",ok,"),
+        "{table}"
+    );
+    assert!(
+        rows[1].contains(",error,") && rows[1].contains("SIGSEGV"),
+        "{table}"
+    );
+    assert!(
+        rows[2].contains(",error,") && rows[2].contains("timed out after 5 s"),
+        "{table}"
+    );
+    assert!(
+        rows[3].contains(",error,") && rows[3].contains("fmi2Fatal"),
+        "{table}"
+    );
+    let mtime = |p: &str| std::fs::metadata(d.join(p)).unwrap().modified().unwrap();
+    let before = mtime("c/cases/case-0000/summary.json");
+    let (_, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "2"]);
+    assert!(
+        out.contains("3 cases run, 2 already complete, 3 failed"),
+        "{out}"
+    );
+    assert_eq!(
+        before,
+        mtime("c/cases/case-0000/summary.json"),
+        "completed case untouched"
+    );
+}
+
+/// Item 21: a campaign folder is locked, and a case's child process dies
+/// with a killed parent.
+#[test]
+fn campaigns_are_locked_and_children_die_with_their_parent() {
+    let d = scratch("robust_campaign_lock");
+    write(&d, "base.toml", &osc_scenario("1.0", ""));
+    write(
+        &d,
+        "camp.toml",
+        "scenario = \"base.toml\"\noutput = \"c\"\n[[case]]\n\"o.test.hang_time\" = 0.5\n",
+    );
+    let mut parent = Command::new(master_exe())
+        .args(["campaign", "run", "camp.toml", "--jobs", "1"])
+        .current_dir(&d)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait for the child's temporary case folder: its name holds its pid.
+    let t0 = Instant::now();
+    let child_pid = loop {
+        let found = std::fs::read_dir(d.join("c/cases")).ok().and_then(|rd| {
+            rd.filter_map(|e| e.ok()).find_map(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .split(".tmp-")
+                    .nth(1)
+                    .map(str::to_string)
+            })
+        });
+        if let Some(p) = found {
+            break p;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(20), "no case started");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let (ok, out) = run(&d, &["campaign", "run", "camp.toml"]);
+    assert!(!ok && out.contains("another `campaign run`"), "{out}");
+    parent.kill().unwrap();
+    parent.wait().unwrap();
+    let t0 = Instant::now();
+    loop {
+        let state = std::fs::read_to_string(format!("/proc/{child_pid}/status"))
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("State:"))
+                    .map(str::to_string)
+            });
+        match state {
+            None => break,
+            Some(s) if s.contains("Z") => break,
+            Some(_) => {}
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(5),
+            "child {child_pid} outlived its parent"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}

@@ -23,6 +23,9 @@ variables! {
         PanicTime = Var::real("test.panic_time", "Test hook: panic in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
         AbortTime = Var::real("test.abort_time", "Test hook: abort the whole process (a crashing FMU) in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
         ErrorTime = Var::real("test.error_time", "Test hook: fail with fmi2Error in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
+        SegvTime = Var::real("test.segv_time", "Test hook: crash with a segmentation fault in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
+        HangTime = Var::real("test.hang_time", "Test hook: hang forever in the step that reaches this time (negative: never)").param(-1.0).unit("s"),
+        EndTime = Var::real("test.end_time", "Test hook: end the simulation (fmi2Discard with fmi2Terminated) in the step that would pass this time (negative: never)").param(-1.0).unit("s"),
         DiscardStep = Var::real("test.discard_step", "Test hook: discard steps longer than this (0: never)").param(0.0).min(0.0).unit("s"),
         Force = Var::real("force", "External force").input(0.0).units("N", "kN"),
         X = Var::real("x", "Position").output().unit("m"),
@@ -116,6 +119,23 @@ impl Model for Oscillator {
             // Deliberately not a panic: a crash that no boundary can catch,
             // for testing masters and campaigns.
             std::process::abort();
+        }
+        let st = v.get(V::SegvTime);
+        if st >= 0.0 && t + h >= st {
+            // A real segmentation fault (not a panic, not an abort).
+            unsafe { std::ptr::null_mut::<u8>().write_volatile(1) };
+        }
+        let ht = v.get(V::HangTime);
+        if ht >= 0.0 && t + h >= ht {
+            loop {
+                std::thread::sleep(std::time::Duration::from_secs(1));
+            }
+        }
+        let end = v.get(V::EndTime);
+        if end >= 0.0 && t + h > end + 1e-9 * end.abs().max(1.0) {
+            return Err(ModelError::terminate(format!(
+                "test.end_time = {end} reached"
+            )));
         }
         let et = v.get(V::ErrorTime);
         if et >= 0.0 && t + h >= et {

@@ -167,6 +167,8 @@ pub struct ModelDescription {
     pub units: HashMap<String, UnitDef>,
     /// 1-based indices of ModelStructure/Outputs.
     pub outputs: Vec<usize>,
+    /// LogCategories/Category names.
+    pub log_categories: Vec<String>,
 }
 
 /// A model description that cannot be used.
@@ -389,6 +391,16 @@ impl ModelDescription {
             variables,
             units,
             outputs,
+            log_categories: root
+                .children()
+                .find(|n| n.has_tag_name("LogCategories"))
+                .map(|lc| {
+                    lc.children()
+                        .filter(|n| n.has_tag_name("Category"))
+                        .filter_map(|n| n.attribute("name").map(str::to_string))
+                        .collect()
+                })
+                .unwrap_or_default(),
         })
     }
 

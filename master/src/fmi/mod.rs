@@ -341,6 +341,30 @@ impl Fmu {
         self.instantiate_with_guid(name, logging_on, Some(&guid))
     }
 
+    /// Instantiate for a run at a log level: the categories the level asks
+    /// for are switched on with fmi2SetDebugLogging (per-call logging only
+    /// at `Debug`), and messages of the level's statuses are printed to
+    /// stderr as `[instance] warning (category): message`.
+    pub fn instantiate_logged(&self, name: &str, level: LogLevel) -> Result<Instance, CallError> {
+        let mut i = self.instantiate(name, false)?;
+        i.sink
+            .echo
+            .store(level.threshold(), std::sync::atomic::Ordering::Relaxed);
+        let declared = &self.md.log_categories;
+        if declared.is_empty() {
+            if level >= LogLevel::Info {
+                i.set_debug_logging(true, &[])?;
+            }
+        } else {
+            let cats = level.categories(declared);
+            let refs: Vec<&str> = cats.iter().map(String::as_str).collect();
+            if !refs.is_empty() {
+                i.set_debug_logging(true, &refs)?;
+            }
+        }
+        Ok(i)
+    }
+
     /// fmi2Instantiate with another fmuGUID than the model description's
     /// (`None` passes NULL): for testing an FMU's own checks.
     pub fn instantiate_with_guid(
@@ -350,8 +374,8 @@ impl Fmu {
         guid: Option<&CStr>,
     ) -> Result<Instance, CallError> {
         let sink = Arc::new(LogSink {
-            records: Mutex::new(Vec::new()),
-            echo: false,
+            records: Mutex::new(std::collections::VecDeque::new()),
+            echo: std::sync::atomic::AtomicI32::new(i32::MAX),
         });
         let cname = CString::new(name).unwrap_or_default();
         let res = CString::new(self.resource_uri()).unwrap_or_default();
@@ -394,10 +418,78 @@ impl Fmu {
     }
 }
 
+/// How much of the FMUs' logging a run shows (and asks for).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LogLevel {
+    /// Errors only (fmi2Error, fmi2Fatal).
+    Error,
+    /// Warnings and discards too (the default).
+    #[default]
+    Warning,
+    /// Model events too (data loaded, degraded timing, saturation).
+    Info,
+    /// Every category the FMU declares, per-call logging included.
+    Debug,
+}
+
+impl std::str::FromStr for LogLevel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<LogLevel, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "error" => Ok(LogLevel::Error),
+            "warning" => Ok(LogLevel::Warning),
+            "info" => Ok(LogLevel::Info),
+            "debug" => Ok(LogLevel::Debug),
+            _ => Err(format!(
+                "log level {s:?}: expected error, warning, info or debug"
+            )),
+        }
+    }
+}
+
+impl LogLevel {
+    /// The lowest FMI status a message must have to be shown.
+    fn threshold(self) -> i32 {
+        match self {
+            LogLevel::Error => 3,
+            LogLevel::Warning => 1,
+            LogLevel::Info | LogLevel::Debug => 0,
+        }
+    }
+    /// Of the categories an FMU declares, those this level asks for.
+    pub fn categories(self, declared: &[String]) -> Vec<String> {
+        declared
+            .iter()
+            .filter(|c| {
+                let c = c.as_str();
+                match self {
+                    LogLevel::Error => matches!(c, "logStatusError" | "logStatusFatal"),
+                    LogLevel::Warning => matches!(
+                        c,
+                        "logStatusError"
+                            | "logStatusFatal"
+                            | "logStatusWarning"
+                            | "logStatusDiscard"
+                    ),
+                    LogLevel::Info => !matches!(c, "logCalls" | "logAll"),
+                    LogLevel::Debug => true,
+                }
+            })
+            .cloned()
+            .collect()
+    }
+}
+
+/// The most log records an instance keeps (the latest; older ones are
+/// dropped, so memory stays bounded however much an FMU logs).
+const KEEP_RECORDS: usize = 200;
+
 /// Log messages an instance sent.
 pub struct LogSink {
-    records: Mutex<Vec<LogRecord>>,
-    echo: bool,
+    records: Mutex<std::collections::VecDeque<LogRecord>>,
+    /// Messages of at least this status are printed to stderr as they come.
+    echo: std::sync::atomic::AtomicI32,
 }
 
 /// One log message.
@@ -450,13 +542,23 @@ extern "C" fn dp_master_log_sink(
             category: s(cat),
             message: s(msg),
         };
-        if sink.echo {
-            eprintln!("[{}] {}", rec.category, rec.message);
+        if status >= sink.echo.load(std::sync::atomic::Ordering::Relaxed) {
+            let inst = s(_inst);
+            let level = match status {
+                0 => "info",
+                1 => "warning",
+                2 => "discard",
+                3 => "error",
+                4 => "fatal",
+                _ => "log",
+            };
+            eprintln!("[{inst}] {level} ({}): {}", rec.category, rec.message);
         }
-        sink.records
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(rec);
+        let mut r = sink.records.lock().unwrap_or_else(|e| e.into_inner());
+        if r.len() >= KEEP_RECORDS {
+            r.pop_front();
+        }
+        r.push_back(rec);
     });
 }
 
@@ -547,7 +649,7 @@ impl Instance {
 
     /// All log records so far (and clear them).
     pub fn take_log(&self) -> Vec<LogRecord> {
-        std::mem::take(&mut *self.sink.records.lock().unwrap_or_else(|e| e.into_inner()))
+        std::mem::take(&mut *self.sink.records.lock().unwrap_or_else(|e| e.into_inner())).into()
     }
 
     /// fmi2SetDebugLogging.
@@ -684,6 +786,14 @@ impl Instance {
         let ps: Vec<*const c_char> = cs.iter().map(|c| c.as_ptr()).collect();
         let r = unsafe { (self.api.set_string)(self.c, vr.as_ptr(), vr.len(), ps.as_ptr()) };
         self.check("fmi2SetString", r)
+    }
+    /// fmi2GetBooleanStatus(fmi2Terminated): whether the FMU ended the
+    /// simulation.
+    pub fn terminated_status(&mut self) -> Result<bool, CallError> {
+        let mut v: i32 = 0;
+        let r = unsafe { (self.api.get_boolean_status)(self.c, 3, &mut v) };
+        self.check("fmi2GetBooleanStatus", r)?;
+        Ok(v != 0)
     }
     /// fmi2GetFMUstate (a new state).
     pub fn get_state(&mut self) -> Result<FmuState, CallError> {
