@@ -605,6 +605,9 @@ impl Campaign {
         std::thread::scope(|s| {
             for _ in 0..jobs.max(1) {
                 s.spawn(|| loop {
+                    if crate::signals::received().is_some() {
+                        break;
+                    }
                     let Some(case) = queue.lock().unwrap().next() else {
                         break;
                     };

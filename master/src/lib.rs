@@ -10,6 +10,7 @@ pub mod plot;
 pub mod record;
 pub mod run;
 pub mod scenario;
+pub mod signals;
 pub mod simulate;
 pub mod slave;
 pub mod ssp;

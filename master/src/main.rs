@@ -177,6 +177,7 @@ fn main() {
 
 fn real_main() -> Result<()> {
     let cli = Cli::parse();
+    dp_master::signals::install();
     match cli.cmd {
         Cmd::Simulate {
             fmu,

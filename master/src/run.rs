@@ -361,7 +361,7 @@ pub fn run_scenario(
         &mut b.system,
         &b.stepping,
         &b.events,
-        &mut [&mut csv, &mut keep],
+        &mut [&mut csv, &mut keep, &mut crate::signals::Interrupt],
         b.interval,
     );
     let mut summary = Summary {

@@ -29,8 +29,9 @@ pub fn read(path: &Path) -> Result<SystemSpec, String> {
     let (ssd, unpacked) = if path.extension().and_then(|e| e.to_str()) == Some("ssp") {
         // Removed when the last copy of the system is dropped (the FMUs
         // are unpacked from it into folders of their own by then).
+        crate::fmi::sweep_stale_unpack_folders();
         let dir = tempfile::Builder::new()
-            .prefix("dp-master-ssp-")
+            .prefix(&crate::fmi::unpack_prefix("ssp"))
             .tempdir()
             .map_err(|e| format!("{f}: cannot create a folder to unpack into: {e}"))?;
         crate::fmi::unpack(path, dir.path()).map_err(|e| format!("{f}: {e}"))?;

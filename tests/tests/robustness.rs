@@ -1073,3 +1073,61 @@ fn campaigns_are_locked_and_children_die_with_their_parent() {
         std::thread::sleep(Duration::from_millis(20));
     }
 }
+
+/// Item 20: SIGTERM and SIGINT end a run cleanly (summary written, unpack
+/// folders removed); folders left by dead processes are swept on start.
+#[test]
+fn signals_end_a_run_cleanly_and_leftovers_are_swept() {
+    let d = scratch("robust_signals");
+    let tmp = d.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let stale = tmp.join("dp-master-fmu-2147483646-abc");
+    std::fs::create_dir_all(stale.join("resources")).unwrap();
+    let live = tmp.join(format!("dp-master-fmu-{}-x", std::process::id()));
+    std::fs::create_dir_all(&live).unwrap();
+    write(&d, "long.toml", &osc_scenario("1000000.0", ""));
+    for sig in ["TERM", "INT"] {
+        let _ = std::fs::remove_dir_all(d.join("o"));
+        let child = Command::new(master_exe())
+            .args(["run", "long.toml", "--out", "o"])
+            .current_dir(&d)
+            .env("TMPDIR", &tmp)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let pid = child.id();
+        // Wait until the run is under way (its CSV has rows).
+        let t0 = Instant::now();
+        while std::fs::read_to_string(d.join("o/results.csv")).map_or(0, |s| s.len()) < 1000 {
+            assert!(t0.elapsed() < Duration::from_secs(20), "run did not start");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        assert!(!stale.exists(), "the folder of a dead process was swept");
+        assert!(live.exists(), "the folder of a live process is kept");
+        assert!(Command::new("kill")
+            .args([&format!("-{sig}"), &pid.to_string()])
+            .status()
+            .unwrap()
+            .success());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(&format!("interrupted by SIG{sig}")),
+            "{sig}: {:?} {err}",
+            o.status
+        );
+        let s = std::fs::read_to_string(d.join("o/summary.json")).unwrap();
+        assert!(s.contains("interrupted by"), "{s}");
+        let left: Vec<_> = std::fs::read_dir(&tmp)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .contains(&format!("-{pid}-"))
+            })
+            .collect();
+        assert!(left.is_empty(), "unpack folders left: {left:?}");
+    }
+}

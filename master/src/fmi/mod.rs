@@ -207,6 +207,37 @@ fn central_directory_count(archive: &Path) -> Option<usize> {
     (n != 0xffff).then_some(n as usize)
 }
 
+/// The prefix of this process's unpack folders in the temporary folder:
+/// `dp-master-<kind>-<pid>-`, so that the folders of a process that died
+/// (killed, crashed) can be told from live ones and removed.
+pub fn unpack_prefix(kind: &str) -> String {
+    format!("dp-master-{kind}-{}-", std::process::id())
+}
+
+/// Remove unpack folders left in the temporary folder by master processes
+/// that no longer run (once per process).
+pub fn sweep_stale_unpack_folders() {
+    static DONE: std::sync::Once = std::sync::Once::new();
+    DONE.call_once(|| {
+        let Ok(rd) = std::fs::read_dir(std::env::temp_dir()) else {
+            return;
+        };
+        for e in rd.filter_map(|e| e.ok()) {
+            let name = e.file_name().to_string_lossy().to_string();
+            let pid = ["dp-master-fmu-", "dp-master-ssp-"]
+                .iter()
+                .find_map(|p| name.strip_prefix(p))
+                .and_then(|r| r.split('-').next())
+                .and_then(|p| p.parse::<u32>().ok());
+            if let Some(pid) = pid {
+                if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+                    let _ = std::fs::remove_dir_all(e.path());
+                }
+            }
+        }
+    });
+}
+
 /// Read a description file (modelDescription.xml, SSD) within the size limit.
 pub fn read_description(path: &Path) -> Result<String, String> {
     let lim = Limits::current()?;
@@ -261,8 +292,9 @@ impl Fmu {
         let (dir, tmp) = if path.is_dir() {
             (path.to_path_buf(), None)
         } else {
+            sweep_stale_unpack_folders();
             let tmp = tempfile::Builder::new()
-                .prefix("dp-master-fmu-")
+                .prefix(&unpack_prefix("fmu"))
                 .tempdir()
                 .map_err(|e| {
                     archive_err(path, format!("cannot create a folder to unpack into: {e}"))
