@@ -8,6 +8,8 @@ cd "$(dirname "$0")/.."
 # Debian packages: libclang-dev for the `fmi` crate's bindgen (cross-validation).
 need=()
 dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
+# valgrind: memcheck of the C ABI (random call sequences, instantiate/free cycles).
+command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 if ((${#need[@]})); then
   echo "== installing Debian packages: ${need[*]}"
   if [[ $(id -u) -eq 0 ]]; then
@@ -33,6 +35,13 @@ cargo xtask check-md
 
 echo "== Rust tests"
 cargo test --workspace --release
+
+echo "== C ABI under valgrind memcheck (reduced sizes; full: DP_CALL_SEQ_ROUNDS=20 DP_CYCLES=1000)"
+bin=$(cargo test --release -p dp-tests --test call_sequences --no-run 2>&1 \
+  | grep -o 'target/release/deps/call_sequences-[0-9a-f]*' | head -1)
+DP_CALL_SEQ_ROUNDS="${DP_CALL_SEQ_ROUNDS:-3}" DP_CYCLES="${DP_CYCLES:-200}" \
+  valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+  "$bin" --test-threads=1
 
 echo "== Python tests (fmpy, libcosim, pythonfmu)"
 export DP_MASTER="$PWD/target/release/dp-master"

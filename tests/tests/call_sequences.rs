@@ -31,7 +31,12 @@ fn random_call_sequences_never_crash_and_reset_recovers() {
                 .map(|v| v.vr)
                 .collect();
         let mut rng = Lcg(42);
-        for round in 0..20 {
+        // Fewer rounds under valgrind (the test command sets it).
+        let rounds: u32 = std::env::var("DP_CALL_SEQ_ROUNDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
+        for round in 0..rounds {
             let mut i = f.instantiate("fuzz", false).unwrap();
             let api = i.api() as *const dp_master::fmi::Api;
             let c = i.raw();
@@ -94,6 +99,38 @@ fn random_call_sequences_never_crash_and_reset_recovers() {
             i.enter_initialization_mode().unwrap();
             i.exit_initialization_mode().unwrap();
             i.do_step(0.0, 0.5).unwrap();
+        }
+    }
+}
+
+/// Instantiate, initialize, step and free, many times over: run under
+/// valgrind by the test command (memcheck: no invalid access, no
+/// definite leak); here it checks that every cycle works.
+#[test]
+fn instantiate_free_cycles() {
+    let cycles: u32 = std::env::var("DP_CYCLES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1000);
+    for (id, n) in [
+        ("oscillator", cycles),
+        ("dp_controller", cycles),
+        ("dp_plant", cycles / 20 + 1),
+    ] {
+        let f = Fmu::load(fmu(id)).unwrap();
+        for k in 0..n {
+            let mut i = f.instantiate("cycle", k % 2 == 0).unwrap();
+            i.setup_experiment(0.0, None).unwrap();
+            i.enter_initialization_mode().unwrap();
+            i.exit_initialization_mode().unwrap();
+            i.do_step(0.0, 0.5).unwrap();
+            let s = i.get_state().unwrap();
+            let b = i.serialize_state(&s).unwrap();
+            i.free_state(s).unwrap();
+            let s = i.deserialize_state(&b).unwrap();
+            i.set_state(&s).unwrap();
+            i.free_state(s).unwrap();
+            i.terminate().unwrap();
         }
     }
 }
