@@ -604,6 +604,25 @@ fn hostile_fmu_archives_are_refused() {
         k += p + pat.len();
     }
     std::fs::write(&dup, bytes).unwrap();
+    // A damaged entry (CRC error) is named: flip a byte of the data of a
+    // stored entry (just after its local header's name).
+    let crc = d.join("crc.fmu");
+    repack(
+        &osc,
+        &crc,
+        &|_, b| Some(b),
+        &[("resources/data.txt", b"0123456789abcdef".repeat(64))],
+    );
+    let mut bytes = std::fs::read(&crc).unwrap();
+    let name = b"resources/data.txt";
+    let p = bytes.windows(name.len()).position(|w| w == name).unwrap() + name.len();
+    bytes[p + 5] ^= 0x55;
+    std::fs::write(&crc, bytes).unwrap();
+    let (ok, out) = info(&d, &crc, &[]);
+    assert!(
+        !ok && out.contains("\"resources/data.txt\" is damaged"),
+        "{out}"
+    );
     let (ok, out) = info(&d, &dup, &[]);
     assert!(!ok && out.contains("an entry name occurs twice"), "{out}");
 }
@@ -671,6 +690,32 @@ fn ssp_sources_are_resolved_as_uris_and_confined() {
         let (ok, out) = run(&d, &["run", "s.ssd", "--out", "o"]);
         assert!(ok, "{src}: {out}");
     }
+    // An .ssp run leaves no unpack folder behind (item 20).
+    let tmp = d.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    {
+        use std::io::Write;
+        let p = d.join("ok.ssp");
+        let mut w = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
+        let o = zip::write::SimpleFileOptions::default();
+        w.start_file("SystemStructure.ssd", o).unwrap();
+        w.write_all(ssd("resources/osc.fmu").as_bytes()).unwrap();
+        w.start_file("resources/osc.fmu", o).unwrap();
+        w.write_all(&std::fs::read(&osc).unwrap()).unwrap();
+        w.finish().unwrap();
+    }
+    let o = Command::new(master_exe())
+        .args(["run", "ok.ssp", "--out", "o"])
+        .current_dir(&d)
+        .env("TMPDIR", &tmp)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let left: Vec<_> = std::fs::read_dir(&tmp)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .collect();
+    assert!(left.is_empty(), "unpack folders left: {left:?}");
     // .ssp: sources outside the archive are refused.
     for src in [
         "../my%20osc.fmu",
@@ -998,6 +1043,16 @@ fn faulty_fmus_in_a_campaign_are_reported_and_the_rest_complete() {
         rows[3].contains(",error,") && rows[3].contains("fmi2Fatal"),
         "{table}"
     );
+    // Every case's value columns, also those case 0 lacks (item 21).
+    let header = table.lines().next().unwrap();
+    for k in [
+        "o.x0",
+        "o.test.segv_time",
+        "o.test.hang_time",
+        "o.test.panic_time",
+    ] {
+        assert!(header.contains(&format!("\"{k}\"")), "{k} in {header}");
+    }
     let mtime = |p: &str| std::fs::metadata(d.join(p)).unwrap().modified().unwrap();
     let before = mtime("c/cases/case-0000/summary.json");
     let (_, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "2"]);
@@ -1130,4 +1185,107 @@ fn signals_end_a_run_cleanly_and_leftovers_are_swept() {
             .collect();
         assert!(left.is_empty(), "unpack folders left: {left:?}");
     }
+}
+
+/// Item 25 (SSP and simulate) and item 26: coercions refused there too,
+/// and messages written for people (no Rust debug forms).
+#[test]
+fn ssd_and_simulate_coercions_and_messages_for_people() {
+    let d = scratch("robust_messages");
+    let osc = fmu("oscillator");
+    let ssd = |comps: &str| {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="s">
+  <ssd:System name="s"><ssd:Elements>{comps}</ssd:Elements></ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1">
+    <ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="0.1"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>"#
+        )
+    };
+    let src = osc.display().to_string();
+    let hint = |v: &str| {
+        format!(
+            r#"<ssd:Component name="a" source="{src}"><ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="{v}"/></ssc:Annotation></ssd:Annotations></ssd:Component>"#
+        )
+    };
+    for (comps, expect) in [
+        (hint("NaN"), "StepSizeHint NaN is not a whole multiple"),
+        (hint("inf"), "StepSizeHint inf is not a whole multiple"),
+        (
+            format!(
+                r#"<ssd:Component name="a" source="{src}"/><ssd:Component name="a" source="{src}"/>"#
+            ),
+            "component name \"a\" is used twice",
+        ),
+        (
+            format!(r#"<ssd:Component name="a.b" source="{src}"/>"#),
+            "must be non-empty and contain no '.'",
+        ),
+    ] {
+        write(&d, "s.ssd", &ssd(&comps));
+        let (ok, out) = run(&d, &["run", "s.ssd", "--out", "o"]);
+        assert!(!ok && out.contains(expect), "expected {expect:?}: {out}");
+    }
+    // simulate parses values and times exactly as run does.
+    let o = osc.to_str().unwrap();
+    for (args, expect) in [
+        (
+            vec!["--start-value", "frozen=yes"],
+            "the text \"yes\" does not fit a Boolean variable frozen",
+        ),
+        (
+            vec!["--start-value", "substeps=2.7"],
+            "2.7 is not a whole number",
+        ),
+        (
+            vec!["--step-size", "1e-10"],
+            "must be a positive, finite whole number of nanoseconds",
+        ),
+        (
+            vec!["--stop-time", "inf"],
+            "stop = inf s must be a finite time",
+        ),
+    ] {
+        let mut a = vec!["simulate", o, "--output", "s.csv"];
+        a.extend(args.iter().copied());
+        if !args.contains(&"--stop-time") {
+            a.extend(["--stop-time", "1"]);
+        }
+        let (ok, out) = run(&d, &a);
+        assert!(
+            !ok && out.contains(expect),
+            "{args:?}: expected {expect:?}: {out}"
+        );
+    }
+    // Messages for people: no debug forms, articles right.
+    write(&d, "s.toml", &osc_scenario("1.0", ""));
+    for set in [
+        "o.label=3 kt",
+        "o.x=1",
+        "o.substeps=true",
+        "o.frozen=fast",
+        "o.mass=1 kt",
+    ] {
+        let (ok, out) = run(&d, &["run", "s.toml", "--out", "o", "--set", set]);
+        assert!(!ok, "{set}: {out}");
+        for bad in [
+            "Some(",
+            "Num(",
+            "Text(",
+            "Bool(",
+            "a Integer",
+            "a output",
+            "an parameter",
+            "io error: \n",
+        ] {
+            assert!(!out.contains(bad), "{set}: {bad:?} in {out}");
+        }
+    }
+    let (_, out) = run(&d, &["run", "s.toml", "--out", "o", "--set", "o.x=1"]);
+    assert!(
+        out.contains("o.x is an output variable; only parameters and inputs can be given values"),
+        "{out}"
+    );
 }
