@@ -13,6 +13,7 @@ pub mod scenario;
 pub mod signals;
 pub mod simulate;
 pub mod slave;
+pub mod spec;
 pub mod ssp;
 pub mod units;
 pub mod util;

@@ -1,12 +1,11 @@
 //! `dp-master`: the command line of the co-simulation master.
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use clap::{Parser, Subcommand};
 use dp_master::campaign::Campaign;
-use dp_master::scenario::{build, Scenario, ValueSpec};
+use dp_master::scenario::{Scenario, ValueSpec};
 use dp_master::simulate::{simulate, SimulateOptions};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -109,65 +108,6 @@ fn kv(s: &str) -> Result<(String, String)> {
         .ok_or_else(|| anyhow!("{s:?}: expected NAME=VALUE"))
 }
 
-fn export_ssp(scenario: &Path, output: &Path) -> Result<()> {
-    let sc = Scenario::load(scenario).map_err(anyhow::Error::msg)?;
-    let b = build(&sc, &[]).map_err(anyhow::Error::msg)?;
-    let is_ssp = output.extension().and_then(|e| e.to_str()) == Some("ssp");
-    let dir = output
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut comps = Vec::new();
-    for (i, inst) in sc.system.instances.iter().enumerate() {
-        let source = if is_ssp {
-            format!(
-                "resources/{}",
-                inst.fmu.file_name().unwrap().to_string_lossy()
-            )
-        } else {
-            dp_master::ssp::relative(&inst.fmu, dir)
-                .display()
-                .to_string()
-        };
-        let values = b
-            .system
-            .start_values
-            .iter()
-            .filter(|(s, _, _)| *s == i)
-            .map(|(_, v, x)| (v.clone(), x.clone()))
-            .collect();
-        comps.push(dp_master::ssp::ComponentOut {
-            name: inst.name.clone(),
-            source,
-            step: inst.step,
-            values,
-        });
-    }
-    let xml = dp_master::ssp::write(&sc.system.name, &comps, &b.system.connections, &b.stepping);
-    if is_ssp {
-        let f = std::fs::File::create(output).with_context(|| output.display().to_string())?;
-        let mut z = zip::ZipWriter::new(f);
-        let o = zip::write::SimpleFileOptions::default();
-        z.start_file("SystemStructure.ssd", o)?;
-        z.write_all(xml.as_bytes())?;
-        let mut done = std::collections::BTreeSet::new();
-        for inst in &sc.system.instances {
-            let name = inst.fmu.file_name().unwrap().to_string_lossy().to_string();
-            if done.insert(name.clone()) {
-                z.start_file(format!("resources/{name}"), o)?;
-                z.write_all(
-                    &std::fs::read(&inst.fmu).with_context(|| inst.fmu.display().to_string())?,
-                )?;
-            }
-        }
-        z.finish()?;
-    } else {
-        std::fs::write(output, xml).with_context(|| output.display().to_string())?;
-    }
-    println!("wrote {}", output.display());
-    Ok(())
-}
-
 fn main() {
     if let Err(e) = real_main() {
         eprintln!("error: {e:#}");
@@ -244,7 +184,10 @@ fn real_main() -> Result<()> {
                 bail!("the run stopped early: {e}");
             }
         }
-        Cmd::ExportSsp { scenario, output } => export_ssp(&scenario, &output)?,
+        Cmd::ExportSsp { scenario, output } => {
+            dp_master::ssp::export(&scenario, &output).map_err(anyhow::Error::msg)?;
+            println!("wrote {}", output.display());
+        }
         Cmd::Info { fmu } => {
             let f = dp_master::fmi::Fmu::load(&fmu)?;
             println!(
