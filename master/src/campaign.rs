@@ -688,7 +688,7 @@ impl Campaign {
             .collect();
         let q = crate::record::quote;
         let mut out = String::new();
-        let mut header = vec![q("index"), q("case"), q("status"), q("seed")];
+        let mut header = vec![q("index"), q("case"), q("status"), q("verdict"), q("seed")];
         header.extend(keys.iter().map(|k| q(k)));
         header.extend(heads.iter().map(|k| q(k)));
         header.push(q("error"));
@@ -699,6 +699,9 @@ impl Campaign {
                 c.index.to_string(),
                 c.name.clone(),
                 s.as_ref().map_or("missing".into(), |s| s.status.clone()),
+                s.as_ref()
+                    .and_then(|s| s.verdict.as_ref())
+                    .map_or(String::new(), |v| v.result.clone()),
                 c.seed.to_string(),
             ];
             r.extend(

@@ -17,3 +17,4 @@ pub mod spec;
 pub mod ssp;
 pub mod units;
 pub mod util;
+pub mod verdict;

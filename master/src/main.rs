@@ -177,6 +177,11 @@ fn real_main() -> Result<()> {
                 "simulated {} s in {:.2} s wall time",
                 r.summary.last_time, r.summary.wall_time
             );
+            if let Some(v) = &r.summary.verdict {
+                for l in v.describe() {
+                    println!("{l}");
+                }
+            }
             if let Some(e) = &r.summary.ended {
                 println!("{e}; the results up to then are complete");
             }

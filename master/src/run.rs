@@ -35,6 +35,10 @@ pub struct Summary {
     /// end: the results up to `last_time` are complete).
     #[serde(default)]
     pub ended: Option<String>,
+    /// The verdict against the scenario's criteria (separate from
+    /// `status`: status says whether the run executed).
+    #[serde(default)]
+    pub verdict: Option<crate::verdict::Verdict>,
 }
 
 impl Summary {
@@ -51,6 +55,7 @@ impl Summary {
             headline: BTreeMap::new(),
             wall_time: 0.0,
             ended: None,
+            verdict: None,
         }
     }
 }
@@ -208,13 +213,17 @@ struct Keep {
     series: Decimated,
     plot_row: Vec<f64>,
     last_time: Option<f64>,
+    /// Headline statistics count samples from this time.
+    from: f64,
 }
 
 impl Observer for Keep {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
         crate::record::read(sys, &self.signals, &mut self.row)?;
-        for (a, &c) in self.acc.iter_mut().zip(&self.head) {
-            a.add(self.row[c]);
+        if t >= self.from - 1e-9 * self.from.abs().max(1.0) {
+            for (a, &c) in self.acc.iter_mut().zip(&self.head) {
+                a.add(self.row[c]);
+            }
         }
         self.plot_row.clear();
         self.plot_row.extend(self.plot.iter().map(|&c| self.row[c]));
@@ -336,6 +345,8 @@ pub fn run_scenario(
             )?);
         }
     }
+    let mut judge = crate::verdict::Judge::new(sc, &b)?;
+    let from = crate::verdict::statistics_from(sc, &b)?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     clear_outputs(sc, out)?;
     let csv_path = out.join("results.csv");
@@ -356,14 +367,21 @@ pub fn run_scenario(
         plot: plot_cols.clone(),
         plot_row: vec![],
         last_time: None,
+        from,
     };
+    let mut interrupt = crate::signals::Interrupt;
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut csv, &mut keep, &mut interrupt];
+    if let Some(j) = judge.as_mut() {
+        observers.push(j);
+    }
     let r = run(
         &mut b.system,
         &b.stepping,
         &b.events,
-        &mut [&mut csv, &mut keep, &mut crate::signals::Interrupt],
+        &mut observers,
         b.interval,
     );
+    drop(observers);
     let mut summary = Summary {
         scenario: sc.file.display().to_string(),
         status: "ok".into(),
@@ -378,6 +396,9 @@ pub fn run_scenario(
         headline: BTreeMap::new(),
         wall_time: 0.0,
         ended: None,
+        verdict: judge
+            .as_ref()
+            .map(|j| j.verdict(matches!(&r, Ok(Outcome { ended: None })))),
     };
     if let Ok(Outcome { ended: Some(e) }) = &r {
         summary.ended = Some(format!(

@@ -106,6 +106,42 @@ struct ScenarioToml {
     /// Headline figures: derived statistics for the summary.
     #[serde(default)]
     headline: Vec<HeadlineSpec>,
+    /// Statistics (headlines and verdict limits) count samples from this time, s.
+    statistics_from: Option<f64>,
+    /// Criteria the run is judged against.
+    verdict: Option<VerdictSpec>,
+}
+
+/// The criteria a run is judged against (`[verdict]` with `[[verdict.limit]]`).
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VerdictSpec {
+    /// The limits; the run passes when every one holds.
+    #[serde(default)]
+    pub limit: Vec<LimitSpec>,
+}
+
+/// One limit of a verdict: the largest value (or largest absolute value) of
+/// a variable over the statistics window must stay within `max`; beyond
+/// `lost`, at any time, the run is "lost" (the ship left its station).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitSpec {
+    /// Name in the summary ("radial error").
+    pub name: String,
+    /// "instance.variable".
+    pub variable: String,
+    /// Compare the largest absolute value (default: the largest value).
+    #[serde(default)]
+    pub absolute: bool,
+    /// The limit: a number in the variable's unit, a number with a unit
+    /// ("6 m", "3 deg"), or a percentage of `of` ("6 %").
+    pub max: toml::Value,
+    /// Beyond this (same forms as `max`) the run is "lost".
+    pub lost: Option<toml::Value>,
+    /// "instance.variable" whose value (read at the start) a percentage
+    /// refers to, e.g. "plant.site.water_depth".
+    pub of: Option<String>,
 }
 
 /// The coupling method as a scenario names it.
@@ -177,6 +213,10 @@ pub struct Scenario {
     pub plots: Vec<PlotSpec>,
     /// Headline figures.
     pub headlines: Vec<HeadlineSpec>,
+    /// Statistics (headlines, verdict limits) count samples at t ≥ this, s.
+    pub statistics_from: Option<f64>,
+    /// Criteria the run is judged against.
+    pub verdict: Option<VerdictSpec>,
     /// How much of the FMUs' logging the run shows (`log_level`; the
     /// command line's `--log-level` overrides it).
     pub log_level: crate::fmi::LogLevel,
@@ -262,6 +302,8 @@ impl Scenario {
                 plots: vec![],
                 headlines: vec![],
                 log_level: Default::default(),
+                statistics_from: None,
+                verdict: None,
             });
         }
         let text = std::fs::read_to_string(path).map_err(|e| format!("{f}: cannot read: {e}"))?;
@@ -369,6 +411,8 @@ impl Scenario {
             record: t.record.unwrap_or_default(),
             plots: t.plot,
             headlines: t.headline,
+            statistics_from: t.statistics_from,
+            verdict: t.verdict,
             log_level: t.log_level.unwrap_or_default(),
         })
     }

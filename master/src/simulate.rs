@@ -217,6 +217,8 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
         plots: vec![],
         headlines: vec![],
         log_level: o.log_level,
+        statistics_from: None,
+        verdict: None,
     };
     // Errors name the FMU and the value as `instance.variable`; base_step
     // is the --step-size.

@@ -11,6 +11,7 @@ use std::time::Instant;
 fn through_master(hours: f64) -> f64 {
     let storm = std::fs::read_to_string(dp_tests::root().join("scenarios/storm.toml")).unwrap();
     let text = storm
+        .replace("statistics_from = 600.0", "statistics_from = 0.0")
         .replace("stop = 3600.0", &format!("stop = {}", hours * 3600.0))
         .replace("../target/fmu/dp_plant.fmu", "{plant}")
         .replace("../target/fmu/dp_controller.fmu", "{controller}")

@@ -35,18 +35,18 @@ def si(value):
     return value
 
 
-def storm_start_values():
+def storm_start_values(instance="plant"):
     """The plant's values of the storm scenario in SI, converted as the master
     converts them: by the display-unit factors of the model description."""
     from fmpy import read_model_description
-    md = read_model_description(fmu_path("dp_plant"))
+    md = read_model_description(fmu_path({"plant": "dp_plant", "controller": "dp_controller"}[instance]))
     factors = {}
     for u in md.unitDefinitions:
         for d in u.displayUnits:
             factors[(u.name, d.name)] = d.factor
     var_unit = {v.name: v.unit for v in md.modelVariables}
     sc = tomllib.loads((SCENARIOS / "storm.toml").read_text())
-    plant = next(i for i in sc["instance"] if i["name"] == "plant")
+    plant = next(i for i in sc["instance"] if i["name"] == instance)
     out = {}
     for k, v in plant.get("values", {}).items():
         if isinstance(v, str):

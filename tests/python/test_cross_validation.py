@@ -55,7 +55,7 @@ def pitch_csv(tmp_path_factory):
     d = tmp_path_factory.mktemp("pitch")
     sc = d / "rec.toml"
     sc.write_text((SCENARIOS / "storm.toml").read_text()
-                  .replace("stop = 3600.0", "stop = 600.0")
+                  .replace("statistics_from = 600.0", "statistics_from = 0.0").replace("stop = 3600.0", "stop = 600.0")
                   .replace('fmu = "../target/', f'fmu = "{ROOT}/target/')
                   .replace("interval = 0.5", "interval = 0.1\nvariables = [" + ", ".join(
                       f'"controller.cmd.pd_{u}"' for u in ["prop_1", "prop_2", "bow_1", "bow_2", "bow_3", "stern_1", "stern_2"]) + "]"))
@@ -124,14 +124,15 @@ def python_master_loop(stop, seed=None):
     base, ticks = 0.1, int(round(stop / 0.1))
     for sl in slaves:
         sl["s"].setupExperiment(startTime=0.0, stopTime=ticks * 1e8 / 1e9)
-    for k, v in storm_start_values().items():
-        if seed is not None and k == "seed":
-            v = seed
-        t = plant["kind"][k][1]
-        if t == "Integer":
-            plant["s"].setInteger([plant["vr"][k]], [int(v)])
-        else:
-            plant["s"].setReal([plant["vr"][k]], [float(v)])
+    for sl in slaves:
+        for k, v in storm_start_values(sl["name"]).items():
+            if seed is not None and k == "seed":
+                v = seed
+            t = sl["kind"][k][1]
+            if t == "Integer":
+                sl["s"].setInteger([sl["vr"][k]], [int(v)])
+            else:
+                sl["s"].setReal([sl["vr"][k]], [float(v)])
     for sl in slaves:
         sl["s"].enterInitializationMode()
     cache = {}
@@ -185,7 +186,7 @@ def python_master_loop(stop, seed=None):
 
 def rust_master_storm(tmp_path, stop, system=None):
     sc = tmp_path / "loop.toml"
-    text = (SCENARIOS / "storm.toml").read_text().replace("stop = 3600.0", f"stop = {stop}").replace('fmu = "../target/', f'fmu = "{ROOT}/target/')
+    text = (SCENARIOS / "storm.toml").read_text().replace("statistics_from = 600.0", "statistics_from = 0.0").replace("stop = 3600.0", f"stop = {stop}").replace('fmu = "../target/', f'fmu = "{ROOT}/target/')
     variables = [f'"plant.{n}"' for n in STORM_OUTPUTS] + [f'"controller.{n}"' for n in CTRL_OUTPUTS]
     text = text.replace("interval = 0.5", "interval = 0.5\nvariables = [" + ", ".join(variables) + "]")
     if system is not None:

@@ -134,7 +134,7 @@ fn a_changed_campaign_never_reports_old_results() {
         .nth(1)
         .unwrap()
         .split(',')
-        .nth(5)
+        .nth(6)
         .unwrap()
         .parse()
         .unwrap();

@@ -63,7 +63,8 @@ fn the_fmi_crate_runs_the_closed_loop_like_dp_master() {
     // them (value / display-unit factor of the model description).
     let f_deg = 57.29577951308232;
     let f_kt = 1.9438444924406046;
-    let values: [(&str, f64); 8] = [
+    let values: [(&str, f64); 9] = [
+        ("init.heading", 330.0 / f_deg),
         ("env.hs", 4.9),
         ("env.t_mean", 12.0),
         ("env.wave_dir", 150.0 / f_deg),
@@ -77,6 +78,9 @@ fn the_fmi_crate_runs_the_closed_loop_like_dp_master() {
         let vr = sides[0].vr(n);
         Common::set_real(&mut sides[0].inst, &[vr], &[v]).unwrap();
     }
+    // The controller's reference heading (into the weather).
+    let vr = sides[1].vr("ref.heading");
+    Common::set_real(&mut sides[1].inst, &[vr], &[330.0 / f_deg]).unwrap();
     for s in sides.iter_mut() {
         Common::enter_initialization_mode(&mut s.inst).unwrap();
     }
@@ -181,6 +185,7 @@ fn the_fmi_crate_runs_the_closed_loop_like_dp_master() {
         .chain(CTRL_OUT.iter().map(|n| format!("\"controller.{n}\"")))
         .collect();
     let text = storm
+        .replace("statistics_from = 600.0", "statistics_from = 0.0")
         .replace("stop = 3600.0", "stop = 300.0")
         .replace("../target/fmu/dp_plant.fmu", "{plant}")
         .replace("../target/fmu/dp_controller.fmu", "{controller}")
