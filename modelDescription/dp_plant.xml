@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{7bff6e33-bb7b-ce2a-a13d-3bf4f116288f}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{8c46e38c-819c-320c-27dc-47256ee04ad3}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -96,310 +96,312 @@
     <ScalarVariable name="env.wind_dir_var" valueReference="15" description="Wind direction variation: the transverse gust keeps the direction within this band (3 sigma)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3490658503988659" unit="rad" displayUnit="deg" min="0.0" max="1.3962634015954636"/>
     </ScalarVariable>
-    <ScalarVariable name="env.wind_gusts" valueReference="16" description="Gusts on (NPD spectrum, longitudinal and transverse)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="env.wind_gusts" valueReference="16" description="Gusts on (longitudinal and transverse, spectrum env.gust_spectrum)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="env.wind_height" valueReference="17" description="Reference height of the wind speed" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="env.gust_spectrum" valueReference="17" description="Gust spectrum: davenport (1961, the paper's era; default), harris (1971) or npd (ISO 19901-1)" causality="parameter" variability="fixed" initial="exact">
+      <String start="davenport"/>
+    </ScalarVariable>
+    <ScalarVariable name="env.wind_height" valueReference="18" description="Reference height of the wind speed" causality="parameter" variability="fixed" initial="exact">
       <Real start="10.0" unit="m" min="1.0" max="200.0"/>
     </ScalarVariable>
-    <ScalarVariable name="site.water_depth" valueReference="18" description="Water depth (wave dispersion; radial limit 6 % of it)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="site.water_depth" valueReference="19" description="Water depth (wave dispersion; radial limit 6 % of it)" causality="parameter" variability="fixed" initial="exact">
       <Real start="100.0" unit="m" min="5.0" max="5000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="transponder.north" valueReference="19" description="Seabed transponder north of the well-head" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="transponder.north" valueReference="20" description="Seabed transponder north of the well-head" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="m" min="-10000.0" max="10000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="transponder.east" valueReference="20" description="Seabed transponder east of the well-head" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="transponder.east" valueReference="21" description="Seabed transponder east of the well-head" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="m" min="-10000.0" max="10000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.north" valueReference="21" description="Initial CoG position north of the well-head" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.north" valueReference="22" description="Initial CoG position north of the well-head" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="m" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.east" valueReference="22" description="Initial CoG position east of the well-head" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.east" valueReference="23" description="Initial CoG position east of the well-head" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="m" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.heading" valueReference="23" description="Initial heading, clockwise from north" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.heading" valueReference="24" description="Initial heading, clockwise from north" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586"/>
     </ScalarVariable>
-    <ScalarVariable name="init.u" valueReference="24" description="Initial surge velocity over ground" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.u" valueReference="25" description="Initial surge velocity over ground" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="m/s" displayUnit="kt" min="-10.0" max="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.v" valueReference="25" description="Initial sway velocity over ground" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.v" valueReference="26" description="Initial sway velocity over ground" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="m/s" displayUnit="kt" min="-10.0" max="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.r" valueReference="26" description="Initial yaw rate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.r" valueReference="27" description="Initial yaw rate" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="rad/s" displayUnit="deg/s" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_prop_1" valueReference="27" description="Initial pitch-diameter ratio of prop_1 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_prop_1" valueReference="28" description="Initial pitch-diameter ratio of prop_1 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_prop_2" valueReference="28" description="Initial pitch-diameter ratio of prop_2 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_prop_2" valueReference="29" description="Initial pitch-diameter ratio of prop_2 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_bow_1" valueReference="29" description="Initial pitch-diameter ratio of bow_1 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_bow_1" valueReference="30" description="Initial pitch-diameter ratio of bow_1 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_bow_2" valueReference="30" description="Initial pitch-diameter ratio of bow_2 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_bow_2" valueReference="31" description="Initial pitch-diameter ratio of bow_2 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_bow_3" valueReference="31" description="Initial pitch-diameter ratio of bow_3 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_bow_3" valueReference="32" description="Initial pitch-diameter ratio of bow_3 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_stern_1" valueReference="32" description="Initial pitch-diameter ratio of stern_1 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_stern_1" valueReference="33" description="Initial pitch-diameter ratio of stern_1 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.pd_stern_2" valueReference="33" description="Initial pitch-diameter ratio of stern_2 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.pd_stern_2" valueReference="34" description="Initial pitch-diameter ratio of stern_2 (a restart with the propulsors already set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="1" min="-1.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sim.dt" valueReference="34" description="Internal integration step (RK4); sensor periods must be multiples of it" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sim.dt" valueReference="35" description="Internal integration step (RK4); sensor periods must be multiples of it" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.1" unit="s" min="0.001" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.acoustic_period" valueReference="35" description="Acoustic position update period" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.acoustic_period" valueReference="36" description="Acoustic position update period" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.5" unit="s" min="0.001" max="60.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.acoustic_noise" valueReference="36" description="Acoustic position noise, standard deviation per axis" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.acoustic_noise" valueReference="37" description="Acoustic position noise, standard deviation per axis" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3" unit="m" min="0.0" max="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.gyro_noise" valueReference="37" description="Gyro-compass noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.gyro_noise" valueReference="38" description="Gyro-compass noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0008726646259971648" unit="rad" displayUnit="deg" min="0.0" max="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_speed_noise" valueReference="38" description="Anemometer speed noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.wind_speed_noise" valueReference="39" description="Anemometer speed noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3" unit="m/s" displayUnit="kt" min="0.0" max="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_dir_noise" valueReference="39" description="Anemometer direction noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.wind_dir_noise" valueReference="40" description="Anemometer direction noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.03490658503988659" unit="rad" displayUnit="deg" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.prop_1" valueReference="40" description="Unit prop_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.prop_1" valueReference="41" description="Unit prop_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.prop_2" valueReference="41" description="Unit prop_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.prop_2" valueReference="42" description="Unit prop_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_1" valueReference="42" description="Unit bow_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_1" valueReference="43" description="Unit bow_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_2" valueReference="43" description="Unit bow_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_2" valueReference="44" description="Unit bow_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_3" valueReference="44" description="Unit bow_3 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_3" valueReference="45" description="Unit bow_3 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.stern_1" valueReference="45" description="Unit stern_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.stern_1" valueReference="46" description="Unit stern_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.stern_2" valueReference="46" description="Unit stern_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.stern_2" valueReference="47" description="Unit stern_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.prop_1" valueReference="47" description="Thrust limit of prop_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.prop_1" valueReference="48" description="Thrust limit of prop_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.prop_2" valueReference="48" description="Thrust limit of prop_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.prop_2" valueReference="49" description="Thrust limit of prop_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.bow_1" valueReference="49" description="Thrust limit of bow_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.bow_1" valueReference="50" description="Thrust limit of bow_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.bow_2" valueReference="50" description="Thrust limit of bow_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.bow_2" valueReference="51" description="Thrust limit of bow_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.bow_3" valueReference="51" description="Thrust limit of bow_3, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.bow_3" valueReference="52" description="Thrust limit of bow_3, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.stern_1" valueReference="52" description="Thrust limit of stern_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.stern_1" valueReference="53" description="Thrust limit of stern_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.stern_2" valueReference="53" description="Thrust limit of stern_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.stern_2" valueReference="54" description="Thrust limit of stern_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_prop_1" valueReference="54" description="Pitch-diameter ratio command of prop_1" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_prop_1" valueReference="55" description="Pitch-diameter ratio command of prop_1" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_prop_2" valueReference="55" description="Pitch-diameter ratio command of prop_2" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_prop_2" valueReference="56" description="Pitch-diameter ratio command of prop_2" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_1" valueReference="56" description="Pitch-diameter ratio command of bow_1" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_bow_1" valueReference="57" description="Pitch-diameter ratio command of bow_1" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_2" valueReference="57" description="Pitch-diameter ratio command of bow_2" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_bow_2" valueReference="58" description="Pitch-diameter ratio command of bow_2" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_3" valueReference="58" description="Pitch-diameter ratio command of bow_3" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_bow_3" valueReference="59" description="Pitch-diameter ratio command of bow_3" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_stern_1" valueReference="59" description="Pitch-diameter ratio command of stern_1" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_stern_1" valueReference="60" description="Pitch-diameter ratio command of stern_1" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_stern_2" valueReference="60" description="Pitch-diameter ratio command of stern_2" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_stern_2" valueReference="61" description="Pitch-diameter ratio command of stern_2" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_x" valueReference="61" description="Acoustic position of the CoG relative to the transponder, ship x axis (2 Hz, held)" causality="output" variability="discrete">
+    <ScalarVariable name="sensor.pos_x" valueReference="62" description="Acoustic position of the CoG relative to the transponder, ship x axis (2 Hz, held)" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_y" valueReference="62" description="Acoustic position of the CoG relative to the transponder, ship y axis (2 Hz, held)" causality="output" variability="discrete">
+    <ScalarVariable name="sensor.pos_y" valueReference="63" description="Acoustic position of the CoG relative to the transponder, ship y axis (2 Hz, held)" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.heading" valueReference="63" description="Gyro-compass heading, -180..180 deg" causality="output" variability="continuous">
+    <ScalarVariable name="sensor.heading" valueReference="64" description="Gyro-compass heading, -180..180 deg" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_speed" valueReference="64" description="Measured relative wind speed" causality="output" variability="continuous">
+    <ScalarVariable name="sensor.wind_speed" valueReference="65" description="Measured relative wind speed" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_dir" valueReference="65" description="Measured relative wind direction: where the wind travels relative to the bow, clockwise (head wind 180 deg)" causality="output" variability="continuous">
+    <ScalarVariable name="sensor.wind_dir" valueReference="66" description="Measured relative wind direction: where the wind travels relative to the bow, clockwise (head wind 180 deg)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.north" valueReference="66" description="CoG north of the well-head, low plus wave frequency" causality="output" variability="continuous">
+    <ScalarVariable name="ship.north" valueReference="67" description="CoG north of the well-head, low plus wave frequency" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.east" valueReference="67" description="CoG east of the well-head, low plus wave frequency" causality="output" variability="continuous">
+    <ScalarVariable name="ship.east" valueReference="68" description="CoG east of the well-head, low plus wave frequency" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.heading" valueReference="68" description="Heading, low plus wave frequency, -180..180 deg" causality="output" variability="continuous">
+    <ScalarVariable name="ship.heading" valueReference="69" description="Heading, low plus wave frequency, -180..180 deg" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.north_lf" valueReference="69" description="Low-frequency CoG north" causality="output" variability="continuous">
+    <ScalarVariable name="ship.north_lf" valueReference="70" description="Low-frequency CoG north" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.east_lf" valueReference="70" description="Low-frequency CoG east" causality="output" variability="continuous">
+    <ScalarVariable name="ship.east_lf" valueReference="71" description="Low-frequency CoG east" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.heading_lf" valueReference="71" description="Low-frequency heading" causality="output" variability="continuous">
+    <ScalarVariable name="ship.heading_lf" valueReference="72" description="Low-frequency heading" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.surge_wf" valueReference="72" description="Wave-frequency surge motion" causality="output" variability="continuous">
+    <ScalarVariable name="ship.surge_wf" valueReference="73" description="Wave-frequency surge motion" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.sway_wf" valueReference="73" description="Wave-frequency sway motion" causality="output" variability="continuous">
+    <ScalarVariable name="ship.sway_wf" valueReference="74" description="Wave-frequency sway motion" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.yaw_wf" valueReference="74" description="Wave-frequency yaw motion" causality="output" variability="continuous">
+    <ScalarVariable name="ship.yaw_wf" valueReference="75" description="Wave-frequency yaw motion" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.u" valueReference="75" description="Surge velocity over ground (low frequency)" causality="output" variability="continuous">
+    <ScalarVariable name="ship.u" valueReference="76" description="Surge velocity over ground (low frequency)" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.v" valueReference="76" description="Sway velocity over ground (low frequency)" causality="output" variability="continuous">
+    <ScalarVariable name="ship.v" valueReference="77" description="Sway velocity over ground (low frequency)" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.r" valueReference="77" description="Yaw rate (low frequency)" causality="output" variability="continuous">
+    <ScalarVariable name="ship.r" valueReference="78" description="Yaw rate (low frequency)" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.radial_error" valueReference="78" description="Horizontal distance of the CoG from the well-head" causality="output" variability="continuous">
+    <ScalarVariable name="ship.radial_error" valueReference="79" description="Horizontal distance of the CoG from the well-head" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.prop_1" valueReference="79" description="Actual pitch-diameter ratio of prop_1" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.prop_1" valueReference="80" description="Actual pitch-diameter ratio of prop_1" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.prop_2" valueReference="80" description="Actual pitch-diameter ratio of prop_2" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.prop_2" valueReference="81" description="Actual pitch-diameter ratio of prop_2" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.bow_1" valueReference="81" description="Actual pitch-diameter ratio of bow_1" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.bow_1" valueReference="82" description="Actual pitch-diameter ratio of bow_1" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.bow_2" valueReference="82" description="Actual pitch-diameter ratio of bow_2" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.bow_2" valueReference="83" description="Actual pitch-diameter ratio of bow_2" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.bow_3" valueReference="83" description="Actual pitch-diameter ratio of bow_3" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.bow_3" valueReference="84" description="Actual pitch-diameter ratio of bow_3" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.stern_1" valueReference="84" description="Actual pitch-diameter ratio of stern_1" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.stern_1" valueReference="85" description="Actual pitch-diameter ratio of stern_1" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.stern_2" valueReference="85" description="Actual pitch-diameter ratio of stern_2" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.stern_2" valueReference="86" description="Actual pitch-diameter ratio of stern_2" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.prop_1" valueReference="86" description="Thrust of prop_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.prop_1" valueReference="87" description="Thrust of prop_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.prop_2" valueReference="87" description="Thrust of prop_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.prop_2" valueReference="88" description="Thrust of prop_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.bow_1" valueReference="88" description="Thrust of bow_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.bow_1" valueReference="89" description="Thrust of bow_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.bow_2" valueReference="89" description="Thrust of bow_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.bow_2" valueReference="90" description="Thrust of bow_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.bow_3" valueReference="90" description="Thrust of bow_3 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.bow_3" valueReference="91" description="Thrust of bow_3 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.stern_1" valueReference="91" description="Thrust of stern_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.stern_1" valueReference="92" description="Thrust of stern_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.stern_2" valueReference="92" description="Thrust of stern_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.stern_2" valueReference="93" description="Thrust of stern_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="power.prop_1" valueReference="93" description="Shaft power of prop_1" causality="output" variability="continuous">
+    <ScalarVariable name="power.prop_1" valueReference="94" description="Shaft power of prop_1" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.prop_2" valueReference="94" description="Shaft power of prop_2" causality="output" variability="continuous">
+    <ScalarVariable name="power.prop_2" valueReference="95" description="Shaft power of prop_2" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.bow_1" valueReference="95" description="Shaft power of bow_1" causality="output" variability="continuous">
+    <ScalarVariable name="power.bow_1" valueReference="96" description="Shaft power of bow_1" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.bow_2" valueReference="96" description="Shaft power of bow_2" causality="output" variability="continuous">
+    <ScalarVariable name="power.bow_2" valueReference="97" description="Shaft power of bow_2" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.bow_3" valueReference="97" description="Shaft power of bow_3" causality="output" variability="continuous">
+    <ScalarVariable name="power.bow_3" valueReference="98" description="Shaft power of bow_3" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.stern_1" valueReference="98" description="Shaft power of stern_1" causality="output" variability="continuous">
+    <ScalarVariable name="power.stern_1" valueReference="99" description="Shaft power of stern_1" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.stern_2" valueReference="99" description="Shaft power of stern_2" causality="output" variability="continuous">
+    <ScalarVariable name="power.stern_2" valueReference="100" description="Shaft power of stern_2" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.total" valueReference="100" description="Total shaft power of all propulsors (the paper's channel 8)" causality="output" variability="continuous">
+    <ScalarVariable name="power.total" valueReference="101" description="Total shaft power of all propulsors (the paper's channel 8)" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="load.thrust_x" valueReference="101" description="Propulsor force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.thrust_x" valueReference="102" description="Propulsor force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.thrust_y" valueReference="102" description="Propulsor force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.thrust_y" valueReference="103" description="Propulsor force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.thrust_n" valueReference="103" description="Propulsor moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.thrust_n" valueReference="104" description="Propulsor moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.wind_x" valueReference="104" description="Wind force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.wind_x" valueReference="105" description="Wind force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.wind_y" valueReference="105" description="Wind force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.wind_y" valueReference="106" description="Wind force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.wind_n" valueReference="106" description="Wind moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.wind_n" valueReference="107" description="Wind moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_x" valueReference="107" description="Hydrodynamic (current and damping) force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_x" valueReference="108" description="Hydrodynamic (current and damping) force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_y" valueReference="108" description="Hydrodynamic (current and damping) force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_y" valueReference="109" description="Hydrodynamic (current and damping) force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_n" valueReference="109" description="Hydrodynamic (current and damping) moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_n" valueReference="110" description="Hydrodynamic (current and damping) moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.drift_x" valueReference="110" description="Slowly varying wave drift force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.drift_x" valueReference="111" description="Slowly varying wave drift force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.drift_y" valueReference="111" description="Slowly varying wave drift force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.drift_y" valueReference="112" description="Slowly varying wave drift force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.drift_n" valueReference="112" description="Slowly varying wave drift moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.drift_n" valueReference="113" description="Slowly varying wave drift moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="wave.elevation" valueReference="113" description="Wave elevation at the CoG" causality="output" variability="continuous">
+    <ScalarVariable name="wave.elevation" valueReference="114" description="Wave elevation at the CoG" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="wind.speed" valueReference="114" description="True wind speed at the ship, with gusts" causality="output" variability="continuous">
+    <ScalarVariable name="wind.speed" valueReference="115" description="True wind speed at the ship, with gusts" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="wind.dir" valueReference="115" description="True wind direction (where it travels), clockwise from north" causality="output" variability="continuous">
+    <ScalarVariable name="wind.dir" valueReference="116" description="True wind direction (where it travels), clockwise from north" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
       <Unknown index="65"/>
@@ -454,9 +456,9 @@
       <Unknown index="114"/>
       <Unknown index="115"/>
       <Unknown index="116"/>
+      <Unknown index="117"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
       <Unknown index="65"/>
@@ -511,6 +513,7 @@
       <Unknown index="114"/>
       <Unknown index="115"/>
       <Unknown index="116"/>
+      <Unknown index="117"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

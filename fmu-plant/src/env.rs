@@ -142,20 +142,88 @@ pub fn npd_density(w: f64, u0: f64, z: f64) -> f64 {
     s_hz / (2.0 * PI)
 }
 
+/// Davenport's (1961) integral length scale, m: S(f) = 4 κ U² x² / (f (1 + x²)^(4/3)),
+/// x = L f / U (A. G. Davenport, "The spectrum of horizontal gustiness near
+/// the ground in high winds", Q. J. R. Meteorol. Soc. 87, 1961).
+pub const DAVENPORT_L: f64 = 1200.0;
+/// Harris's (1971) length scale, m: S(f) = 4 κ U² x / (f (2 + x²)^(5/6)),
+/// x = L f / U (R. I. Harris, "The nature of the wind", CIRIA seminar, 1971).
+pub const HARRIS_L: f64 = 1800.0;
+/// Surface drag coefficient κ of the Davenport and Harris spectra over the
+/// open sea (Davenport 1961; the modelling notes, 0.0026).
+pub const SURFACE_DRAG: f64 = 0.0026;
+
+/// Which gust spectrum shapes the longitudinal wind (the transverse one is
+/// scaled to the stated direction variation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GustSpectrum {
+    /// NPD / ISO 19901-1 (Frøya measurements, 1980s–90s): much energy at
+    /// periods above 5 minutes.
+    Npd,
+    /// Davenport (1961), the spectrum of the paper's time (its references
+    /// [3], [4] on gust spectra predate NPD); the default.
+    Davenport,
+    /// Harris (1971), Davenport's form modified towards low frequencies.
+    Harris,
+}
+
+impl GustSpectrum {
+    /// The names a scenario gives.
+    pub const NAMES: [(&'static str, GustSpectrum); 3] = [
+        ("npd", GustSpectrum::Npd),
+        ("davenport", GustSpectrum::Davenport),
+        ("harris", GustSpectrum::Harris),
+    ];
+    /// Parse "npd", "davenport" or "harris" (case-insensitive).
+    pub fn parse(s: &str) -> Result<GustSpectrum, String> {
+        let l = s.trim().to_ascii_lowercase();
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == l)
+            .map(|(_, g)| *g)
+            .ok_or_else(|| format!("env.gust_spectrum = {s:?}: expected npd, davenport or harris"))
+    }
+    /// One-sided density, (m/s)² per rad/s, for the mean speed `u0` at
+    /// height `z` (Davenport and Harris are defined for the 10 m speed;
+    /// `u0` is used as given).
+    pub fn density(self, w: f64, u0: f64, z: f64) -> f64 {
+        let f = w / (2.0 * PI);
+        if f <= 0.0 {
+            return 0.0;
+        }
+        let s_hz = match self {
+            GustSpectrum::Npd => return npd_density(w, u0, z),
+            GustSpectrum::Davenport => {
+                let x = DAVENPORT_L * f / u0;
+                4.0 * SURFACE_DRAG * u0 * u0 * x * x / (f * (1.0 + x * x).powf(4.0 / 3.0))
+            }
+            GustSpectrum::Harris => {
+                let x = HARRIS_L * f / u0;
+                4.0 * SURFACE_DRAG * u0 * u0 * x / (f * (2.0 + x * x).powf(5.0 / 6.0))
+            }
+        };
+        s_hz / (2.0 * PI)
+    }
+    /// Variance over the realised band (numerical integral).
+    pub fn band_variance(self, u0: f64, z: f64) -> f64 {
+        let (lo, hi) = GUST_BAND;
+        let n = 20000;
+        let mut s = 0.0;
+        for i in 0..n {
+            let a = lo * (hi / lo).powf(i as f64 / n as f64);
+            let b = lo * (hi / lo).powf((i + 1) as f64 / n as f64);
+            s += self.density(0.5 * (a + b), u0, z) * (b - a);
+        }
+        s
+    }
+}
+
 /// Frequency band of the realised gusts, rad/s.
 pub const GUST_BAND: (f64, f64) = (2.0 * PI * 2e-4, 2.0 * PI * 1.0);
 
 /// Variance of the NPD spectrum over the realised band (numerical integral).
 pub fn npd_band_variance(u0: f64, z: f64) -> f64 {
-    let (lo, hi) = GUST_BAND;
-    let n = 20000;
-    let mut s = 0.0;
-    for i in 0..n {
-        let a = lo * (hi / lo).powf(i as f64 / n as f64);
-        let b = lo * (hi / lo).powf((i + 1) as f64 / n as f64);
-        s += npd_density(0.5 * (a + b), u0, z) * (b - a);
-    }
-    s
+    GustSpectrum::Npd.band_variance(u0, z)
 }
 
 /// First-order (Gauss–Markov) spectrum with variance σ² and time constant τ.

@@ -33,7 +33,8 @@ variables! {
         WindSpeed = Var::real("env.wind_speed", "One-hour mean wind speed at env.wind_height").param(45.0 * KT).range(0.0, 80.0).units("m/s", "kt").tunable(),
         WindDir = Var::real("env.wind_dir", "Direction in which the wind travels, clockwise from north").param(150.0 * DEG).range(-2.0 * PI, 2.0 * PI).units("rad", "deg").tunable(),
         WindDirVar = Var::real("env.wind_dir_var", "Wind direction variation: the transverse gust keeps the direction within this band (3 sigma)").param(20.0 * DEG).range(0.0, 80.0 * DEG).units("rad", "deg"),
-        WindGusts = Var::boolean("env.wind_gusts", "Gusts on (NPD spectrum, longitudinal and transverse)").param(1.0),
+        WindGusts = Var::boolean("env.wind_gusts", "Gusts on (longitudinal and transverse, spectrum env.gust_spectrum)").param(1.0),
+        GustSpectrum = Var::string("env.gust_spectrum", "Gust spectrum: davenport (1961, the paper's era; default), harris (1971) or npd (ISO 19901-1)").param_str("davenport"),
         WindHeight = Var::real("env.wind_height", "Reference height of the wind speed").param(10.0).range(1.0, 200.0).unit("m"),
         WaterDepth = Var::real("site.water_depth", "Water depth (wave dispersion; radial limit 6 % of it)").param(100.0).range(5.0, 5000.0).unit("m"),
         TransponderNorth = Var::real("transponder.north", "Seabed transponder north of the well-head").param(0.0).range(-1e4, 1e4).unit("m"),
@@ -239,6 +240,9 @@ pub fn params(v: &Values) -> Params {
         wind_dir: v.get(V::WindDir),
         wind_dir_var: v.get(V::WindDirVar),
         wind_gusts: v.get_bool(V::WindGusts),
+        // Checked in initialize (an unknown name is an error there).
+        gust_spectrum: crate::env::GustSpectrum::parse(v.get_str(V::GustSpectrum))
+            .unwrap_or(crate::env::GustSpectrum::Davenport),
         wind_height: v.get(V::WindHeight),
         water_depth: v.get(V::WaterDepth),
         transponder: [v.get(V::TransponderNorth), v.get(V::TransponderEast)],
@@ -339,6 +343,7 @@ impl Model for PlantFmu {
         t0: f64,
         ctx: &Context,
     ) -> Result<plant::State, ModelError> {
+        crate::env::GustSpectrum::parse(v.get_str(V::GustSpectrum)).map_err(ModelError::error)?;
         let path = ctx.resource_path(v.get_str(V::VesselData))?;
         let vessel =
             Vessel::load(&path).map_err(|e| ModelError::error(format!("vessel.data: {e}")))?;

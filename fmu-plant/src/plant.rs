@@ -51,6 +51,8 @@ pub struct Params {
     pub wind_dir_var: f64,
     /// Gusts on.
     pub wind_gusts: bool,
+    /// The gust spectrum.
+    pub gust_spectrum: GustSpectrum,
     /// Reference height of the wind speed, m.
     pub wind_height: f64,
     /// Water depth, m.
@@ -99,6 +101,7 @@ impl Default for Params {
             wind_dir: 150.0 * d,
             wind_dir_var: 20.0 * d,
             wind_gusts: true,
+            gust_spectrum: GustSpectrum::Davenport,
             wind_height: 10.0,
             water_depth: 100.0,
             transponder: [0.0, 0.0],
@@ -525,10 +528,11 @@ impl Plant {
         let mut r1 = ChaCha8Rng::seed_from_u64(w.seed);
         r1.set_stream(1);
         let (lo, hi) = GUST_BAND;
-        w.u = Harmonics::from_spectrum(|x| npd_density(x, u0, z), lo, hi, 150, true, &mut r1);
+        let spec = p.gust_spectrum;
+        w.u = Harmonics::from_spectrum(|x| spec.density(x, u0, z), lo, hi, 150, true, &mut r1);
         let mut r2 = ChaCha8Rng::seed_from_u64(w.seed);
         r2.set_stream(2);
-        let v = Harmonics::from_spectrum(|x| npd_density(x, u0, z), lo, hi, 150, true, &mut r2);
+        let v = Harmonics::from_spectrum(|x| spec.density(x, u0, z), lo, hi, 150, true, &mut r2);
         let sigma_v = p.wind_speed * p.wind_dir_var.tan() / 3.0;
         let var = v.variance();
         w.v = v.scaled(if var > 0.0 { sigma_v / var.sqrt() } else { 0.0 });

@@ -258,31 +258,64 @@ fn slowly_varying_drift_in_a_narrow_band_sea() {
 
 #[test]
 fn wind_gusts_follow_the_spectrum() {
-    let vals = "\"env.wind_speed\" = \"45 kt\"\n\"env.wind_gusts\" = true\n\"env.wave_components\" = 10\n\"seed\" = 21";
-    let s = plant(36000.0, 0.5, vals, &["wind.speed"], 0.5);
-    let w = s.col("p.wind.speed");
+    use dp_plant::env::GustSpectrum;
     let u0 = 45.0 * 0.514_444_444_444_444_5;
-    let sigma = dp_plant::env::npd_band_variance(u0, 10.0).sqrt();
-    println!(
-        "wind: mean {:.2} m/s ({u0:.2}), std {:.2} m/s (NPD over the band {sigma:.2})",
-        mean(w),
-        std(w)
-    );
-    // 5 %: the tolerance; over 10 h the slowest harmonics (~80 min)
-    // average out to ~1 %, and |V| adds σ_v²/2U (< 1 %) to the mean.
-    assert!((mean(w) - u0).abs() < 0.05 * u0);
-    assert!((std(w) - sigma).abs() < 0.05 * sigma);
-    // Largest 3-s gust in each of the ten hours: between 55 and 70 kt (paper: gusts to 65 kt).
-    for h in 0..10 {
-        let seg = &w[h * 7200..(h + 1) * 7200];
-        let g = seg
-            .windows(6)
-            .map(|x| x.iter().sum::<f64>() / 6.0)
-            .fold(0.0, f64::max)
-            / 0.514_444_444_444_444_5;
-        println!("hour {h}: largest 3-s gust {g:.1} kt");
-        assert!((55.0..=70.0).contains(&g), "hour {h}: {g} kt");
+    for (name, spec) in GustSpectrum::NAMES {
+        let vals = format!("\"env.wind_speed\" = \"45 kt\"\n\"env.wind_gusts\" = true\n\"env.gust_spectrum\" = \"{name}\"\n\"env.wave_components\" = 10\n\"seed\" = 21");
+        let s = plant(36000.0, 0.5, &vals, &["wind.speed"], 0.5);
+        let w = s.col("p.wind.speed");
+        let sigma = spec.band_variance(u0, 10.0).sqrt();
+        // Share of the variance at periods above 5 minutes: NPD's long-period
+        // energy, which Davenport and Harris lack.
+        let (lo, _) = dp_plant::env::GUST_BAND;
+        let slow = {
+            let (a, b, n) = (lo, 2.0 * std::f64::consts::PI / 300.0, 4000);
+            (0..n)
+                .map(|i| {
+                    let x = a * (b / a).powf((i as f64 + 0.5) / n as f64);
+                    let dx = a * (b / a).powf((i + 1) as f64 / n as f64)
+                        - a * (b / a).powf(i as f64 / n as f64);
+                    spec.density(x, u0, 10.0) * dx
+                })
+                .sum::<f64>()
+                / (sigma * sigma)
+        };
+        println!(
+            "{name}: wind mean {:.2} m/s ({u0:.2}), std {:.2} m/s (spectrum over the band {sigma:.2}), {:.0} % of the variance above 300 s",
+            mean(w),
+            std(w),
+            100.0 * slow
+        );
+        // 5 %: over 10 h the slowest harmonics (~80 min) average out to
+        // ~1 %, and |V| adds σ_v²/2U (< 1 %) to the mean.
+        assert!((mean(w) - u0).abs() < 0.05 * u0, "{name}");
+        assert!((std(w) - sigma).abs() < 0.05 * sigma, "{name}");
+        // The modelling notes: σ_u ≈ 3.2 m/s (NPD), ≈ 3.0 m/s (Davenport, Harris).
+        let expect = if spec == GustSpectrum::Npd { 3.2 } else { 3.0 };
+        assert!((sigma - expect).abs() < 0.25, "{name}: σ {sigma}");
+        // NPD 18 % (the figure), Harris about half of it, Davenport
+        // almost none: bounds halfway between them.
+        let (lo_s, hi_s) = match spec {
+            GustSpectrum::Npd => (0.14, 0.22),
+            GustSpectrum::Harris => (0.05, 0.13),
+            GustSpectrum::Davenport => (0.0, 0.04),
+        };
+        assert!((lo_s..=hi_s).contains(&slow), "{name}: {slow}");
+        // Largest 3-s gust in each of the ten hours: between 52 and 70 kt
+        // (paper: gusts to 65 kt).
+        for h in 0..10 {
+            let seg = &w[h * 7200..(h + 1) * 7200];
+            let g = seg
+                .windows(6)
+                .map(|x| x.iter().sum::<f64>() / 6.0)
+                .fold(0.0, f64::max)
+                / 0.514_444_444_444_444_5;
+            assert!((52.0..=70.0).contains(&g), "{name} hour {h}: {g} kt");
+        }
     }
+    // An unknown spectrum is refused at initialization, with the names.
+    let e = dp_plant::env::GustSpectrum::parse("karman").unwrap_err();
+    assert!(e.contains("npd, davenport or harris"), "{e}");
 }
 
 #[test]
