@@ -149,6 +149,15 @@ pub struct State {
     wind_started: bool,
 }
 
+impl State {
+    /// Warm start: the integral terms of the x, y and heading channels.
+    pub fn warm_start(&mut self, integral: [f64; 3]) {
+        for (p, i) in self.pid.iter_mut().zip(integral) {
+            p.set_integral(i);
+        }
+    }
+}
+
 /// The controller: its data and filters.
 pub struct Controller {
     /// Data set.

@@ -49,6 +49,9 @@ variables! {
         HpOn = Var::boolean("hp.on", "Heading control priority when the bow or stern group saturates").param(HP_ON).tunable(),
         TransponderNorth = Var::real("transponder.north", "Seabed transponder north of the well-head").param(0.0).range(-1e4, 1e4).unit("m").tunable(),
         TransponderEast = Var::real("transponder.east", "Seabed transponder east of the well-head").param(0.0).range(-1e4, 1e4).unit("m").tunable(),
+        InitIntegralX = Var::real("init.integral_x", "Warm start: initial integral term of the x channel (the surge force it holds at equilibrium, ship axes)").param(0.0).range(-1e8, 1e8).units("N", "kN"),
+        InitIntegralY = Var::real("init.integral_y", "Warm start: initial integral term of the y channel (the sway force it holds at equilibrium, ship axes)").param(0.0).range(-1e8, 1e8).units("N", "kN"),
+        InitIntegralPsi = Var::real("init.integral_psi", "Warm start: initial integral term of the heading channel (the yaw moment it holds at equilibrium)").param(0.0).range(-1e10, 1e10).units("N.m", "kN.m"),
         Avail_prop_1 = Var::boolean("avail.prop_1", "Unit prop_1 available to the allocation").param(1.0).tunable(),
         Avail_prop_2 = Var::boolean("avail.prop_2", "Unit prop_2 available to the allocation").param(1.0).tunable(),
         Avail_bow_1 = Var::boolean("avail.bow_1", "Unit bow_1 available to the allocation").param(1.0).tunable(),
@@ -289,8 +292,14 @@ impl Model for ControllerFmu {
             }
         }
         self.ctrl = Some(Controller::new(data));
+        let mut ctrl = controller::State::default();
+        ctrl.warm_start([
+            v.get(V::InitIntegralX),
+            v.get(V::InitIntegralY),
+            v.get(V::InitIntegralPsi),
+        ]);
         let s = State {
-            ctrl: controller::State::default(),
+            ctrl,
             next: 0,
             t0,
             degraded_logged: false,

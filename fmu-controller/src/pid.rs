@@ -74,4 +74,10 @@ impl Pid {
     pub fn integral(&self) -> f64 {
         self.i
     }
+    /// Start with this integral term (a warm start at the equilibrium of
+    /// the mean loads: with zero error the output is the integral).
+    pub fn set_integral(&mut self, i: f64) {
+        self.i = i;
+        self.u = i;
+    }
 }

@@ -59,28 +59,23 @@ fn the_fmi_crate_runs_the_closed_loop_like_dp_master() {
     for s in sides.iter_mut() {
         Common::setup_experiment(&mut s.inst, None, 0.0, Some(stop)).unwrap();
     }
-    // The storm's plant values in SI, converted as dp-master converts
-    // them (value / display-unit factor of the model description).
-    let f_deg = 57.29577951308232;
-    let f_kt = 1.9438444924406046;
-    let values: [(&str, f64); 9] = [
-        ("init.heading", 330.0 / f_deg),
-        ("env.hs", 4.9),
-        ("env.t_mean", 12.0),
-        ("env.wave_dir", 150.0 / f_deg),
-        ("env.current_speed", 2.0 / f_kt),
-        ("env.current_dir", 210.0 / f_deg),
-        ("env.wind_speed", 45.0 / f_kt),
-        ("env.wind_dir", 150.0 / f_deg),
-        ("env.wind_dir_var", 20.0 / f_deg),
-    ];
-    for (n, v) in values {
-        let vr = sides[0].vr(n);
-        Common::set_real(&mut sides[0].inst, &[vr], &[v]).unwrap();
+    // The storm scenario's start values in SI, resolved as dp-master
+    // resolves them (units converted by the model descriptions).
+    let sc = dp_master::scenario::Scenario::load(&root().join("scenarios/storm.toml")).unwrap();
+    let fmus = dp_master::scenario::load_fmus(&sc).unwrap();
+    let r = dp_master::scenario::resolve(&sc, &[], &fmus).unwrap();
+    for (inst, var, value) in &r.start_values {
+        let side = &mut sides[*inst];
+        match value {
+            dp_master::slave::Value::Real(x) => {
+                Common::set_real(&mut side.inst, &[var.vr], &[*x]).unwrap();
+            }
+            dp_master::slave::Value::Integer(k) => {
+                Common::set_integer(&mut side.inst, &[var.vr], &[*k]).unwrap();
+            }
+            other => panic!("{}: {other:?} not expected in the storm", var.name),
+        }
     }
-    // The controller's reference heading (into the weather).
-    let vr = sides[1].vr("ref.heading");
-    Common::set_real(&mut sides[1].inst, &[vr], &[330.0 / f_deg]).unwrap();
     for s in sides.iter_mut() {
         Common::enter_initialization_mode(&mut s.inst).unwrap();
     }

@@ -1,0 +1,170 @@
+//! # dp-studies
+//!
+//! Studies of the drilling vessel built on the master (`dp-master`) and the
+//! packaged FMUs. The master stays generic; what is specific to the Pelican
+//! and the paper's questions lives here.
+//!
+//! [`warm_start`]: the equilibrium of the mean loads for a scenario's
+//! weather and heading, as start values (pitch per unit for the plant,
+//! integral terms for the controller), so a run starts on station instead
+//! of at rest with zero pitch in the full storm.
+
+use dp_master::scenario::{Scenario, ValueSpec};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Options of [`warm_start`].
+#[derive(Clone, Debug)]
+pub struct WarmStartOptions {
+    /// Name of the plant instance in the scenario.
+    pub plant: String,
+    /// Name of the controller instance.
+    pub controller: String,
+    /// Time for the loop to settle, s.
+    pub settle: f64,
+    /// Time averaged after settling, s.
+    pub average: f64,
+}
+
+impl Default for WarmStartOptions {
+    /// plant / controller, settle 2400 s (about ten closed-loop time
+    /// constants at the default bandwidth), average 1200 s (many periods
+    /// of the slowly varying drift).
+    fn default() -> Self {
+        WarmStartOptions {
+            plant: "plant".into(),
+            controller: "controller".into(),
+            settle: 2400.0,
+            average: 1200.0,
+        }
+    }
+}
+
+/// Warm-start values: for each instance, variable → value (SI).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WarmStart {
+    /// Plant start values: `init.pd_<unit>`.
+    pub plant: BTreeMap<String, f64>,
+    /// Controller start values: `init.integral_x`, `_y`, `_psi`.
+    pub controller: BTreeMap<String, f64>,
+    /// What the values are the mean of.
+    pub note: String,
+}
+
+impl WarmStart {
+    /// TOML lines to paste into the scenario's `[instance.values]`.
+    pub fn toml(&self) -> String {
+        let mut s = format!("# {}\n", self.note);
+        for (name, m) in [("plant", &self.plant), ("controller", &self.controller)] {
+            s.push_str(&format!("# {name}:\n"));
+            for (k, v) in m {
+                s.push_str(&format!("\"{k}\" = {v:.6e}\n"));
+            }
+        }
+        s
+    }
+}
+
+/// The equilibrium of the mean loads, by simulation with the very models
+/// of the FMUs: the scenario's weather with the gusts off (the mean wind),
+/// the loop settles, then pitch and the controller's integral terms
+/// (demand minus feed-forward) are averaged. The waves stay on: their mean
+/// drift force is the average of the slowly varying one.
+pub fn warm_start(scenario: &Path, o: &WarmStartOptions) -> Result<WarmStart, String> {
+    let mut sc = Scenario::load(scenario)?;
+    let p = &o.plant;
+    let c = &o.controller;
+    let start = sc.system.start;
+    sc.system.stop = start + o.settle + o.average;
+    sc.statistics_from = None;
+    sc.verdict = None;
+    sc.plots.clear();
+    sc.headlines.clear();
+    sc.events.clear();
+    let fmus = dp_master::scenario::load_fmus(&sc)?;
+    let pi = sc
+        .system
+        .instances
+        .iter()
+        .position(|i| &i.name == p)
+        .ok_or_else(|| format!("{}: no instance {p:?}", scenario.display()))?;
+    let units: Vec<String> = fmus[pi]
+        .md
+        .variables
+        .iter()
+        .filter_map(|v| v.name.strip_prefix("init.pd_").map(str::to_string))
+        .collect();
+    let mut vars: Vec<String> = units.iter().map(|u| format!("{p}.pitch.{u}")).collect();
+    for q in ["fx", "fy", "mz"] {
+        vars.push(format!("{c}.demand.{q}"));
+        vars.push(format!("{c}.ff.{q}"));
+    }
+    sc.record.variables = Some(vars.clone());
+    sc.record.interval = Some(1.0);
+    let over = vec![
+        (format!("{p}.env.wind_gusts"), ValueSpec::Bool(false)),
+        // A cold start: whatever warm start the scenario has is not used.
+        (format!("{c}.init.integral_x"), ValueSpec::Num(0.0, None)),
+        (format!("{c}.init.integral_y"), ValueSpec::Num(0.0, None)),
+        (format!("{c}.init.integral_psi"), ValueSpec::Num(0.0, None)),
+    ];
+    let dir = tempfile::tempdir().map_err(|e| format!("temporary folder: {e}"))?;
+    let r = dp_master::run::run_scenario(&sc, &over, dir.path())?;
+    if let Some(e) = r.summary.error {
+        return Err(format!(
+            "{}: the settling run failed: {e}",
+            scenario.display()
+        ));
+    }
+    let text = std::fs::read_to_string(dir.path().join("results.csv"))
+        .map_err(|e| format!("results.csv: {e}"))?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(|h| h.trim_matches('"').to_string())
+        .collect();
+    let col = |n: &str| header.iter().position(|h| h == n);
+    let mut sum = vec![0.0; header.len()];
+    let mut n = 0usize;
+    for l in lines {
+        let row: Vec<f64> = l
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        if row[0] >= start + o.settle {
+            for (s, x) in sum.iter_mut().zip(&row) {
+                *s += x;
+            }
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return Err("no samples to average".into());
+    }
+    let mean = |name: &str| -> Result<f64, String> {
+        col(name)
+            .map(|k| sum[k] / n as f64)
+            .ok_or_else(|| format!("{name} was not recorded"))
+    };
+    let mut plant = BTreeMap::new();
+    for u in &units {
+        plant.insert(format!("init.pd_{u}"), mean(&format!("{p}.pitch.{u}"))?);
+    }
+    let mut controller = BTreeMap::new();
+    for (q, k) in [("fx", "x"), ("fy", "y"), ("mz", "psi")] {
+        let d = mean(&format!("{c}.demand.{q}"))? - mean(&format!("{c}.ff.{q}"))?;
+        controller.insert(format!("init.integral_{k}"), d);
+    }
+    Ok(WarmStart {
+        plant,
+        controller,
+        note: format!(
+            "warm start for {}: means over {} s after {} s of settling in the mean wind (gusts off), waves and current as in the scenario",
+            scenario.display(),
+            o.average,
+            o.settle
+        ),
+    })
+}

@@ -1,0 +1,93 @@
+//! Warm start (issue 9 item 6 of the fidelity list): the storm scenario
+//! starts on station at the equilibrium of its mean loads, and the values
+//! it carries are those the current models give.
+
+use dp_master::scenario::{Scenario, ValueSpec};
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn storm() -> PathBuf {
+    let p = root().join("scenarios/storm.toml");
+    assert!(
+        root().join("target/fmu/dp_plant.fmu").is_file(),
+        "run `cargo xtask package` first (the test command does)"
+    );
+    p
+}
+
+/// The scenario's value of `instance.variable` as a number.
+fn value(sc: &Scenario, inst: &str, var: &str) -> f64 {
+    let i = sc.system.instances.iter().find(|i| i.name == inst).unwrap();
+    match i.values.iter().find(|(k, _)| k == var) {
+        Some((_, ValueSpec::Num(x, None))) => *x,
+        other => panic!("{inst}.{var}: {other:?}"),
+    }
+}
+
+#[test]
+fn the_storm_scenarios_warm_start_is_current() {
+    let w = dp_studies::warm_start(&storm(), &Default::default()).unwrap();
+    let sc = Scenario::load(&storm()).unwrap();
+    println!("{}", w.toml());
+    // Pitch: 0.01 of P/D (the averaging noise is below 0.002 between
+    // seeds); integral terms: 3 % (the slowly varying drift's mean over
+    // 1200 s varies by about 1 %).
+    for (k, v) in &w.plant {
+        let s = value(&sc, "plant", k);
+        assert!((s - v).abs() < 0.01, "plant.{k}: scenario {s}, models now {v}: rerun `dp-studies warm-start scenarios/storm.toml`");
+    }
+    for (k, v) in &w.controller {
+        let s = value(&sc, "controller", k);
+        assert!(
+            (s - v).abs() < 0.03 * v.abs().max(1e4),
+            "controller.{k}: scenario {s}, models now {v}"
+        );
+    }
+    // The equilibrium is "barely possible" (the paper): the most loaded
+    // group needs a large share of its pitch range, but not all of it.
+    let most = w.plant.values().cloned().fold(0.0, f64::max);
+    assert!(
+        (0.6..0.95).contains(&most),
+        "most loaded group at P/D {most}"
+    );
+}
+
+#[test]
+fn a_warm_start_removes_the_start_up_transient() {
+    let largest = |cold: bool| {
+        let mut sc = Scenario::load(&storm()).unwrap();
+        sc.system.stop = 300.0;
+        sc.verdict = None;
+        sc.plots.clear();
+        sc.headlines.clear();
+        sc.record.variables = Some(vec!["plant.ship.radial_error".into()]);
+        let mut over = vec![];
+        if cold {
+            for k in ["init.integral_x", "init.integral_y", "init.integral_psi"] {
+                over.push((format!("controller.{k}"), ValueSpec::Num(0.0, None)));
+            }
+            for u in [
+                "prop_1", "prop_2", "bow_1", "bow_2", "bow_3", "stern_1", "stern_2",
+            ] {
+                over.push((format!("plant.init.pd_{u}"), ValueSpec::Num(0.0, None)));
+            }
+        }
+        let d = tempfile::tempdir().unwrap();
+        let r = dp_master::run::run_scenario(&sc, &over, d.path()).unwrap();
+        r.summary.signals["plant.ship.radial_error"].max
+    };
+    let (warm, cold) = (largest(false), largest(true));
+    println!(
+        "largest radial error in the first 300 s: warm start {warm:.2} m, cold start {cold:.2} m"
+    );
+    // The cold start drifts 9-20 m off in the first minutes (the issue's
+    // measurement); on station it stays within the drilling limit.
+    assert!(cold > 8.0, "cold {cold}");
+    assert!(warm < 6.0, "warm {warm}");
+}
