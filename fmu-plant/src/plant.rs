@@ -225,6 +225,10 @@ struct GridPhasors {
     gust_rot: Vec<[f64; 2]>,
 }
 
+/// Share of the dead zone by which an open valve stays open past the
+/// command's side (hysteresis, so that it does not chatter at the switch).
+const VALVE_HYSTERESIS: f64 = 0.25;
+
 fn cmul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
 }
@@ -1014,13 +1018,20 @@ impl Plant {
             };
             let e = c - pd;
             let v = s.valve[i];
+            // After the valve closes the stroke rate decays with the
+            // servo's time constant 1/(2ζω_n): the blades coast |q|·τ
+            // further. The valve closes when that coast reaches the
+            // command, so the pitch comes to rest inside the dead zone (an
+            // on-off servo that settles, as the paper's does) instead of
+            // overshooting it and hunting.
+            let coast = s.x[7 + 2 * i].abs() / (2.0 * un.servo_zeta * un.servo_wn);
             s.valve[i] = if v == 0 {
                 if e.abs() > un.dead_zone {
                     e.signum() as i8
                 } else {
                     0
                 }
-            } else if e * v as f64 <= 0.25 * un.dead_zone {
+            } else if e * v as f64 <= coast + VALVE_HYSTERESIS * un.dead_zone {
                 0
             } else {
                 v
@@ -1056,10 +1067,18 @@ impl Plant {
         for i in 0..NX {
             s.x[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
-        // Rate limit of the continuous servos holds the state too.
+        // Rate limit of the continuous servos holds the state too; the
+        // blades stop at ±pd_max (the hub's mechanical stop): there the
+        // stroke rate outwards is zero.
         for (i, un) in self.vessel.propulsor.iter().enumerate() {
-            let q = &mut s.x[7 + 2 * i];
-            *q = q.clamp(-un.rate_limit, un.rate_limit);
+            let q = s.x[7 + 2 * i].clamp(-un.rate_limit, un.rate_limit);
+            let pd = s.x[6 + 2 * i];
+            if pd.abs() >= un.pd_max {
+                s.x[6 + 2 * i] = pd.clamp(-un.pd_max, un.pd_max);
+                s.x[7 + 2 * i] = if q * pd > 0.0 { 0.0 } else { q };
+            } else {
+                s.x[7 + 2 * i] = q;
+            }
         }
     }
 

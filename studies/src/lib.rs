@@ -52,6 +52,31 @@ pub struct WarmStart {
 }
 
 impl WarmStart {
+    /// Replace the values' lines (`"key" = …`) in a scenario file; every
+    /// key must be there once. Returns the number of values written.
+    pub fn write_into(&self, scenario: &Path) -> Result<usize, String> {
+        let f = scenario.display();
+        let text = std::fs::read_to_string(scenario).map_err(|e| format!("{f}: {e}"))?;
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut n = 0;
+        for (k, v) in self.plant.iter().chain(&self.controller) {
+            let key = format!("\"{k}\"");
+            let hits: Vec<usize> = (0..lines.len())
+                .filter(|&i| lines[i].trim_start().starts_with(&key))
+                .collect();
+            if hits.len() != 1 {
+                return Err(format!(
+                    "{f}: {k} occurs {} times; add `{key} = 0.0` once to its instance's values first",
+                    hits.len()
+                ));
+            }
+            lines[hits[0]] = format!("{key} = {v:.6e}");
+            n += 1;
+        }
+        std::fs::write(scenario, lines.join("\n") + "\n").map_err(|e| format!("{f}: {e}"))?;
+        Ok(n)
+    }
+
     /// TOML lines to paste into the scenario's `[instance.values]`.
     pub fn toml(&self) -> String {
         let mut s = format!("# {}\n", self.note);

@@ -27,6 +27,10 @@ enum Cmd {
         /// Averaging time after settling, s.
         #[arg(long, default_value_t = 1200.0)]
         average: f64,
+        /// Write the values into the scenario file, replacing its lines
+        /// `"init.pd_<unit>" = …` and `"init.integral_<channel>" = …`.
+        #[arg(long)]
+        write: bool,
     },
 }
 
@@ -43,6 +47,7 @@ fn real_main() -> Result<()> {
             scenario,
             settle,
             average,
+            write,
         } => {
             let o = dp_studies::WarmStartOptions {
                 settle,
@@ -51,6 +56,10 @@ fn real_main() -> Result<()> {
             };
             let w = dp_studies::warm_start(&scenario, &o).map_err(anyhow::Error::msg)?;
             print!("{}", w.toml());
+            if write {
+                let n = w.write_into(&scenario).map_err(anyhow::Error::msg)?;
+                println!("# wrote {n} values into {}", scenario.display());
+            }
         }
     }
     Ok(())

@@ -520,3 +520,70 @@ fn runs_are_deterministic_across_step_patterns_and_seeds_matter() {
     // here). Dropped or doubled partial steps would differ by v·Δt ~ mm–cm.
     assert!(worst < 1e-4, "off-grid steps are integrated consistently");
 }
+
+/// Issue 9, fidelity defect 3: the on-off tunnel servo settles inside its
+/// dead zone for a constant command (no limit cycle), and no pitch passes
+/// its mechanical limit.
+#[test]
+fn on_off_servos_settle_and_pitch_stays_within_its_limits() {
+    let v = vessel();
+    let dz = v.propulsor[3].dead_zone;
+    for cmd in [0.5, -0.3, 0.97] {
+        let vals = format!("\"cmd.pd_bow_2\" = {cmd}\n\"cmd.pd_stern_1\" = {cmd}");
+        let s = plant(
+            120.0,
+            0.1,
+            &vals,
+            &["pitch.bow_2", "pitch.stern_1", "thrust.bow_2"],
+            0.1,
+        );
+        for name in ["p.pitch.bow_2", "p.pitch.stern_1"] {
+            let x = s.col(name);
+            let tail = &x[x.len() - 300..]; // the last 30 s
+            let (lo, hi) = tail
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                    (a.min(*y), b.max(*y))
+                });
+            println!("{name}, command {cmd}: last 30 s between {lo:.4} and {hi:.4}");
+            // Settled: constant to rounding, within the dead zone of the command.
+            assert!(
+                hi - lo < 1e-9,
+                "{name} hunts for command {cmd}: {lo} .. {hi}"
+            );
+            assert!(
+                (tail[0] - cmd).abs() <= dz,
+                "{name}: settled at {} for {cmd}",
+                tail[0]
+            );
+        }
+        let t = s.col("p.thrust.bow_2");
+        let tail = &t[t.len() - 300..];
+        let spread = tail.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - tail.iter().cloned().fold(f64::INFINITY, f64::min);
+        // The hunting servo swung the thrust by ±10 %; what is left is the
+        // crossflow loss as the ship starts to move (below 0.1 %).
+        assert!(
+            spread < 1e-3 * v.propulsor[3].max_thrust,
+            "thrust steady: spread {spread} N"
+        );
+    }
+    // Full commands: every pitch stays within ±pd_max (the blades' stop).
+    let vals = "\"cmd.pd_bow_1\" = 1.0\n\"cmd.pd_stern_2\" = -1.0\n\"cmd.pd_prop_1\" = 1.0\n\"cmd.pd_prop_2\" = -1.0";
+    let names = [
+        "pitch.bow_1",
+        "pitch.stern_2",
+        "pitch.prop_1",
+        "pitch.prop_2",
+    ];
+    let s = plant(60.0, 0.1, vals, &names, 0.1);
+    for n in names {
+        let worst = s
+            .col(&format!("p.{n}"))
+            .iter()
+            .map(|x| x.abs())
+            .fold(0.0, f64::max);
+        println!("{n}: largest |P/D| {worst:.6}");
+        assert!(worst <= 1.0, "{n} passes its limit: {worst}");
+    }
+}
