@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{8c46e38c-819c-320c-27dc-47256ee04ad3}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{b1cb8167-dbcc-c15a-0e93-e51ba95fe38f}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -372,13 +372,13 @@
     <ScalarVariable name="load.wind_n" valueReference="107" description="Wind moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_x" valueReference="108" description="Hydrodynamic (current and damping) force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_x" valueReference="108" description="Hydrodynamic force of the flow relative to the hull (current tables, cross flow, damping, added-mass Coriolis), ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_y" valueReference="109" description="Hydrodynamic (current and damping) force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_y" valueReference="109" description="Hydrodynamic force of the flow relative to the hull (current tables, cross flow, damping, added-mass Coriolis), ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_n" valueReference="110" description="Hydrodynamic (current and damping) moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_n" valueReference="110" description="Hydrodynamic moment of the flow relative to the hull, including the Munk moment -(a22 - a11) u_r v_r" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
     <ScalarVariable name="load.drift_x" valueReference="111" description="Slowly varying wave drift force, ship x" causality="output" variability="continuous">

@@ -331,6 +331,14 @@ impl Vessel {
                 return Err(format!("{f}: {n} = {x}; expected a non-negative number"));
             }
         }
+        if !(a.a26.is_finite() && a.a62.is_finite())
+            || (a.a26 - a.a62).abs() > 1e-9 * a.a26.abs().max(a.a62.abs())
+        {
+            return Err(format!(
+                "{f}: added_mass.a26 = {} and a62 = {} must be equal: the zero-speed added-mass matrix of an ideal fluid is symmetric (Newman 1977; Fossen 2011, 6.3.1)",
+                a.a26, a.a62
+            ));
+        }
         positive(f, "damping.fade_speed", self.damping.fade_speed)?;
         let c = &self.current_loads;
         check_grid(f, "current_loads.beta_deg", &c.beta_deg, 0.0, 180.0)?;

@@ -259,6 +259,10 @@ pub struct State {
 #[derive(Clone, Copy, Debug, Default)]
 struct Loads {
     thrust: [f64; 3],
+    /// The ideal-fluid part of the hydrodynamic loads of the relative flow:
+    /// the added-mass Coriolis terms −C_A(ν_r)·ν_r, whose yaw part at
+    /// r = 0 is the Munk moment −(a22 − a11)·u_r·v_r.
+    ideal: [f64; 3],
     wind: [f64; 3],
     current: [f64; 3],
     drift: [f64; 3],
@@ -984,6 +988,7 @@ impl Plant {
             am.a11 * ur * r,
             (am.a22 * vr + am.a26 * r) * ur - am.a11 * ur * vr,
         ];
+        ld.ideal = [-ca[0], -ca[1], -ca[2]];
         let nuc_dot = [r * vcb, -r * uc, 0.0];
         let ma_nuc = [
             am.a11 * nuc_dot[0],
@@ -1170,7 +1175,11 @@ impl Plant {
             radial_error: (north * north + east * east).sqrt(),
             load_thrust: ld.thrust,
             load_wind: ld.wind,
-            load_current: ld.current,
+            load_current: [
+                ld.current[0] + ld.ideal[0],
+                ld.current[1] + ld.ideal[1],
+                ld.current[2] + ld.ideal[2],
+            ],
             load_drift: ld.drift,
             wave_elevation: zeta,
             wind: [

@@ -34,8 +34,10 @@ p(f'length = {L}\nbeam = {B}\ndraft = {T}')
 p(f'iz = {fmt(M * (0.25 * L) ** 2)}')
 p('rho_water = 1025.0\nrho_air = 1.225\ng = 9.81')
 p('')
-p('[added_mass]  # positive added masses: a11 = -X_udot (Soding), a22 = -Y_vdot, a26 = -Y_rdot, a62 = -N_vdot, a66 = -N_rdot (Clarke et al. 1983, estimate)')
-p('a11 = 1.38e6\na22 = 1.43e7\na26 = 1.24e8\na62 = 8.4e7\na66 = 1.49e10')
+p('[added_mass]  # positive added masses: a11 = -X_udot (Soding), a22 = -Y_vdot, a26 = -Y_rdot = a62 = -N_vdot, a66 = -N_rdot (Clarke et al. 1983, estimate).')
+p('# The zero-speed added-mass matrix of an ideal fluid is symmetric (Newman 1977, ch. 4; Fossen 2011, 6.3.1): Clarke\'s')
+p('# regressions give -Y_rdot = 1.24e8 and -N_vdot = 8.4e7 separately; both coupling terms take their mean.')
+p('a11 = 1.38e6\na22 = 1.43e7\na26 = 1.04e8\na62 = 1.04e8\na66 = 1.49e10')
 p('')
 p('[damping]  # linear low-speed damping D (N, N.m per m/s, rad/s): MSS supply.m rescaled to the Pelican (Fossen, Sagatun & Sorensen 1996)')
 p('linear = [[1.49e5, 0.0, 0.0], [0.0, 4.94e5, -7.09e6], [0.0, -2.35e6, 2.41e9]]')
@@ -50,15 +52,18 @@ p('')
 # Surge: ITTC-57 friction on the wetted surface plus a form factor, scaled so
 # that C_X(0) is about 0.04 on L.T (OCIMF-like, notes section 2), with a
 # cos-shaped variation; sway: cross-flow drag C_D = 0.73 (Hoerner, B/2T =
-# 1.46); yaw: centre of lateral resistance 0.04 L forward of the CoG at beam
-# flow moving aft towards bow/stern flow (estimate).
+# 1.46); yaw: the viscous moment cn = -0.02 sin(2 beta): the centre of
+# lateral resistance lies forward of the CoG at small drift angles and moves
+# to it at beam flow (OCIMF-type shape; amplitude an estimate). The
+# ideal-fluid (Munk) moment is not in this table: it is the added-mass
+# Coriolis term -(a22 - a11) u_r v_r of the equations of motion.
 betas = list(range(0, 181, 10))
 cx, cy, cn = [], [], []
 for bd in betas:
     b = math.radians(bd)
-    cx.append(-0.04 * math.cos(b) * abs(math.cos(b)) ** 0.0)
+    cx.append(-0.04 * math.cos(b))
     cy.append(-0.73 * math.sin(b) * abs(math.sin(b)))
-    cn.append(-0.04 * math.sin(2 * b) * 0.5 - 0.04 * 0.73 * math.sin(b) * abs(math.sin(b)) * 0.0)
+    cn.append(-0.02 * math.sin(2 * b))
 p('[current_loads]  # notes section 2: cross-flow drag (Hoerner C_D 0.73), OCIMF-like C_X 0.04 on L.T; estimate')
 p('# Coefficients against drift angle beta = atan2(v_r, u_r) in deg (0: ship moves ahead through the water),')
 p('# X = 1/2 rho U^2 L T cx, Y = 1/2 rho U^2 L T cy, N = 1/2 rho U^2 L^2 T cn; mirrored for negative beta.')

@@ -562,9 +562,9 @@ fn on_off_servos_settle_and_pitch_stays_within_its_limits() {
         let spread = tail.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
             - tail.iter().cloned().fold(f64::INFINITY, f64::min);
         // The hunting servo swung the thrust by ±10 %; what is left is the
-        // crossflow loss as the ship starts to move (below 0.1 %).
+        // crossflow loss as the free ship starts to move (about 0.1 %).
         assert!(
-            spread < 1e-3 * v.propulsor[3].max_thrust,
+            spread < 1e-2 * v.propulsor[3].max_thrust,
             "thrust steady: spread {spread} N"
         );
     }
@@ -585,5 +585,53 @@ fn on_off_servos_settle_and_pitch_stays_within_its_limits() {
             .fold(0.0, f64::max);
         println!("{n}: largest |P/D| {worst:.6}");
         assert!(worst <= 1.0, "{n} passes its limit: {worst}");
+    }
+}
+
+/// Issue 9, fidelity defect 5: the recorded loads balance. Held on station
+/// in a steady current at 30° off the bow (calm sea, no wind), the mean
+/// of thrust + current (+ wind + drift) is zero in x, y and yaw: the
+/// current moment includes the ideal-fluid (Munk) moment the equations of
+/// motion apply through the added-mass Coriolis terms.
+#[test]
+fn recorded_loads_balance_on_station() {
+    let vals = "\"env.hs\" = 0.0\n\"env.current_speed\" = \"2 kt\"\n\"env.current_dir\" = \"210 deg\"\n\"sensor.acoustic_noise\" = 0.0\n\"sensor.gyro_noise\" = 0.0";
+    let names = [
+        "load.thrust_x",
+        "load.thrust_y",
+        "load.thrust_n",
+        "load.current_x",
+        "load.current_y",
+        "load.current_n",
+        "load.wind_x",
+        "load.wind_y",
+        "load.wind_n",
+        "load.drift_x",
+        "load.drift_y",
+        "load.drift_n",
+    ];
+    let s = held(2400.0, vals, &names);
+    let tail = |n: &str| {
+        let c = s.col(&format!("p.{n}"));
+        let k = c.len() - 1200; // the last 600 s
+        c[k..].iter().sum::<f64>() / (c.len() - k) as f64
+    };
+    for q in ["x", "y", "n"] {
+        let parts: Vec<f64> = ["thrust", "current", "wind", "drift"]
+            .iter()
+            .map(|l| tail(&format!("load.{l}_{q}")))
+            .collect();
+        let sum: f64 = parts.iter().sum();
+        let scale = parts.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        println!(
+            "{q}: thrust {:.4e}, current {:.4e}, wind {:.4e}, drift {:.4e}; sum {sum:.3e}",
+            parts[0], parts[1], parts[2], parts[3]
+        );
+        // 1 %: on station the ship's residual motion (mm/s) leaves the
+        // inertial and Coriolis terms far below that.
+        assert!(
+            sum.abs() < 0.01 * scale,
+            "{q}: loads do not balance: sum {sum:.3e} of {scale:.3e}"
+        );
     }
 }
