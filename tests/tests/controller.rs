@@ -240,15 +240,32 @@ fn integral_action_removes_the_static_error_in_current_and_wind() {
             "controller.err.heading",
         ],
     );
-    let last = s.time.len() - 600; // the last 300 s
-    let worst = |c: &str| s.col(c)[last..].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    // The tunnels' on-off servos have a dead zone (0.04 P/D): with integral
+    // action the loop settles into a small limit cycle around the
+    // reference instead of at it (the pitch moves only in steps of about
+    // the dead zone). The static error is the mean over the last half
+    // hour; the limit cycle's amplitude is bounded separately.
+    let last = s.time.len() - 3600; // the last 1800 s
+    let tail = |c: &str| &s.col(c)[last..];
+    let mean = |c: &str| tail(c).iter().sum::<f64>() / tail(c).len() as f64;
+    let worst = |c: &str| tail(c).iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (mx, my, mh) = (
+        mean("controller.err.x"),
+        mean("controller.err.y"),
+        mean("controller.err.heading").to_degrees(),
+    );
     let (ex, ey, eh) = (
         worst("controller.err.x"),
         worst("controller.err.y"),
         worst("controller.err.heading").to_degrees(),
     );
-    println!("after 2 h: |x| ≤ {ex:.4} m, |y| ≤ {ey:.4} m, |heading| ≤ {eh:.4} deg");
-    assert!(ex < 0.1 && ey < 0.1 && eh < 0.1);
+    println!(
+        "after 2 h: mean error x {mx:.4} m, y {my:.4} m, heading {mh:.4} deg; limit cycle |x| ≤ {ex:.3} m, |y| ≤ {ey:.3} m, |heading| ≤ {eh:.3} deg"
+    );
+    // Without integral action the mean errors would be metres (the storm's
+    // mean loads over the proportional gains).
+    assert!(mx.abs() < 0.1 && my.abs() < 0.1 && mh.abs() < 0.1);
+    assert!(ex < 1.0 && ey < 1.0 && eh < 1.5);
 }
 
 fn step_response(err: &[f64], time: &[f64], t0: f64, size: f64, band: f64) -> (f64, f64) {
@@ -275,12 +292,17 @@ fn new_references_are_reached_without_instability() {
         ev,
         &["controller.err.x", "controller.err.y", "plant.ship.north"],
     );
-    let (over, settle) = step_response(s.col("controller.err.x"), &s.time, 2400.5, 10.0, 0.5);
+    // Settling into ±1 m: the dead-zone limit cycle (see the static-error
+    // test) is about ±0.6 m; the position reached is the mean of the last
+    // 1800 s.
+    let (over, settle) = step_response(s.col("controller.err.x"), &s.time, 2400.5, 10.0, 1.0);
     println!(
-        "10 m step north: overshoot {:.1} %, settling into ±0.5 m after {settle:.0} s",
+        "10 m step north: overshoot {:.1} %, settling into ±1 m after {settle:.0} s",
         over * 100.0
     );
-    let n = *s.col("plant.ship.north").last().unwrap();
+    let north = s.col("plant.ship.north");
+    let k = north.len() - 3600;
+    let n = north[k..].iter().sum::<f64>() / (north.len() - k) as f64;
     assert!((n - 10.0).abs() < 0.2, "reached the new position: {n}");
     assert!(over < 0.5 && settle < 2400.0);
     let ev = "[[event]]\ntime = 2400.0\nset = { \"controller.ref.heading\" = \"10 deg\" }";
@@ -295,13 +317,19 @@ fn new_references_are_reached_without_instability() {
         .iter()
         .map(|x| x.to_degrees())
         .collect();
-    let (over, settle) = step_response(&e, &s.time, 2400.5, 10.0, 0.5);
+    // ±1.5°: the heading's dead-zone limit cycle is about ±0.8°.
+    let (over, settle) = step_response(&e, &s.time, 2400.5, 10.0, 1.5);
     println!(
-        "10 deg heading step: overshoot {:.1} %, settling into ±0.5 deg after {settle:.0} s",
+        "10 deg heading step: overshoot {:.1} %, settling into ±1.5 deg after {settle:.0} s",
         over * 100.0
     );
-    let h = s.col("plant.ship.heading").last().unwrap().to_degrees();
-    assert!((h - 10.0).abs() < 0.3, "reached the new heading: {h}");
+    let hd = s.col("plant.ship.heading");
+    let k = hd.len() - 3600;
+    let h = (hd[k..].iter().sum::<f64>() / (hd.len() - k) as f64).to_degrees();
+    assert!(
+        (h - 10.0).abs() < 0.3,
+        "reached the new heading (mean of the last 1800 s): {h}"
+    );
     assert!(over < 0.5 && settle < 2400.0);
 }
 
@@ -473,11 +501,19 @@ fn transponder_offset_and_heading_are_handled_in_ship_axes() {
         "",
         &["plant.ship.north", "plant.ship.east", "plant.ship.heading"],
     );
+    // Means over the last 1800 s (the dead-zone limit cycle, see above).
+    let mean = |c: &str| {
+        let x = s.col(c);
+        let k = x.len() - 3600;
+        x[k..].iter().sum::<f64>() / (x.len() - k) as f64
+    };
     let (n, e, h) = (
-        *s.col("plant.ship.north").last().unwrap(),
-        *s.col("plant.ship.east").last().unwrap(),
-        s.col("plant.ship.heading").last().unwrap().to_degrees(),
+        mean("plant.ship.north"),
+        mean("plant.ship.east"),
+        mean("plant.ship.heading").to_degrees(),
     );
-    println!("held at north {n:.3} m, east {e:.3} m, heading {h:.3} deg");
+    println!(
+        "held at north {n:.3} m, east {e:.3} m, heading {h:.3} deg (means of the last 1800 s)"
+    );
     assert!(n.abs() < 0.1 && e.abs() < 0.1 && (h - 30.0).abs() < 0.1);
 }
