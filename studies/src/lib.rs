@@ -9,6 +9,8 @@
 //! integral terms for the controller), so a run starts on station instead
 //! of at rest with zero pitch in the full storm.
 
+pub mod report;
+
 use dp_master::scenario::{Scenario, ValueSpec};
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -17,6 +17,31 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
+    /// Does the ship keep station? Seeds of the storm, a depth study and
+    /// the literal-heading variant, written as a Markdown report.
+    Report {
+        /// Situation A.
+        #[arg(default_value = "scenarios/storm.toml")]
+        scenario: PathBuf,
+        /// The variant at the paper's literal heading.
+        #[arg(long, default_value = "scenarios/storm-heading0.toml")]
+        variant: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/report")]
+        out: PathBuf,
+        /// Seeds 1..=N.
+        #[arg(long, default_value_t = 10)]
+        seeds: u64,
+        /// Length of each storm, h.
+        #[arg(long, default_value_t = 3.0)]
+        hours: f64,
+        /// Water depths of the depth study, m (comma-separated).
+        #[arg(long, value_delimiter = ',', default_value = "50,75,100,150,200,300")]
+        depths: Vec<f64>,
+        /// Parallel runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Warm-start values (pitch per unit, controller integral terms) at the
     /// equilibrium of a scenario's mean loads, as TOML lines.
     WarmStart {
@@ -43,6 +68,31 @@ fn main() {
 
 fn real_main() -> Result<()> {
     match Cli::parse().cmd {
+        Cmd::Report {
+            scenario,
+            variant,
+            out,
+            seeds,
+            hours,
+            depths,
+            jobs,
+        } => {
+            let o = dp_studies::report::ReportOptions {
+                scenario,
+                variant: Some(variant),
+                out,
+                seeds,
+                duration: hours * 3600.0,
+                depths,
+                jobs: jobs.unwrap_or_else(|| {
+                    std::thread::available_parallelism()
+                        .map(|n| n.get())
+                        .unwrap_or(1)
+                }),
+            };
+            let p = dp_studies::report::report(&o).map_err(anyhow::Error::msg)?;
+            println!("wrote {}", p.display());
+        }
         Cmd::WarmStart {
             scenario,
             settle,

@@ -1,0 +1,388 @@
+//! `dp-studies report`: the paper's question answered for a scenario —
+//! does the ship keep station? Seeds of the full storm at the scenario's
+//! depth, the same at other depths (the smallest that holds), the variant
+//! at the paper's literal heading, and a Markdown report whose every number
+//! traces to a case folder, with the command, seeds and versions behind it.
+
+use dp_master::run::{run_scenario, Summary};
+use dp_master::scenario::{Scenario, ValueSpec};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// What the report runs.
+#[derive(Clone, Debug)]
+pub struct ReportOptions {
+    /// The scenario (situation A).
+    pub scenario: PathBuf,
+    /// The literal-heading variant, if any.
+    pub variant: Option<PathBuf>,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Seeds 1..=seeds.
+    pub seeds: u64,
+    /// Length of each storm, s.
+    pub duration: f64,
+    /// Water depths of the depth study, m.
+    pub depths: Vec<f64>,
+    /// Parallel runs.
+    pub jobs: usize,
+}
+
+/// One run of the report.
+#[derive(Clone, Debug)]
+struct Case {
+    name: String,
+    scenario: PathBuf,
+    seed: u64,
+    depth: Option<f64>,
+    plots: bool,
+}
+
+/// A finished case.
+struct Done {
+    case: Case,
+    summary: Summary,
+}
+
+fn run_case(c: &Case, o: &ReportOptions) -> Result<Summary, String> {
+    let mut sc = Scenario::load(&c.scenario)?;
+    sc.system.stop = sc.system.start + o.duration;
+    sc.record.variables = Some(vec![
+        "plant.ship.radial_error".into(),
+        "plant.ship.north".into(),
+        "plant.ship.east".into(),
+    ]);
+    if !c.plots {
+        sc.plots.clear();
+    }
+    let mut over = vec![(
+        "plant.seed".to_string(),
+        ValueSpec::Num(c.seed as f64, None),
+    )];
+    if let Some(d) = c.depth {
+        over.push(("plant.site.water_depth".into(), ValueSpec::Num(d, None)));
+    }
+    let dir = o.out.join("cases").join(&c.name);
+    let r = run_scenario(&sc, &over, &dir)?;
+    if c.plots {
+        footprint(&dir, &r.summary)?;
+    }
+    Ok(r.summary)
+}
+
+/// The north–east footprint of the CoG with the limit circle, as SVG.
+fn footprint(dir: &Path, s: &Summary) -> Result<(), String> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).map_err(|e| e.to_string())?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let ci = |n: &str| head.iter().position(|h| h.trim_matches('"') == n);
+    let (Some(n), Some(e)) = (ci("plant.ship.north"), ci("plant.ship.east")) else {
+        return Err("footprint: north/east not recorded".into());
+    };
+    let pts: Vec<(f64, f64)> = lines
+        .filter_map(|l| {
+            let v: Vec<f64> = l
+                .split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect();
+            Some((v.get(e).copied()?, v.get(n).copied()?))
+        })
+        .collect();
+    let limit = s
+        .verdict
+        .as_ref()
+        .and_then(|v| v.limits.first())
+        .map_or(6.0, |l| l.limit);
+    let r = pts.iter().map(|(x, y)| x.hypot(*y)).fold(limit, f64::max) * 1.15;
+    let (w, c) = (520.0, 260.0);
+    let k = 220.0 / r;
+    let mut svg = format!(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{w}" font-family="sans-serif" font-size="12">
+<rect width="100%" height="100%" fill="white"/>
+<text x="{c}" y="18" text-anchor="middle">CoG north–east footprint (m) with the limit circle of {limit:.1} m</text>
+<line x1="40" x2="{}" y1="{c}" y2="{c}" stroke="#bbb"/><line y1="40" y2="{}" x1="{c}" x2="{c}" stroke="#bbb"/>
+<text x="{}" y="{}">east</text><text x="{}" y="36">north</text>
+<circle cx="{c}" cy="{c}" r="{:.1}" fill="none" stroke="#c0392b" stroke-width="1.5"/>
+<text x="{:.1}" y="{c}" fill="#c0392b">{limit:.1} m</text>
+"##,
+        w - 40.0,
+        w - 40.0,
+        w - 70.0,
+        c - 6.0,
+        c + 6.0,
+        limit * k,
+        c + limit * k + 4.0
+    );
+    // Every 4th point keeps the file small (0.5 s recording, 2 s here).
+    let mut d = String::new();
+    for (i, (x, y)) in pts.iter().enumerate().step_by(4) {
+        let _ = write!(
+            d,
+            "{}{:.1},{:.1}",
+            if i == 0 { "M" } else { " L" },
+            c + x * k,
+            c - y * k
+        );
+    }
+    let _ = writeln!(
+        svg,
+        r##"<path d="{d}" fill="none" stroke="#1f4e9a" stroke-width="0.6"/>"##
+    );
+    for t in [-1.0, 1.0] {
+        let _ = writeln!(
+            svg,
+            r##"<text x="{:.1}" y="{:.1}" font-size="10">{:.0}</text>"##,
+            c + t * limit * k - 8.0,
+            c + 14.0,
+            t * limit
+        );
+    }
+    svg.push_str("</svg>\n");
+    std::fs::write(dir.join("footprint.svg"), svg).map_err(|e| e.to_string())
+}
+
+fn fig(s: &Summary, key: &str) -> f64 {
+    s.headline.get(key).copied().unwrap_or(f64::NAN)
+}
+
+fn verdict(s: &Summary) -> String {
+    match (&s.error, &s.verdict) {
+        (Some(e), _) => format!("error: {e}"),
+        (None, Some(v)) => v.result.clone(),
+        (None, None) => "no criteria".into(),
+    }
+}
+
+/// Run everything and write `report.md`; returns its path.
+pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
+    let t0 = std::time::Instant::now();
+    std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
+    let base = Scenario::load(&o.scenario)?;
+    let guids: Vec<String> = dp_master::scenario::load_fmus(&base)?
+        .iter()
+        .zip(&base.system.instances)
+        .map(|(f, i)| format!("{} = {} {}", i.name, f.md.model_identifier, f.md.guid))
+        .collect();
+    let depth0 = base
+        .system
+        .instances
+        .iter()
+        .find(|i| i.name == "plant")
+        .and_then(|i| i.values.iter().find(|(k, _)| k == "site.water_depth"))
+        .and_then(|(_, v)| match v {
+            ValueSpec::Num(x, _) => Some(*x),
+            _ => None,
+        })
+        .unwrap_or(100.0);
+    let mut cases = Vec::new();
+    for seed in 1..=o.seeds {
+        cases.push(Case {
+            name: format!("a-seed{seed:02}"),
+            scenario: o.scenario.clone(),
+            seed,
+            depth: None,
+            plots: seed == 1,
+        });
+    }
+    if let Some(v) = &o.variant {
+        for seed in 1..=o.seeds {
+            cases.push(Case {
+                name: format!("heading0-seed{seed:02}"),
+                scenario: v.clone(),
+                seed,
+                depth: None,
+                plots: seed == 1,
+            });
+        }
+    }
+    for &d in o.depths.iter().filter(|d| (**d - depth0).abs() > 1e-9) {
+        for seed in 1..=o.seeds {
+            cases.push(Case {
+                name: format!("depth{d:.0}-seed{seed:02}"),
+                scenario: o.scenario.clone(),
+                seed,
+                depth: Some(d),
+                plots: false,
+            });
+        }
+    }
+    let queue = std::sync::Mutex::new(cases.clone().into_iter());
+    let done = std::sync::Mutex::new(Vec::new());
+    let errors = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..o.jobs.max(1) {
+            s.spawn(|| loop {
+                let Some(c) = queue.lock().unwrap().next() else {
+                    break;
+                };
+                match run_case(&c, o) {
+                    Ok(summary) => done.lock().unwrap().push(Done { case: c, summary }),
+                    Err(e) => errors.lock().unwrap().push(format!("{}: {e}", c.name)),
+                }
+            });
+        }
+    });
+    let errors = errors.into_inner().unwrap();
+    if !errors.is_empty() {
+        return Err(format!("report cases failed:\n{}", errors.join("\n")));
+    }
+    let mut done = done.into_inner().unwrap();
+    done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
+    write_report(o, depth0, &done, t0.elapsed().as_secs_f64(), &guids)
+}
+
+fn table(out: &mut String, rows: &[&Done]) {
+    let _ = writeln!(out, "| case | seed | largest R [m] | mean R [m] | over limit | bow sat. | stern sat. | props sat. | mean power [kW] | verdict |");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
+    for d in rows {
+        let s = &d.summary;
+        let over = s
+            .verdict
+            .as_ref()
+            .and_then(|v| v.limits.first())
+            .map_or(f64::NAN, |l| l.share_over);
+        let _ = writeln!(
+            out,
+            "| [{0}](cases/{0}/summary.json) | {1} | {2:.2} | {3:.2} | {4:.1} % | {5:.1} % | {6:.1} % | {7:.1} % | {8:.0} | {9} |",
+            d.case.name,
+            d.case.seed,
+            fig(s, "largest radial error [m]"),
+            fig(s, "mean radial error [m]"),
+            100.0 * over,
+            100.0 * fig(s, "share of time bow group saturated"),
+            100.0 * fig(s, "share of time stern group saturated"),
+            100.0 * fig(s, "share of time propellers saturated"),
+            fig(s, "mean power [kW]"),
+            verdict(s)
+        );
+    }
+}
+
+fn git_commit() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn write_report(
+    o: &ReportOptions,
+    depth0: f64,
+    done: &[Done],
+    wall: f64,
+    guids: &[String],
+) -> Result<PathBuf, String> {
+    let mut r = String::new();
+    let a: Vec<&Done> = done
+        .iter()
+        .filter(|d| d.case.name.starts_with("a-"))
+        .collect();
+    let h0: Vec<&Done> = done
+        .iter()
+        .filter(|d| d.case.name.starts_with("heading0-"))
+        .collect();
+    let pass = |v: &[&Done]| v.iter().filter(|d| verdict(&d.summary) == "pass").count();
+    let _ = writeln!(r, "# Does the Pelican keep station in the storm?\n");
+    let _ = writeln!(
+        r,
+        "Situation A of the paper (section 4.4, figure 31): `{}`, {} seeds of {} h each at {depth0} m water depth. \
+         Criterion (stated in the scenario): the radial error of the CoG from the well-head, low- plus wave-frequency, \
+         within 6 % of the water depth; beyond 25 % the position counts as lost.\n",
+        o.scenario.display(),
+        o.seeds,
+        o.duration / 3600.0
+    );
+    let _ = writeln!(
+        r,
+        "**Answer: {} of {} seeds keep station** (verdict `pass`); the largest radial error over all seeds is {:.2} m against a limit of {:.2} m.\n",
+        pass(&a),
+        a.len(),
+        a.iter().map(|d| fig(&d.summary, "largest radial error [m]")).fold(f64::NEG_INFINITY, f64::max),
+        0.06 * depth0
+    );
+    let _ = writeln!(r, "## Situation A, {depth0} m\n");
+    table(&mut r, &a);
+    let _ = writeln!(
+        r,
+        "\nRecording of seed 1 in the layout of the paper's figure 31: [figure31.svg](cases/a-seed01/figure31.svg); footprint: [footprint.svg](cases/a-seed01/footprint.svg).\n"
+    );
+    if !o.depths.is_empty() {
+        let _ = writeln!(r, "## Water depth\n");
+        let _ = writeln!(r, "The criterion scales with depth (6 %), and depth enters the waves through dispersion. Every depth runs the same seeds.\n");
+        let _ = writeln!(
+            r,
+            "| depth [m] | limit [m] | seeds that pass | largest R [m] |"
+        );
+        let _ = writeln!(r, "|---|---|---|---|");
+        let mut smallest = None;
+        let mut depths = o.depths.clone();
+        depths.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        for d in depths {
+            let rows: Vec<&Done> = if (d - depth0).abs() < 1e-9 {
+                a.clone()
+            } else {
+                done.iter().filter(|x| x.case.depth == Some(d)).collect()
+            };
+            let p = pass(&rows);
+            let worst = rows
+                .iter()
+                .map(|x| fig(&x.summary, "largest radial error [m]"))
+                .fold(f64::NEG_INFINITY, f64::max);
+            if p == rows.len() && smallest.is_none() && !rows.is_empty() {
+                smallest = Some(d);
+            }
+            let _ = writeln!(
+                r,
+                "| {d:.0} | {:.1} | {p} of {} | {worst:.2} |",
+                0.06 * d,
+                rows.len()
+            );
+        }
+        let _ = writeln!(
+            r,
+            "\nSmallest depth of those run at which every seed passes: {}.\n",
+            smallest.map_or("none".to_string(), |d| format!("{d:.0} m"))
+        );
+    }
+    if !h0.is_empty() {
+        let _ = writeln!(r, "## The paper's literal heading 0°\n");
+        let _ = writeln!(
+            r,
+            "Wind and waves 30° on the port bow, current 30° on the starboard bow (`{}`): {} of {} seeds pass. \
+             At this heading the bow group carries the mean yaw moment of wind and drift at about 80 % pitch \
+             (the warm start), so gusts saturate it and heading priority gives up position to hold the heading.\n",
+            o.variant.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
+            pass(&h0),
+            h0.len()
+        );
+        table(&mut r, &h0);
+    }
+    let _ = writeln!(r, "\n## Where the numbers come from\n");
+    let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}` ({} runs, {:.0} s wall time).",
+        o.scenario.display(),
+        o.variant.as_ref().map(|v| format!(" --variant {}", v.display())).unwrap_or_default(),
+        o.seeds,
+        o.duration / 3600.0,
+        o.depths.iter().map(|d| format!("{d:.0}")).collect::<Vec<_>>().join(","),
+        done.len(),
+        wall
+    );
+    let _ = writeln!(
+        r,
+        "- Source: commit {} of dp-sim, dp-studies {}.",
+        git_commit(),
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(r, "- Every row links to its case folder (`cases/<case>/`: `summary.json` with the verdict and figures, `results.csv`); seeds are the `plant.seed` values 1 to {}.", o.seeds);
+    let _ = writeln!(
+        r,
+        "- The models: the packaged FMUs the scenario names ({}); their data sets, with sources, are in the FMUs' resources.",
+        guids.join("; ")
+    );
+    let p = o.out.join("report.md");
+    std::fs::write(&p, r).map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok(p)
+}
