@@ -1,0 +1,63 @@
+//! `dp-studies report` on a short version: the report is written, every
+//! row links to a case folder that exists, the answer counts what the
+//! case summaries say, and the plots are there.
+
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+#[test]
+fn a_short_report_traces_every_number_to_a_case() {
+    assert!(
+        root().join("target/fmu/dp_plant.fmu").is_file(),
+        "run `cargo xtask package` first"
+    );
+    let out = root().join("target/test-scratch/report");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = dp_studies::report::ReportOptions {
+        scenario: root().join("scenarios/storm.toml"),
+        variant: Some(root().join("scenarios/storm-heading0.toml")),
+        out: out.clone(),
+        seeds: 2,
+        duration: 600.0,
+        depths: vec![100.0, 300.0],
+        jobs: 2,
+    };
+    let p = dp_studies::report::report(&o).unwrap();
+    let md = std::fs::read_to_string(&p).unwrap();
+    println!("{md}");
+    // Every linked case folder exists with its summary.
+    let mut links = 0;
+    for part in md.split("](cases/").skip(1) {
+        let rel = part.split(')').next().unwrap();
+        assert!(out.join("cases").join(rel).is_file(), "{rel}");
+        links += 1;
+    }
+    assert!(links >= 2 + 2 + 2, "case links in the report: {links}");
+    // The answer is the count of `pass` verdicts in situation A's summaries.
+    let mut pass = 0;
+    for seed in 1..=2 {
+        let s = std::fs::read_to_string(out.join(format!("cases/a-seed{seed:02}/summary.json")))
+            .unwrap();
+        if s.contains("\"result\": \"pass\"") {
+            pass += 1;
+        }
+    }
+    assert!(
+        md.contains(&format!("**Answer: {pass} of 2 seeds keep station**")),
+        "{md}"
+    );
+    for f in ["figure31.svg", "footprint.svg"] {
+        assert!(out.join("cases/a-seed01").join(f).is_file(), "{f}");
+    }
+    assert!(
+        md.contains("| 300 | 18.0 | 2 of 2 |"),
+        "300 m: limit 18 m holds: {md}"
+    );
+    assert!(md.contains("Command: `dp-studies report"));
+}
