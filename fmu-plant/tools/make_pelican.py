@@ -155,18 +155,33 @@ dy_150 = [1.6, 5.4, 16.5, 42.2, 85.2, 132, 170, 191]
 n_150 = [21, 66, 186, 484, 1093, 1818, 1936, 2209]
 dy_beam = [6.9, 25, 82, 222, 475, 792, 1020, 983]
 dmu = [0, 30, 60, 90, 120, 150, 180]
+# The mean sway drift of a wall-sided hull cannot exceed full reflection of
+# the incident waves: 1/2 rho g L sin^2(mu) per squared amplitude (Faltinsen
+# 1990, "Sea loads on ships and offshore structures", section 5.2; Newman
+# 1967). The S175's beam values above it are its roll resonance (notes
+# section 4), which the Pelican's bilge keels and lower roll period do not
+# share: every sway value is capped at the limit of its direction, and the
+# 60/120 deg columns follow the beam column by sin^2(mu) = 0.75 (the reflected
+# share) instead of 0.9.
+RHO_W, G = 1025.0, 9.81
+WALL = 0.5 * RHO_W * G * L / 1e3  # kN/m^2, beam seas
+def wall_cap(v, mu_deg):
+    return min(v, WALL * math.sin(math.radians(mu_deg)) ** 2)
 DX, DY, DN = [], [], []
 for i in range(len(dw)):
     # surge: head/150 from the notes; following seas half of head and of the
     # opposite sign; 60/120 interpolated on cos(mu); beam 0.
     x = [-0.5 * dx_head[i], -0.5 * dx_150[i], -0.25 * dx_150[i], 0.0, 0.5 * dx_150[i], dx_150[i], dx_head[i]]
-    y = [0.0, 0.8 * dy_150[i], 0.9 * dy_beam[i], dy_beam[i], 0.9 * dy_beam[i], dy_150[i], 0.0]
+    y = [0.0, wall_cap(0.8 * dy_150[i], 30), wall_cap(0.75 * dy_beam[i], 60), wall_cap(dy_beam[i], 90),
+         wall_cap(0.75 * dy_beam[i], 120), wall_cap(dy_150[i], 150), 0.0]
     n = [0.0, -0.5 * n_150[i], -0.3 * n_150[i], 0.1 * n_150[i], 0.6 * n_150[i], n_150[i], 0.0]
     DX.append([v * 1e3 for v in x]); DY.append([v * 1e3 for v in y]); DN.append([v * 1e3 for v in n])
 p('[drift]  # mean wave drift coefficients per squared wave amplitude (N/m^2, N.m/m^2), S175 Froude-scaled to 137 m,')
 p('# zero speed (notes section 4, estimate). Columns 90, 150, 180 deg from the notes; 0, 30, 60, 120 deg filled by')
-p('# symmetry estimates (following seas half the head-sea surge drift, quartering 0.8 x bow-sea sway drift, yaw')
-p('# moment of opposite sign in quartering seas). Below the omega range the coefficient falls as (omega/omega_min)^4,')
+p('# symmetry estimates (following seas half the head-sea surge drift, quartering 0.8 x bow-sea sway drift, 60/120 deg')
+p('# sway 0.75 x beam, yaw moment of opposite sign in quartering seas). Sway capped at the wall-sided full-reflection')
+p(f'# limit 1/2 rho g L sin^2(mu) = {WALL:.1} kN/m^2 x sin^2(mu) (Faltinsen 1990, 5.2): the S175 beam peaks are roll')
+p('# resonance. Below the omega range the coefficient falls as (omega/omega_min)^4,')
 p('# above it the last value holds (short waves: reflection limit). Mirrored for negative mu.')
 p(f'omega = {arr(dw)}')
 p(f'mu_deg = {arr(dmu)}')

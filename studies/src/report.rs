@@ -103,7 +103,7 @@ fn footprint(dir: &Path, s: &Summary) -> Result<(), String> {
 <line x1="40" x2="{}" y1="{c}" y2="{c}" stroke="#bbb"/><line y1="40" y2="{}" x1="{c}" x2="{c}" stroke="#bbb"/>
 <text x="{}" y="{}">east</text><text x="{}" y="36">north</text>
 <circle cx="{c}" cy="{c}" r="{:.1}" fill="none" stroke="#c0392b" stroke-width="1.5"/>
-<text x="{:.1}" y="{c}" fill="#c0392b">{limit:.1} m</text>
+<text x="{:.1}" y="{:.1}" fill="#c0392b">{limit:.1} m</text>
 "##,
         w - 40.0,
         w - 40.0,
@@ -111,7 +111,8 @@ fn footprint(dir: &Path, s: &Summary) -> Result<(), String> {
         c - 6.0,
         c + 6.0,
         limit * k,
-        c + limit * k + 4.0
+        c + 0.72 * limit * k,
+        c - 0.72 * limit * k
     );
     // Every 4th point keeps the file small (0.5 s recording, 2 s here).
     let mut d = String::new();

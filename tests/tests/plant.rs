@@ -635,3 +635,51 @@ fn recorded_loads_balance_on_station() {
         );
     }
 }
+
+/// Issue 9, fidelity defect 2: the mean sway drift coefficients stay within
+/// the wall-sided full-reflection limit ½ρgL·sin²μ (the S175's roll peaks
+/// are not the Pelican's), and the storm's mean sway drift grows smoothly
+/// from bow seas to beam seas, beam-on within the notes' 120–530 kN.
+#[test]
+fn drift_coefficients_respect_the_reflection_limit() {
+    let v = vessel();
+    let d = &v.drift;
+    let wall = 0.5 * v.ship.rho_water * v.ship.g * v.ship.length;
+    for (i, row) in d.sway.iter().enumerate() {
+        for (j, mu) in d.mu_deg.iter().enumerate() {
+            let lim = wall * mu.to_radians().sin().powi(2);
+            assert!(
+                row[j].abs() <= lim * (1.0 + 1e-9) + 1e-6,
+                "sway drift at ω = {} rad/s, μ = {mu}°: {:.0} N/m² above the limit {lim:.0}",
+                d.omega[i],
+                row[j]
+            );
+        }
+    }
+    // Spectral mean 2 ∫ S D dω in the storm's sea (Hs 4.9 m, T1 12 s).
+    let mean_at = |mu: f64| {
+        let j = d.mu_deg.iter().position(|m| *m == mu).unwrap();
+        let col: Vec<f64> = d.sway.iter().map(|r| r[j]).collect();
+        let (a, b, n) = (d.omega[0], *d.omega.last().unwrap(), 4000);
+        (0..n)
+            .map(|k| {
+                let w = a + (b - a) * (k as f64 + 0.5) / n as f64;
+                2.0 * ittc(4.9, 12.0, false, w)
+                    * dp_plant::data::interp(&d.omega, &col, w)
+                    * (b - a)
+                    / n as f64
+            })
+            .sum::<f64>()
+    };
+    let (f150, f120, f90) = (mean_at(150.0), mean_at(120.0), mean_at(90.0));
+    println!(
+        "mean sway drift in the storm sea: 150° {:.0} kN, 120° {:.0} kN, 90° {:.0} kN",
+        f150 / 1e3,
+        f120 / 1e3,
+        f90 / 1e3
+    );
+    assert!(f150 < f120 && f120 < f90);
+    assert!((120e3..=530e3).contains(&f90), "beam-on {f90}");
+    // No jump: 120° is three quarters of beam (sin²), not more.
+    assert!(f120 <= 0.76 * f90, "120° {f120} vs beam {f90}");
+}
