@@ -41,6 +41,12 @@ enum Cmd {
         /// Parallel runs (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Also the convergence study (plant step, wave components, seeds).
+        #[arg(long)]
+        convergence: bool,
+        /// Seeds of the failure study (one unit and each group lost mid-storm; 0: none).
+        #[arg(long, default_value_t = 5)]
+        failure_seeds: u64,
     },
     /// Warm-start values (pitch per unit, controller integral terms) at the
     /// equilibrium of a scenario's mean loads, as TOML lines.
@@ -76,6 +82,8 @@ fn real_main() -> Result<()> {
             hours,
             depths,
             jobs,
+            convergence,
+            failure_seeds,
         } => {
             let o = dp_studies::report::ReportOptions {
                 scenario,
@@ -84,6 +92,8 @@ fn real_main() -> Result<()> {
                 seeds,
                 duration: hours * 3600.0,
                 depths,
+                convergence,
+                failure_seeds,
                 jobs: jobs.unwrap_or_else(|| {
                     std::thread::available_parallelism()
                         .map(|n| n.get())

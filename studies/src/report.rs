@@ -26,7 +26,22 @@ pub struct ReportOptions {
     pub depths: Vec<f64>,
     /// Parallel runs.
     pub jobs: usize,
+    /// Run the convergence study (plant step 0.05 s, 100 and 400 wave
+    /// components, seeds N+1..2N).
+    pub convergence: bool,
+    /// Seeds of the failure study (0: none).
+    pub failure_seeds: u64,
 }
+
+/// The failures studied: one unit of each kind, and each whole group.
+const FAILURES: [(&str, &[&str]); 6] = [
+    ("prop_1", &["prop_1"]),
+    ("bow_1", &["bow_1"]),
+    ("stern_1", &["stern_1"]),
+    ("props", &["prop_1", "prop_2"]),
+    ("bow", &["bow_1", "bow_2", "bow_3"]),
+    ("stern", &["stern_1", "stern_2"]),
+];
 
 /// One run of the report.
 #[derive(Clone, Debug)]
@@ -36,6 +51,11 @@ struct Case {
     seed: u64,
     depth: Option<f64>,
     plots: bool,
+    /// Further values ("plant.sim.dt" = 0.05).
+    set: Vec<(String, ValueSpec)>,
+    /// Units lost at this time (plant and controller both told: the DP
+    /// system detects a failed propulsor).
+    failure: Option<(f64, Vec<String>)>,
 }
 
 /// A finished case.
@@ -61,6 +81,15 @@ fn run_case(c: &Case, o: &ReportOptions) -> Result<Summary, String> {
     )];
     if let Some(d) = c.depth {
         over.push(("plant.site.water_depth".into(), ValueSpec::Num(d, None)));
+    }
+    over.extend(c.set.iter().cloned());
+    if let Some((t, units)) = &c.failure {
+        for u in units {
+            for inst in ["plant", "controller"] {
+                sc.events
+                    .push((*t, format!("{inst}.avail.{u}"), ValueSpec::Bool(false)));
+            }
+        }
     }
     let dir = o.out.join("cases").join(&c.name);
     let r = run_scenario(&sc, &over, &dir)?;
@@ -183,6 +212,8 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             seed,
             depth: None,
             plots: seed == 1,
+            set: vec![],
+            failure: None,
         });
     }
     if let Some(v) = &o.variant {
@@ -193,6 +224,8 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 seed,
                 depth: None,
                 plots: seed == 1,
+                set: vec![],
+                failure: None,
             });
         }
     }
@@ -204,6 +237,53 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 seed,
                 depth: Some(d),
                 plots: false,
+                set: vec![],
+                failure: None,
+            });
+        }
+    }
+    if o.convergence {
+        let variants: [(&str, &str, f64); 3] = [
+            ("dt005", "plant.sim.dt", 0.05),
+            ("comp100", "plant.env.wave_components", 100.0),
+            ("comp400", "plant.env.wave_components", 400.0),
+        ];
+        for (tag, var, x) in variants {
+            for seed in 1..=o.seeds {
+                cases.push(Case {
+                    name: format!("conv-{tag}-seed{seed:02}"),
+                    scenario: o.scenario.clone(),
+                    seed,
+                    depth: None,
+                    plots: false,
+                    set: vec![(var.to_string(), ValueSpec::Num(x, None))],
+                    failure: None,
+                });
+            }
+        }
+        for seed in o.seeds + 1..=2 * o.seeds {
+            cases.push(Case {
+                name: format!("a-seed{seed:02}"),
+                scenario: o.scenario.clone(),
+                seed,
+                depth: None,
+                plots: false,
+                set: vec![],
+                failure: None,
+            });
+        }
+    }
+    let t_fail = base.system.start + (o.duration / 2.0 / 0.5).round() * 0.5;
+    for (tag, units) in FAILURES {
+        for seed in 1..=o.failure_seeds.min(o.seeds) {
+            cases.push(Case {
+                name: format!("fail-{tag}-seed{seed:02}"),
+                scenario: o.scenario.clone(),
+                seed,
+                depth: None,
+                plots: false,
+                set: vec![],
+                failure: Some((t_fail, units.iter().map(|u| u.to_string()).collect())),
             });
         }
     }
@@ -259,6 +339,33 @@ fn table(out: &mut String, rows: &[&Done]) {
     }
 }
 
+/// After the failure time: the largest radial error and when it first
+/// passed `limit` (from the case's results.csv).
+fn after_failure(dir: &Path, t_f: f64, limit: f64) -> Option<(f64, Option<f64>)> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).ok()?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next()?.split(',').collect();
+    let k = head
+        .iter()
+        .position(|h| h.trim_matches('"') == "plant.ship.radial_error")?;
+    let mut worst = f64::NEG_INFINITY;
+    let mut first = None;
+    for l in lines {
+        let v: Vec<f64> = l
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        let (t, x) = (v[0], *v.get(k)?);
+        if t >= t_f {
+            worst = worst.max(x);
+            if first.is_none() && x > limit {
+                first = Some(t);
+            }
+        }
+    }
+    Some((worst, first))
+}
+
 fn git_commit() -> String {
     std::process::Command::new("git")
         .args(["rev-parse", "--short", "HEAD"])
@@ -279,7 +386,7 @@ fn write_report(
     let mut r = String::new();
     let a: Vec<&Done> = done
         .iter()
-        .filter(|d| d.case.name.starts_with("a-"))
+        .filter(|d| d.case.name.starts_with("a-") && d.case.seed <= o.seeds)
         .collect();
     let h0: Vec<&Done> = done
         .iter()
@@ -361,13 +468,107 @@ fn write_report(
         );
         table(&mut r, &h0);
     }
+    if o.convergence {
+        let _ = writeln!(r, "\n## Numerical convergence\n");
+        let _ = writeln!(
+            r,
+            "Largest radial error over the storm, mean and range over the seeds, against the plant's integration step, the number of wave components and the number of seeds (the default: 0.1 s, 200 components, seeds 1–{}).\n",
+            o.seeds
+        );
+        let _ = writeln!(
+            r,
+            "| variant | seeds | mean largest R [m] | range [m] | seeds that pass |"
+        );
+        let _ = writeln!(r, "|---|---|---|---|---|");
+        let row = |r: &mut String, label: &str, rows: &[&Done]| {
+            let v: Vec<f64> = rows
+                .iter()
+                .map(|d| fig(&d.summary, "largest radial error [m]"))
+                .collect();
+            let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+            let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let _ = writeln!(
+                r,
+                "| {label} | {} | {m:.2} | {lo:.2}–{hi:.2} | {} of {} |",
+                v.len(),
+                pass(rows),
+                rows.len()
+            );
+        };
+        row(&mut r, "default", &a);
+        for (tag, label) in [
+            ("dt005", "plant step 0.05 s"),
+            ("comp100", "100 wave components"),
+            ("comp400", "400 wave components"),
+        ] {
+            let rows: Vec<&Done> = done
+                .iter()
+                .filter(|d| d.case.name.starts_with(&format!("conv-{tag}-")))
+                .collect();
+            row(&mut r, label, &rows);
+        }
+        let all: Vec<&Done> = done
+            .iter()
+            .filter(|d| d.case.name.starts_with("a-"))
+            .collect();
+        row(&mut r, &format!("seeds 1–{}", 2 * o.seeds), &all);
+    }
+    if o.failure_seeds > 0 {
+        let n = o.failure_seeds.min(o.seeds);
+        let _ = writeln!(r, "\n## Failure consequence\n");
+        let _ = writeln!(
+            r,
+            "A unit (or a whole group) fails in the middle of the storm (t = {:.0} s); plant and controller both know it (the unit's `avail` parameter). Excursion after the failure and the time until the limit is first exceeded, over seeds 1–{n}.\n",
+            o.duration / 2.0
+        );
+        let _ = writeln!(
+            r,
+            "| lost | largest R after [m] | limit first exceeded after | verdicts |"
+        );
+        let _ = writeln!(r, "|---|---|---|---|");
+        for (tag, units) in FAILURES {
+            let rows: Vec<&Done> = done
+                .iter()
+                .filter(|d| d.case.name.starts_with(&format!("fail-{tag}-")))
+                .collect();
+            let mut worst = f64::NEG_INFINITY;
+            let mut first: Option<f64> = None;
+            let mut verdicts = Vec::new();
+            for d in &rows {
+                let t_f = d.case.failure.as_ref().map_or(0.0, |f| f.0);
+                let dir = o.out.join("cases").join(&d.case.name);
+                if let Some((w, t)) = after_failure(&dir, t_f, 0.06 * depth0) {
+                    worst = worst.max(w);
+                    if let Some(t) = t {
+                        first = Some(first.map_or(t - t_f, |x: f64| x.min(t - t_f)));
+                    }
+                }
+                verdicts.push(verdict(&d.summary));
+            }
+            let _ = writeln!(
+                r,
+                "| {} | {worst:.2} | {} | {} |",
+                units.join(", "),
+                first.map_or("not exceeded".into(), |t| format!(
+                    "{t:.0} s (earliest seed)"
+                )),
+                verdicts.join(", ")
+            );
+        }
+    }
     let _ = writeln!(r, "\n## Where the numbers come from\n");
-    let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}` ({} runs, {:.0} s wall time).",
+    let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}{}` ({} runs, {:.0} s wall time).",
         o.scenario.display(),
         o.variant.as_ref().map(|v| format!(" --variant {}", v.display())).unwrap_or_default(),
         o.seeds,
         o.duration / 3600.0,
         o.depths.iter().map(|d| format!("{d:.0}")).collect::<Vec<_>>().join(","),
+        format!(
+            "{}{}",
+            if o.convergence { " --convergence" } else { "" },
+            if o.failure_seeds > 0 { format!(" --failure-seeds {}", o.failure_seeds) } else { String::new() }
+        ),
         done.len(),
         wall
     );

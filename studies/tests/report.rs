@@ -27,6 +27,8 @@ fn a_short_report_traces_every_number_to_a_case() {
         duration: 600.0,
         depths: vec![100.0, 300.0],
         jobs: 2,
+        convergence: true,
+        failure_seeds: 1,
     };
     let p = dp_studies::report::report(&o).unwrap();
     let md = std::fs::read_to_string(&p).unwrap();
@@ -60,4 +62,12 @@ fn a_short_report_traces_every_number_to_a_case() {
         "300 m: limit 18 m holds: {md}"
     );
     assert!(md.contains("Command: `dp-studies report"));
+    assert!(
+        md.contains("## Numerical convergence") && md.contains("| plant step 0.05 s | 2 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("## Failure consequence") && md.contains("| bow_1, bow_2, bow_3 |"),
+        "{md}"
+    );
 }
