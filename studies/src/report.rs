@@ -558,17 +558,19 @@ fn write_report(
         }
     }
     let _ = writeln!(r, "\n## Where the numbers come from\n");
-    let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}{}` ({} runs, {:.0} s wall time).",
+    let mut flags = String::new();
+    if o.convergence {
+        flags.push_str(" --convergence");
+    }
+    if o.failure_seeds > 0 {
+        flags.push_str(&format!(" --failure-seeds {}", o.failure_seeds));
+    }
+    let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}{flags}` ({} runs, {:.0} s wall time).",
         o.scenario.display(),
         o.variant.as_ref().map(|v| format!(" --variant {}", v.display())).unwrap_or_default(),
         o.seeds,
         o.duration / 3600.0,
         o.depths.iter().map(|d| format!("{d:.0}")).collect::<Vec<_>>().join(","),
-        format!(
-            "{}{}",
-            if o.convergence { " --convergence" } else { "" },
-            if o.failure_seeds > 0 { format!(" --failure-seeds {}", o.failure_seeds) } else { String::new() }
-        ),
         done.len(),
         wall
     );
