@@ -54,6 +54,19 @@ pub struct WarmStart {
 }
 
 impl WarmStart {
+    /// The values as overrides for a run ("plant.init.pd_bow_1", ...).
+    pub fn overrides(&self, plant: &str, controller: &str) -> Vec<(String, ValueSpec)> {
+        self.plant
+            .iter()
+            .map(|(k, v)| (format!("{plant}.{k}"), ValueSpec::Num(*v, None)))
+            .chain(
+                self.controller
+                    .iter()
+                    .map(|(k, v)| (format!("{controller}.{k}"), ValueSpec::Num(*v, None))),
+            )
+            .collect()
+    }
+
     /// Replace the values' lines (`"key" = …`) in a scenario file; every
     /// key must be there once. Returns the number of values written.
     pub fn write_into(&self, scenario: &Path) -> Result<usize, String> {
@@ -98,6 +111,16 @@ impl WarmStart {
 /// (demand minus feed-forward) are averaged. The waves stay on: their mean
 /// drift force is the average of the slowly varying one.
 pub fn warm_start(scenario: &Path, o: &WarmStartOptions) -> Result<WarmStart, String> {
+    warm_start_with(scenario, o, &[])
+}
+
+/// [`warm_start`] with further values (another heading, say) applied to
+/// the scenario first.
+pub fn warm_start_with(
+    scenario: &Path,
+    o: &WarmStartOptions,
+    extra: &[(String, ValueSpec)],
+) -> Result<WarmStart, String> {
     let mut sc = Scenario::load(scenario)?;
     let p = &o.plant;
     let c = &o.controller;
@@ -128,13 +151,14 @@ pub fn warm_start(scenario: &Path, o: &WarmStartOptions) -> Result<WarmStart, St
     }
     sc.record.variables = Some(vars.clone());
     sc.record.interval = Some(1.0);
-    let over = vec![
+    let mut over = extra.to_vec();
+    over.extend([
         (format!("{p}.env.wind_gusts"), ValueSpec::Bool(false)),
         // A cold start: whatever warm start the scenario has is not used.
         (format!("{c}.init.integral_x"), ValueSpec::Num(0.0, None)),
         (format!("{c}.init.integral_y"), ValueSpec::Num(0.0, None)),
         (format!("{c}.init.integral_psi"), ValueSpec::Num(0.0, None)),
-    ];
+    ]);
     let dir = tempfile::tempdir().map_err(|e| format!("temporary folder: {e}"))?;
     let r = dp_master::run::run_scenario(&sc, &over, dir.path())?;
     if let Some(e) = r.summary.error {

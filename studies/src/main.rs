@@ -47,6 +47,18 @@ enum Cmd {
         /// Seeds of the failure study (one unit and each group lost mid-storm; 0: none).
         #[arg(long, default_value_t = 5)]
         failure_seeds: u64,
+        /// Headings of the heading sweep, deg (comma-separated; each
+        /// warm-started at its own equilibrium).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            default_value = "-40,-35,-30,-25,-20,-15,-10,-5,0,5,10"
+        )]
+        headings: Vec<f64>,
+        /// Seeds per heading.
+        #[arg(long, default_value_t = 5)]
+        heading_seeds: u64,
     },
     /// Warm-start values (pitch per unit, controller integral terms) at the
     /// equilibrium of a scenario's mean loads, as TOML lines.
@@ -84,6 +96,8 @@ fn real_main() -> Result<()> {
             jobs,
             convergence,
             failure_seeds,
+            headings,
+            heading_seeds,
         } => {
             let o = dp_studies::report::ReportOptions {
                 scenario,
@@ -94,6 +108,8 @@ fn real_main() -> Result<()> {
                 depths,
                 convergence,
                 failure_seeds,
+                headings,
+                heading_seeds,
                 jobs: jobs.unwrap_or_else(|| {
                     std::thread::available_parallelism()
                         .map(|n| n.get())

@@ -31,6 +31,11 @@ pub struct ReportOptions {
     pub convergence: bool,
     /// Seeds of the failure study (0: none).
     pub failure_seeds: u64,
+    /// Headings of the heading sweep, deg (each warm-started at its own
+    /// equilibrium), and the seeds each runs.
+    pub headings: Vec<f64>,
+    /// Seeds per heading of the sweep.
+    pub heading_seeds: u64,
 }
 
 /// The failures studied: one unit of each kind, and each whole group.
@@ -287,6 +292,34 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             });
         }
     }
+    let mut equilibria = Vec::new();
+    for &h in &o.headings {
+        let heading = vec![
+            (
+                "plant.init.heading".to_string(),
+                ValueSpec::Num(h, Some("deg".into())),
+            ),
+            (
+                "controller.ref.heading".to_string(),
+                ValueSpec::Num(h, Some("deg".into())),
+            ),
+        ];
+        let w = crate::warm_start_with(&o.scenario, &Default::default(), &heading)?;
+        let mut set = heading.clone();
+        set.extend(w.overrides("plant", "controller"));
+        for seed in 1..=o.heading_seeds.min(o.seeds) {
+            cases.push(Case {
+                name: format!("heading{h:+04.0}-seed{seed:02}"),
+                scenario: o.scenario.clone(),
+                seed,
+                depth: None,
+                plots: false,
+                set: set.clone(),
+                failure: None,
+            });
+        }
+        equilibria.push((h, w));
+    }
     let queue = std::sync::Mutex::new(cases.clone().into_iter());
     let done = std::sync::Mutex::new(Vec::new());
     let errors = std::sync::Mutex::new(Vec::new());
@@ -309,7 +342,14 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
     }
     let mut done = done.into_inner().unwrap();
     done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
-    write_report(o, depth0, &done, t0.elapsed().as_secs_f64(), &guids)
+    write_report(
+        o,
+        depth0,
+        &done,
+        t0.elapsed().as_secs_f64(),
+        &guids,
+        &equilibria,
+    )
 }
 
 fn table(out: &mut String, rows: &[&Done]) {
@@ -382,6 +422,7 @@ fn write_report(
     done: &[Done],
     wall: f64,
     guids: &[String],
+    equilibria: &[(f64, crate::WarmStart)],
 ) -> Result<PathBuf, String> {
     let mut r = String::new();
     let a: Vec<&Done> = done
@@ -467,6 +508,48 @@ fn write_report(
             h0.len()
         );
         table(&mut r, &h0);
+    }
+    if !equilibria.is_empty() {
+        let _ = writeln!(r, "\n## Heading\n");
+        let _ = writeln!(
+            r,
+            "Each heading starts at its own equilibrium of the mean loads (warm start); the pitch there shows how loaded each group is (P/D; the paper's equilibrium criterion is 80 % pitch). Seeds 1–{} per heading.\n",
+            o.heading_seeds.min(o.seeds)
+        );
+        let _ = writeln!(r, "| heading [deg] | P/D props | P/D bow | P/D stern | seeds that pass | largest R [m] | bow sat. | stern sat. | props sat. |");
+        let _ = writeln!(r, "|---|---|---|---|---|---|---|---|---|");
+        for (h, w) in equilibria {
+            let pd = |u: &str| {
+                w.plant
+                    .get(&format!("init.pd_{u}"))
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            };
+            let rows: Vec<&Done> = done
+                .iter()
+                .filter(|d| d.case.name.starts_with(&format!("heading{h:+04.0}-")))
+                .collect();
+            let mean = |k: &str| {
+                rows.iter().map(|d| fig(&d.summary, k)).sum::<f64>() / rows.len().max(1) as f64
+            };
+            let worst = rows
+                .iter()
+                .map(|d| fig(&d.summary, "largest radial error [m]"))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let _ = writeln!(
+                r,
+                "| {h:.0} | {:.2} | {:.2} | {:.2} | {} of {} | {worst:.2} | {:.1} % | {:.1} % | {:.1} % |",
+                pd("prop_1"),
+                pd("bow_1"),
+                pd("stern_1"),
+                pass(&rows),
+                rows.len(),
+                100.0 * mean("share of time bow group saturated"),
+                100.0 * mean("share of time stern group saturated"),
+                100.0 * mean("share of time propellers saturated"),
+            );
+        }
+        let _ = writeln!(r, "\nHeading 0° is the paper's literal heading, −30° (330°) heads into the mean wind and waves (situation A).\n");
     }
     if o.convergence {
         let _ = writeln!(r, "\n## Numerical convergence\n");

@@ -29,6 +29,8 @@ fn a_short_report_traces_every_number_to_a_case() {
         jobs: 2,
         convergence: true,
         failure_seeds: 1,
+        headings: vec![-30.0, 0.0],
+        heading_seeds: 1,
     };
     let p = dp_studies::report::report(&o).unwrap();
     let md = std::fs::read_to_string(&p).unwrap();
@@ -64,6 +66,10 @@ fn a_short_report_traces_every_number_to_a_case() {
     assert!(md.contains("Command: `dp-studies report"));
     assert!(
         md.contains("## Numerical convergence") && md.contains("| plant step 0.05 s | 2 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("## Heading") && md.contains("| -30 | 0.68 |"),
         "{md}"
     );
     assert!(
