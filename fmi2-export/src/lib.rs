@@ -57,6 +57,13 @@ pub struct ModelInfo {
     pub units: &'static [Unit],
     /// Default experiment.
     pub default_experiment: DefaultExperiment,
+    /// Whether an output can change when an input is set, without a step
+    /// (direct feedthrough). `false` for models whose outputs are states or
+    /// held samples: the model description then declares that outputs
+    /// depend on no input (`dependencies=""`), and no importer sees an
+    /// algebraic loop through the FMU. Tested against the model's
+    /// behaviour.
+    pub direct_feedthrough: bool,
 }
 
 impl ModelInfo {

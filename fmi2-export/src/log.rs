@@ -98,10 +98,20 @@ impl Logger {
         self.instance_name.to_str().unwrap_or("?")
     }
 
-    /// fmi2SetDebugLogging with no categories: all on or, when off, only
-    /// the error and fatal categories (so failures are never silent).
+    /// fmi2SetDebugLogging with no categories (and fmi2Instantiate's
+    /// loggingOn): on switches on every category but `logCalls`; off
+    /// leaves only the error and fatal categories (failures are never
+    /// silent).
+    ///
+    /// `logCalls` logs every FMI call with its arguments, thousands of
+    /// lines a simulated minute: it is on only when asked for by name
+    /// (fmi2SetDebugLogging(fmi2True, 1, {"logCalls"})). The FMI 2.0 text
+    /// leaves which categories "all" means to the FMU ("the FMU may log
+    /// what it wants"); a default libcosim or fmpy run with loggingOn then
+    /// prints warnings and events, not a line per call.
     pub fn set_all(&mut self, on: bool) {
         self.enabled = [true; 6];
+        self.enabled[Category::Calls as usize] = false;
         if !on {
             self.enabled[Category::Warning as usize] = false;
             self.enabled[Category::Discard as usize] = false;

@@ -49,9 +49,50 @@ pub fn guid(info: &ModelInfo) -> String {
     )
 }
 
-/// The complete model description.
+/// The complete model description (without a generation date: the form
+/// kept in `modelDescription/` and compared with the code).
 pub fn model_description(info: &ModelInfo) -> String {
     render(info, &guid(info))
+}
+
+/// The model description as packaged: with `generationDateAndTime` (ISO
+/// 8601, UTC) for the given Unix time. The date is outside the GUID's
+/// hash, so the same source gives the same GUID whenever it is built.
+pub fn model_description_at(info: &ModelInfo, unix_seconds: Option<i64>) -> String {
+    let x = model_description(info);
+    match unix_seconds {
+        None => x,
+        Some(t) => x.replacen(
+            " variableNamingConvention=",
+            &format!(
+                " generationDateAndTime=\"{}\" variableNamingConvention=",
+                iso8601(t)
+            ),
+            1,
+        ),
+    }
+}
+
+/// "1970-01-01T00:00:00Z" for Unix seconds (proleptic Gregorian calendar,
+/// H. Hinnant's days-from-civil inverse).
+pub fn iso8601(t: i64) -> String {
+    let days = t.div_euclid(86_400);
+    let secs = t.rem_euclid(86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        secs / 3600,
+        (secs / 60) % 60,
+        secs % 60
+    )
 }
 
 fn render(info: &ModelInfo, guid: &str) -> String {
@@ -60,12 +101,13 @@ fn render(info: &ModelInfo, guid: &str) -> String {
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" generationTool="fmi2-export {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" license="{}" generationTool="fmi2-export {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         esc(info.model_name),
         guid,
         esc(info.description),
         esc(info.author),
         esc(info.version),
+        esc(env!("CARGO_PKG_LICENSE")),
         env!("CARGO_PKG_VERSION"),
     );
     let _ = writeln!(
@@ -196,7 +238,11 @@ fn render(info: &ModelInfo, guid: &str) -> String {
     if !outputs.is_empty() {
         let _ = writeln!(w, "    <Outputs>");
         for i in &outputs {
-            let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+            if info.direct_feedthrough {
+                let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+            } else {
+                let _ = writeln!(w, r#"      <Unknown index="{i}" dependencies=""/>"#);
+            }
         }
         let _ = writeln!(w, "    </Outputs>");
     }
@@ -215,9 +261,22 @@ fn render(info: &ModelInfo, guid: &str) -> String {
         .map(|(i, _)| i + 1)
         .collect();
     if !initial.is_empty() {
+        // In initialization mode the unknowns depend on the parameters
+        // (and, with direct feedthrough, the inputs): the knowns there.
+        let knowns: Vec<String> = info
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| {
+                (v.causality == Causality::Parameter && v.variability != Variability::Constant)
+                    || (info.direct_feedthrough && v.causality == Causality::Input)
+            })
+            .map(|(i, _)| (i + 1).to_string())
+            .collect();
+        let deps = knowns.join(" ");
         let _ = writeln!(w, "    <InitialUnknowns>");
         for i in &initial {
-            let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+            let _ = writeln!(w, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
         }
         let _ = writeln!(w, "    </InitialUnknowns>");
     }
@@ -278,4 +337,17 @@ pub fn check_table(info: &ModelInfo) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::iso8601;
+
+    #[test]
+    fn iso8601_dates() {
+        assert_eq!(iso8601(0), "1970-01-01T00:00:00Z");
+        assert_eq!(iso8601(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(iso8601(1_797_279_804), "2026-12-14T20:23:24Z");
+        assert_eq!(iso8601(-1), "1969-12-31T23:59:59Z");
+    }
 }

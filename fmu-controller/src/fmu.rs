@@ -121,6 +121,10 @@ static INFO: ModelInfo = ModelInfo {
     variables: VARS,
     units: STANDARD_UNITS,
     default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 3600.0, step_size: 0.5 },
+    // Outputs are states (plant, oscillator) or samples held between
+    // sampling instants (controller): no input reaches an output within a
+    // communication point.
+    direct_feedthrough: false,
 };
 
 /// The model description data of dp_controller.

@@ -376,8 +376,15 @@ fn debug_logging_honours_categories() {
         i.take_log().iter().all(|r| r.category != "logCalls"),
         "logCalls must be off when logging is off"
     );
-    i.set_debug_logging(true, &["logCalls"]).unwrap();
+    // loggingOn for all categories: everything but the per-call log.
+    i.set_debug_logging(true, &[]).unwrap();
     i.do_step(0.1, 0.1).unwrap();
+    assert!(
+        i.take_log().iter().all(|r| r.category != "logCalls"),
+        "logCalls only when asked for by name"
+    );
+    i.set_debug_logging(true, &["logCalls"]).unwrap();
+    i.do_step(0.2, 0.1).unwrap();
     let log = i.take_log();
     assert!(
         log.iter()
@@ -386,7 +393,7 @@ fn debug_logging_honours_categories() {
         "{log:?}"
     );
     i.set_debug_logging(false, &[]).unwrap();
-    i.do_step(0.2, 0.1).unwrap();
+    i.do_step(0.3, 0.1).unwrap();
     assert!(i.take_log().is_empty());
     // An undeclared category is an error that names the declared ones.
     let e = i.set_debug_logging(true, &["logNoSuch"]).unwrap_err();

@@ -30,8 +30,16 @@ fn packaged_fmus_carry_the_generated_description() {
     for info in infos() {
         let f = dp_master::fmi::Fmu::load(fmu(info.model_identifier)).unwrap();
         let packaged = std::fs::read_to_string(f.dir.join("modelDescription.xml")).unwrap();
+        // The packaged one carries generationDateAndTime; nothing else differs.
+        let undated = match packaged.find(" generationDateAndTime=\"") {
+            Some(i) => {
+                let end = packaged[i + 24..].find('"').unwrap() + i + 25;
+                format!("{}{}", &packaged[..i], &packaged[end..])
+            }
+            None => packaged.clone(),
+        };
         assert!(
-            packaged == info.model_description(),
+            undated == info.model_description(),
             "{}: the packaged description is stale: rebuild with `cargo xtask package`",
             info.model_identifier
         );
@@ -149,5 +157,107 @@ fn the_interface_names_of_the_issues_exist() {
     {
         let c = &ctrl.variables[ctrl.index_of(v.name).unwrap()];
         assert_eq!(c.causality, fmi2_export::Causality::Output, "{}", v.name);
+    }
+}
+
+/// Issue 12 item 1: the model descriptions declare that no output depends
+/// directly on an input (`dependencies=""`), and the FMUs behave so: set
+/// every input to another value and read every output without stepping —
+/// nothing moves, in initialization mode and between steps.
+#[test]
+fn outputs_do_not_depend_directly_on_inputs() {
+    use dp_master::fmi::{Fmu, VarType};
+    for id in ["oscillator", "dp_plant", "dp_controller"] {
+        let f = Fmu::load(dp_tests::fmu(id)).unwrap();
+        let xml = std::fs::read_to_string(f.dir.join("modelDescription.xml")).unwrap();
+        let outs = xml
+            .split("<Outputs>")
+            .nth(1)
+            .unwrap()
+            .split("</Outputs>")
+            .next()
+            .unwrap();
+        assert!(
+            outs.matches("<Unknown").count() == outs.matches("dependencies=\"\"").count(),
+            "{id}: every output declares dependencies=\"\""
+        );
+        // Each input with two values inside its range.
+        let inputs: Vec<(u32, [f64; 2])> =
+            f.md.variables
+                .iter()
+                .filter(|v| v.causality == "input" && v.ty == VarType::Real)
+                .map(|v| {
+                    let (lo, hi) = (v.min.unwrap_or(-1.0), v.max.unwrap_or(1.0));
+                    (v.vr, [lo + 0.3 * (hi - lo), lo + 0.6 * (hi - lo)])
+                })
+                .collect();
+        let outputs: Vec<u32> =
+            f.md.variables
+                .iter()
+                .filter(|v| v.causality == "output" && v.ty == VarType::Real)
+                .map(|v| v.vr)
+                .collect();
+        assert!(!inputs.is_empty() && !outputs.is_empty(), "{id}");
+        let mut i = f.instantiate("dep", false).unwrap();
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        let read = |i: &mut dp_master::fmi::Instance| {
+            let mut v = vec![0.0; outputs.len()];
+            i.get_real(&outputs, &mut v).unwrap();
+            v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>()
+        };
+        let kick = |i: &mut dp_master::fmi::Instance, k: usize| {
+            for (vr, x) in &inputs {
+                i.set_real(&[*vr], &[x[k]]).unwrap();
+            }
+        };
+        let before = read(&mut i);
+        kick(&mut i, 0);
+        assert_eq!(
+            before,
+            read(&mut i),
+            "{id}: an input moved an output in initialization mode"
+        );
+        i.exit_initialization_mode().unwrap();
+        i.do_step(0.0, 0.5).unwrap();
+        let before = read(&mut i);
+        kick(&mut i, 1);
+        assert_eq!(
+            before,
+            read(&mut i),
+            "{id}: an input moved an output between steps"
+        );
+        // Not vacuous: the next step does see the inputs.
+        i.do_step(0.5, 0.5).unwrap();
+        i.do_step(1.0, 0.5).unwrap();
+        assert_ne!(before, read(&mut i), "{id}: the outputs never change");
+    }
+}
+
+/// Issue 12 item 2: the packaged model descriptions carry the licence and a
+/// generation date (the last commit's, or SOURCE_DATE_EPOCH), outside the
+/// GUID: the packaged and the checked-in description have the same GUID.
+#[test]
+fn packaged_descriptions_carry_date_and_licence_outside_the_guid() {
+    for id in ["dp_plant", "dp_controller"] {
+        let f = dp_master::fmi::Fmu::load(fmu(id)).unwrap();
+        let xml = std::fs::read_to_string(f.dir.join("modelDescription.xml")).unwrap();
+        assert!(xml.contains("license=\"MIT OR Apache-2.0\""), "{id}");
+        let date = xml
+            .split("generationDateAndTime=\"")
+            .nth(1)
+            .map(|r| r.split('"').next().unwrap().to_string());
+        let date = date.unwrap_or_else(|| panic!("{id}: no generationDateAndTime"));
+        assert!(
+            date.len() == 20 && date.ends_with('Z') && date.as_bytes()[10] == b'T',
+            "{id}: {date}"
+        );
+        let kept =
+            std::fs::read_to_string(root().join(format!("modelDescription/{id}.xml"))).unwrap();
+        let md_kept = ModelDescription::parse(&kept, id).unwrap();
+        assert_eq!(
+            f.md.guid, md_kept.guid,
+            "{id}: the date is outside the GUID"
+        );
     }
 }

@@ -63,6 +63,19 @@ fn add_dir(z: &mut zip::ZipWriter<std::fs::File>, dir: &Path, prefix: &str) -> R
     Ok(())
 }
 
+/// The time the FMUs are stamped with: SOURCE_DATE_EPOCH (reproducible
+/// builds) or the last commit's time; none outside a git checkout.
+fn build_time() -> Option<i64> {
+    if let Ok(v) = std::env::var("SOURCE_DATE_EPOCH") {
+        return v.trim().parse().ok();
+    }
+    let o = std::process::Command::new("git")
+        .args(["log", "-1", "--format=%ct"])
+        .output()
+        .ok()?;
+    String::from_utf8_lossy(&o.stdout).trim().parse().ok()
+}
+
 fn package() -> Result<()> {
     let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     cmd.current_dir(root())
@@ -93,7 +106,7 @@ fn package() -> Result<()> {
         let opts = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated);
         z.start_file("modelDescription.xml", opts)?;
-        z.write_all(info.model_description().as_bytes())?;
+        z.write_all(fmi2_export::xml::model_description_at(info, build_time()).as_bytes())?;
         z.add_directory("binaries/", opts)?;
         z.add_directory("binaries/linux64/", opts)?;
         z.start_file(format!("binaries/linux64/{id}.so"), opts)?;

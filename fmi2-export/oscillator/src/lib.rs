@@ -50,6 +50,10 @@ static INFO: ModelInfo = ModelInfo {
         stop_time: 20.0,
         step_size: 0.01,
     },
+    // Outputs are states (plant, oscillator) or samples held between
+    // sampling instants (controller): no input reaches an output within a
+    // communication point.
+    direct_feedthrough: false,
 };
 
 /// The oscillator (no static data).
