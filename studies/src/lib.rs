@@ -49,6 +49,10 @@ pub struct WarmStart {
     pub plant: BTreeMap<String, f64>,
     /// Controller start values: `init.integral_x`, `_y`, `_psi`.
     pub controller: BTreeMap<String, f64>,
+    /// The mean loads at the equilibrium, ship axes: `wind_x`, `wind_y`,
+    /// `wind_n`, `current_*`, `drift_*`, `thrust_*` (N, N·m): what the
+    /// propulsors balance, for explaining which group is critical.
+    pub loads: BTreeMap<String, f64>,
     /// What the values are the mean of.
     pub note: String,
 }
@@ -101,6 +105,10 @@ impl WarmStart {
                 s.push_str(&format!("\"{k}\" = {v:.6e}\n"));
             }
         }
+        s.push_str("# mean loads at the equilibrium, ship axes (N, N.m):\n");
+        for (k, v) in &self.loads {
+            s.push_str(&format!("#   {k} = {v:.4e}\n"));
+        }
         s
     }
 }
@@ -148,6 +156,23 @@ pub fn warm_start_with(
     for q in ["fx", "fy", "mz"] {
         vars.push(format!("{c}.demand.{q}"));
         vars.push(format!("{c}.ff.{q}"));
+    }
+    const LOADS: [&str; 12] = [
+        "wind_x",
+        "wind_y",
+        "wind_n",
+        "current_x",
+        "current_y",
+        "current_n",
+        "drift_x",
+        "drift_y",
+        "drift_n",
+        "thrust_x",
+        "thrust_y",
+        "thrust_n",
+    ];
+    for l in LOADS {
+        vars.push(format!("{p}.load.{l}"));
     }
     sc.record.variables = Some(vars.clone());
     sc.record.interval = Some(1.0);
@@ -208,9 +233,14 @@ pub fn warm_start_with(
         let d = mean(&format!("{c}.demand.{q}"))? - mean(&format!("{c}.ff.{q}"))?;
         controller.insert(format!("init.integral_{k}"), d);
     }
+    let mut loads = BTreeMap::new();
+    for l in LOADS {
+        loads.insert(l.to_string(), mean(&format!("{p}.load.{l}"))?);
+    }
     Ok(WarmStart {
         plant,
         controller,
+        loads,
         note: format!(
             "warm start for {}: means over {} s after {} s of settling in the mean wind (gusts off), waves and current as in the scenario",
             scenario.display(),

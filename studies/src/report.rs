@@ -550,6 +550,23 @@ fn write_report(
             );
         }
         let _ = writeln!(r, "\nHeading 0° is the paper's literal heading, −30° (330°) heads into the mean wind and waves (situation A).\n");
+        let _ = writeln!(r, "The mean yaw moments the propulsors balance at each equilibrium (kN·m; ship axes, positive clockwise seen from above) explain which group carries the load: the tunnels make the moment, the bow group with the longer lever.\n");
+        let _ = writeln!(r, "| heading [deg] | wind | current | wave drift | sum (= −thrust) | sway force sum [kN] |");
+        let _ = writeln!(r, "|---|---|---|---|---|---|");
+        for (h, w) in equilibria {
+            let l = |k: &str| w.loads.get(k).copied().unwrap_or(f64::NAN);
+            let n = l("wind_n") + l("current_n") + l("drift_n");
+            let y = l("wind_y") + l("current_y") + l("drift_y");
+            let _ = writeln!(
+                r,
+                "| {h:.0} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} |",
+                l("wind_n") / 1e3,
+                l("current_n") / 1e3,
+                l("drift_n") / 1e3,
+                n / 1e3,
+                y / 1e3
+            );
+        }
     }
     if o.convergence {
         let _ = writeln!(r, "\n## Numerical convergence\n");
