@@ -234,10 +234,16 @@ impl<M: Model> Instance<M> {
     }
 
     fn check(&mut self, call: Call) -> CallResult<()> {
+        self.check_with(call, || String::new())
+    }
+
+    /// [`Instance::check`], logging the call with its arguments (formatted
+    /// only when `logCalls` is on).
+    fn check_with(&mut self, call: Call, args: impl FnOnce() -> String) -> CallResult<()> {
         if self.log.enabled(Category::Calls) {
             self.log.log(
                 Category::Calls,
-                &format!("{} in state {:?}", call.name(), self.mode),
+                &format!("{}({}) in state {:?}", call.name(), args(), self.mode),
             );
         }
         if call.allowed(self.mode) {
@@ -281,7 +287,12 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult<()> {
-        self.check(Call::SetupExperiment)?;
+        self.check_with(Call::SetupExperiment, || {
+            format!(
+                "startTime = {start}, stopTime = {}",
+                stop.map_or("undefined".into(), |x| x.to_string())
+            )
+        })?;
         if !start.is_finite() {
             return Err(self.fail(&format!(
                 "fmi2SetupExperiment: startTime = {start} is not finite"
@@ -401,8 +412,8 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn prepare_get(&mut self) -> CallResult<()> {
-        self.check(Call::Get)?;
+    fn prepare_get(&mut self, ty: VarType, vrs: &[u32]) -> CallResult<()> {
+        self.check_with(Call::Get, || format!("{ty:?}: vr = {vrs:?}"))?;
         if self.mode == Mode::InitializationMode && self.init_dirty {
             self.initialize()?;
         }
@@ -411,7 +422,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetReal / Integer / Boolean (numeric values as f64).
     pub fn get_num(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> CallResult<()> {
-        self.prepare_get()?;
+        self.prepare_get(ty, vrs)?;
         for (k, &vr) in vrs.iter().enumerate() {
             let i = self.lookup(vr, ty, "fmi2Get")?;
             out[k] = self.values.num[i];
@@ -421,7 +432,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetString.
     pub fn get_str(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
-        self.prepare_get()?;
+        self.prepare_get(VarType::String, vrs)?;
         let mut out = Vec::with_capacity(vrs.len());
         for &vr in vrs {
             let i = self.lookup(vr, VarType::String, "fmi2GetString")?;
@@ -462,7 +473,9 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetReal / Integer / Boolean (numeric values as f64).
     pub fn set_num(&mut self, ty: VarType, vrs: &[u32], vals: &[f64]) -> CallResult<()> {
-        self.check(Call::Set)?;
+        self.check_with(Call::Set, || {
+            format!("{ty:?}: vr = {vrs:?}, values = {vals:?}")
+        })?;
         for (k, &vr) in vrs.iter().enumerate() {
             let i = self.lookup(vr, ty, "fmi2Set")?;
             self.check_settable(i)?;
@@ -479,7 +492,9 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetString.
     pub fn set_str(&mut self, vrs: &[u32], vals: &[String]) -> CallResult<()> {
-        self.check(Call::Set)?;
+        self.check_with(Call::Set, || {
+            format!("String: vr = {vrs:?}, values = {vals:?}")
+        })?;
         for (k, &vr) in vrs.iter().enumerate() {
             let i = self.lookup(vr, VarType::String, "fmi2SetString")?;
             self.check_settable(i)?;
@@ -493,7 +508,9 @@ impl<M: Model> Instance<M> {
 
     /// fmi2DoStep.
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<()> {
-        self.check(Call::DoStep)?;
+        self.check_with(Call::DoStep, || {
+            format!("currentCommunicationPoint = {t}, communicationStepSize = {h}")
+        })?;
         let now = self.clock.t();
         if !(h > 0.0 && h.is_finite()) {
             return Err(self.fail(&format!(

@@ -389,7 +389,9 @@ fn debug_logging_honours_categories() {
     assert!(
         log.iter()
             .any(|r| r.category == "logCalls"
-                && r.message.contains("fmi2DoStep in state StepComplete")),
+                && r.message.contains(
+                    "fmi2DoStep(currentCommunicationPoint = 0.2, communicationStepSize = 0.1) in state StepComplete"
+                )),
         "{log:?}"
     );
     i.set_debug_logging(false, &[]).unwrap();
