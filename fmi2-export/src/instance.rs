@@ -234,7 +234,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn check(&mut self, call: Call) -> CallResult<()> {
-        self.check_with(call, || String::new())
+        self.check_with(call, String::new)
     }
 
     /// [`Instance::check`], logging the call with its arguments (formatted
