@@ -67,12 +67,17 @@ print("# to the new gains over this time constant, so there is no bump (the diff
 print("x_a = 2.0\nx_b = 5.0\ny_a = 2.0\ny_b = 5.0\ntransfer_time = 20.0\n")
 print("[feed_forward]  # paper 2.5.2: H_w close to -1\non = true\ngain = -1.0\nfilter = true\n")
 print("[heading_priority]  # paper 2.5.3\non = true\n")
-# Position/heading wave filter: a wide notch at 0.5 rad/s (zeros zeta 0.05, poles zeta 0.5)
-# and a second-order low-pass at 0.3 rad/s (zeta 0.6) against waves and measurement noise:
-# about 11 deg of phase lag at 0.03 rad/s, wave-band thrust power 1/40 of the unfiltered.
-wz = roots_quad(0.5, 0.05)
-wp = roots_quad(0.5, 0.5) + roots_quad(0.3, 0.6)
-filt("position", wz, wp, "wave filter: notch at 0.5 rad/s (zeta 0.05/0.5) x low-pass 0.3 rad/s (zeta 0.6)")
+# Position/heading wave filter, designed for the design sea (Hs 4.9 m, T1 12 s: spectral peak
+# 0.40 rad/s, wave-frequency motion mostly 0.35-0.7 rad/s): a wide notch at 0.42 rad/s (zeros
+# zeta 0.05, poles zeta 0.5) and a second-order low-pass at 0.25 rad/s (zeta 0.6) against the
+# rest of the wave band and the measurement noise. |H| = 0.18 / 0.06 / 0.05 / 0.09 at 0.35 /
+# 0.40 / 0.45 / 0.5 rad/s (the earlier notch at 0.5 rad/s with a 0.3 rad/s low-pass: 0.41 /
+# 0.24 / 0.10 / 0.04, above the sea's peak); phase lag at 0.03 rad/s 12.0 deg (10.0 before).
+# In the storm the surge demand's std above 0.05 Hz falls from 71 to 38 kN (3 seeds x 1 h),
+# the largest radial error stays within 4-6 m (issue 9, defect 4).
+wz = roots_quad(0.42, 0.05)
+wp = roots_quad(0.42, 0.5) + roots_quad(0.25, 0.6)
+filt("position", wz, wp, "wave filter: notch at 0.42 rad/s (zeta 0.05/0.5) x low-pass 0.25 rad/s (zeta 0.6), for the design sea")
 filt("heading", wz, wp, "same design as the position filter")
 filt("wind", [], [-0.2], "first-order low-pass at 0.2 rad/s on the measured relative wind vector")
 print("# The controller's own copy of the wind tunnel data (same source as the plant's: Blendermann 1994,")

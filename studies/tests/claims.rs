@@ -153,5 +153,13 @@ fn the_wave_filter_keeps_wave_frequency_thrust_fluctuations_small() {
         // The filter must take out most of what the wave-frequency motion
         // puts into the demand.
         assert!(b > 3.0 * a, "{n}: filter {a}, bypass {b}");
+        // Issue 9 defect 4: the filter designed for the design sea (notch at
+        // 0.42 rad/s, low-pass 0.25 rad/s) keeps the surge demand's
+        // wave-frequency fluctuation below 50 kN (the 0.5 rad/s notch let
+        // 60-75 kN through). Sway stays about the same: what is left there
+        // above 0.05 Hz is mostly the gusts' feed-forward.
+        if n.ends_with("fx") {
+            assert!(a < 50e3, "{n}: {a} N above 0.05 Hz");
+        }
     }
 }

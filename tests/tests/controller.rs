@@ -193,11 +193,16 @@ fn zones_raise_the_gains_with_k_over_ti_constant_and_no_bump() {
             .find(|k| z[*k - 1] == from && z[*k] == from + 1.0)
             .expect("a zone change");
         // Record k holds the output of the sample at tick k−1, the first in the new zone.
+        // Equal to rounding (1e-12 relative): the transfer term is the
+        // difference of the two zones' P and D parts, added and subtracted.
+        let same = u[..=k]
+            .iter()
+            .zip(&v[..=k])
+            .all(|(a, b)| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0));
         assert!(
-            u[..=k] == v[..=k],
+            same,
             "bump at the switch from zone {from}: {} vs {}",
-            u[k],
-            v[k]
+            u[k], v[k]
         );
         // One sample later the runs differ by exactly what the new gains do
         // with the new error increment, plus the decaying transfer term.
