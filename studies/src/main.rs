@@ -59,6 +59,9 @@ enum Cmd {
         /// Seeds per heading.
         #[arg(long, default_value_t = 5)]
         heading_seeds: u64,
+        /// Seeds per variant of the design-parameter study (0: none).
+        #[arg(long, default_value_t = 5)]
+        design_seeds: u64,
     },
     /// Warm-start values (pitch per unit, controller integral terms) at the
     /// equilibrium of a scenario's mean loads, as TOML lines.
@@ -98,6 +101,7 @@ fn real_main() -> Result<()> {
             failure_seeds,
             headings,
             heading_seeds,
+            design_seeds,
         } => {
             let o = dp_studies::report::ReportOptions {
                 scenario,
@@ -110,6 +114,7 @@ fn real_main() -> Result<()> {
                 failure_seeds,
                 headings,
                 heading_seeds,
+                design_seeds,
                 jobs: jobs.unwrap_or_else(|| {
                     std::thread::available_parallelism()
                         .map(|n| n.get())

@@ -36,6 +36,132 @@ pub struct ReportOptions {
     pub headings: Vec<f64>,
     /// Seeds per heading of the sweep.
     pub heading_seeds: u64,
+    /// Seeds per variant of the design-parameter study (0: none).
+    pub design_seeds: u64,
+}
+
+/// One variant of the design-parameter study.
+pub struct Design {
+    /// What changes.
+    pub label: String,
+    set: Vec<(String, ValueSpec)>,
+    steps: Vec<(String, u64)>,
+}
+
+/// The design-parameter variants, scaled from the controller FMU's own
+/// defaults (its model description's start values): position bandwidth
+/// (K ∝ ω_n², τ_i and τ_d ∝ 1/ω_n, all zones), integral and derivative
+/// times, zone boundaries, feed-forward and its filter, heading priority,
+/// the wave filter, the sampling period, the gust spectrum.
+fn design_variants(base: &Scenario) -> Result<Vec<Design>, String> {
+    let fmus = dp_master::scenario::load_fmus(base)?;
+    let ci = base
+        .system
+        .instances
+        .iter()
+        .position(|i| i.name == "controller")
+        .ok_or("the scenario has no instance \"controller\"")?;
+    let md = &fmus[ci].md;
+    let start = |n: &str| -> Result<f64, String> {
+        md.variable(n)
+            .and_then(|v| v.start.as_deref())
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| format!("controller: no numeric start value for {n}"))
+    };
+    let scaled = |names: &[&str], f: f64| -> Result<Vec<(String, ValueSpec)>, String> {
+        names
+            .iter()
+            .map(|n| {
+                Ok((
+                    format!("controller.{n}"),
+                    ValueSpec::Num(start(n)? * f, None),
+                ))
+            })
+            .collect()
+    };
+    let xy =
+        |p: &str| -> Vec<String> { ["x", "y"].iter().map(|c| format!("pid.{c}.{p}")).collect() };
+    let k_names: Vec<String> = xy("k_a").into_iter().chain(xy("k_c")).collect();
+    let ti_names: Vec<String> = xy("ti_a")
+        .into_iter()
+        .chain(["pid.psi.ti".to_string()])
+        .collect();
+    let td_names: Vec<String> = xy("td_a")
+        .into_iter()
+        .chain(xy("td_b"))
+        .chain(xy("td_c"))
+        .chain(["pid.psi.td".to_string()])
+        .collect();
+    fn refs(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let mut out = Vec::new();
+    for r in [0.8, 1.25, 1.5] {
+        let mut set = scaled(&refs(&k_names), r * r)?;
+        set.extend(scaled(&refs(&xy("ti_a")), 1.0 / r)?);
+        set.extend(scaled(
+            &refs(
+                &xy("td_a")
+                    .into_iter()
+                    .chain(xy("td_b"))
+                    .chain(xy("td_c"))
+                    .collect::<Vec<_>>(),
+            ),
+            1.0 / r,
+        )?);
+        out.push(Design {
+            label: format!("position bandwidth × {r} (ω_n {:.4} rad/s)", 0.03 * r),
+            set,
+            steps: vec![],
+        });
+    }
+    for f in [0.5, 2.0] {
+        out.push(Design {
+            label: format!("integral times × {f}"),
+            set: scaled(&refs(&ti_names), f)?,
+            steps: vec![],
+        });
+    }
+    for f in [0.7, 1.4] {
+        out.push(Design {
+            label: format!("derivative times × {f}"),
+            set: scaled(&refs(&td_names), f)?,
+            steps: vec![],
+        });
+    }
+    for f in [0.5, 2.0] {
+        out.push(Design {
+            label: format!("zone boundaries × {f}"),
+            set: scaled(&["zone.x_a", "zone.x_b", "zone.y_a", "zone.y_b"], f)?,
+            steps: vec![],
+        });
+    }
+    let flag = |label: &str, n: &str, b: bool| Design {
+        label: label.into(),
+        set: vec![(format!("controller.{n}"), ValueSpec::Bool(b))],
+        steps: vec![],
+    };
+    out.push(flag("wind feed-forward off", "ff.on", false));
+    out.push(flag(
+        "feed-forward without its wind filter",
+        "ff.filter",
+        false,
+    ));
+    out.push(flag("heading priority off", "hp.on", false));
+    out.push(flag("wave filter bypassed", "filter.bypass", true));
+    out.push(Design {
+        label: "sampling period 1.0 s".into(),
+        set: vec![("controller.ctrl.period".into(), ValueSpec::Num(1.0, None))],
+        steps: vec![("controller".into(), 10)],
+    });
+    for g in ["harris", "npd"] {
+        out.push(Design {
+            label: format!("gust spectrum {g}"),
+            set: vec![("plant.env.gust_spectrum".into(), ValueSpec::Text(g.into()))],
+            steps: vec![],
+        });
+    }
+    Ok(out)
 }
 
 /// The failures studied: one unit of each kind, and each whole group.
@@ -61,6 +187,8 @@ struct Case {
     /// Units lost at this time (plant and controller both told: the DP
     /// system detects a failed propulsor).
     failure: Option<(f64, Vec<String>)>,
+    /// Instance steps to change (instance, multiple of the base step).
+    steps: Vec<(String, u64)>,
 }
 
 /// A finished case.
@@ -88,6 +216,11 @@ fn run_case(c: &Case, o: &ReportOptions) -> Result<Summary, String> {
         over.push(("plant.site.water_depth".into(), ValueSpec::Num(d, None)));
     }
     over.extend(c.set.iter().cloned());
+    for (inst, step) in &c.steps {
+        for i in sc.system.instances.iter_mut().filter(|i| &i.name == inst) {
+            i.step = *step;
+        }
+    }
     if let Some((t, units)) = &c.failure {
         for u in units {
             for inst in ["plant", "controller"] {
@@ -219,6 +352,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             plots: seed == 1,
             set: vec![],
             failure: None,
+            steps: vec![],
         });
     }
     if let Some(v) = &o.variant {
@@ -231,6 +365,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 plots: seed == 1,
                 set: vec![],
                 failure: None,
+                steps: vec![],
             });
         }
     }
@@ -244,6 +379,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 plots: false,
                 set: vec![],
                 failure: None,
+                steps: vec![],
             });
         }
     }
@@ -263,6 +399,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                     plots: false,
                     set: vec![(var.to_string(), ValueSpec::Num(x, None))],
                     failure: None,
+                    steps: vec![],
                 });
             }
         }
@@ -275,6 +412,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 plots: false,
                 set: vec![],
                 failure: None,
+                steps: vec![],
             });
         }
     }
@@ -289,6 +427,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 plots: false,
                 set: vec![],
                 failure: Some((t_fail, units.iter().map(|u| u.to_string()).collect())),
+                steps: vec![],
             });
         }
     }
@@ -316,9 +455,29 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
                 plots: false,
                 set: set.clone(),
                 failure: None,
+                steps: vec![],
             });
         }
         equilibria.push((h, w));
+    }
+    let designs = if o.design_seeds > 0 {
+        design_variants(&base)?
+    } else {
+        vec![]
+    };
+    for (k, d) in designs.iter().enumerate() {
+        for seed in 1..=o.design_seeds.min(o.seeds) {
+            cases.push(Case {
+                name: format!("design{k:02}-seed{seed:02}"),
+                scenario: o.scenario.clone(),
+                seed,
+                depth: None,
+                plots: false,
+                set: d.set.clone(),
+                failure: None,
+                steps: d.steps.clone(),
+            });
+        }
     }
     let queue = std::sync::Mutex::new(cases.clone().into_iter());
     let done = std::sync::Mutex::new(Vec::new());
@@ -349,6 +508,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         t0.elapsed().as_secs_f64(),
         &guids,
         &equilibria,
+        &designs,
     )
 }
 
@@ -423,6 +583,7 @@ fn write_report(
     wall: f64,
     guids: &[String],
     equilibria: &[(f64, crate::WarmStart)],
+    designs: &[Design],
 ) -> Result<PathBuf, String> {
     let mut r = String::new();
     let a: Vec<&Done> = done
@@ -566,6 +727,45 @@ fn write_report(
                 n / 1e3,
                 y / 1e3
             );
+        }
+    }
+    if !designs.is_empty() {
+        let _ = writeln!(r, "\n## Design parameters\n");
+        let _ = writeln!(
+            r,
+            "The paper's purpose for the simulation: vary the controller's design parameters and see what they do. Each variant changes one thing against the defaults (seeds 1–{} of situation A; the warm start is the default one).\n",
+            o.design_seeds.min(o.seeds)
+        );
+        let _ = writeln!(r, "| variant | mean largest R [m] | worst [m] | seeds that pass | bow sat. | stern sat. | props sat. | mean power [kW] |");
+        let _ = writeln!(r, "|---|---|---|---|---|---|---|---|");
+        let seeds = o.design_seeds.min(o.seeds);
+        let base_rows: Vec<&Done> = a.iter().copied().filter(|d| d.case.seed <= seeds).collect();
+        let line = |r: &mut String, label: &str, rows: &[&Done]| {
+            let n = rows.len().max(1) as f64;
+            let mean = |k: &str| rows.iter().map(|d| fig(&d.summary, k)).sum::<f64>() / n;
+            let worst = rows
+                .iter()
+                .map(|d| fig(&d.summary, "largest radial error [m]"))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let _ = writeln!(
+                r,
+                "| {label} | {:.2} | {worst:.2} | {} of {} | {:.1} % | {:.1} % | {:.1} % | {:.0} |",
+                mean("largest radial error [m]"),
+                pass(rows),
+                rows.len(),
+                100.0 * mean("share of time bow group saturated"),
+                100.0 * mean("share of time stern group saturated"),
+                100.0 * mean("share of time propellers saturated"),
+                mean("mean power [kW]")
+            );
+        };
+        line(&mut r, "defaults", &base_rows);
+        for (k, d) in designs.iter().enumerate() {
+            let rows: Vec<&Done> = done
+                .iter()
+                .filter(|x| x.case.name.starts_with(&format!("design{k:02}-")))
+                .collect();
+            line(&mut r, &d.label, &rows);
         }
     }
     if o.convergence {

@@ -31,6 +31,7 @@ fn a_short_report_traces_every_number_to_a_case() {
         failure_seeds: 1,
         headings: vec![-30.0, 0.0],
         heading_seeds: 1,
+        design_seeds: 1,
     };
     let p = dp_studies::report::report(&o).unwrap();
     let md = std::fs::read_to_string(&p).unwrap();
@@ -66,6 +67,12 @@ fn a_short_report_traces_every_number_to_a_case() {
     assert!(md.contains("Command: `dp-studies report"));
     assert!(
         md.contains("## Numerical convergence") && md.contains("| plant step 0.05 s | 2 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("## Design parameters")
+            && md.contains("| position bandwidth × 1.5 (ω_n 0.0450 rad/s) |")
+            && md.contains("| sampling period 1.0 s |"),
         "{md}"
     );
     assert!(
