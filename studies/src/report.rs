@@ -865,6 +865,18 @@ fn write_report(
     if o.failure_seeds > 0 {
         flags.push_str(&format!(" --failure-seeds {}", o.failure_seeds));
     }
+    if !o.headings.is_empty() {
+        flags.push_str(&format!(
+            " --headings {} --heading-seeds {}",
+            o.headings
+                .iter()
+                .map(|h| format!("{h}"))
+                .collect::<Vec<_>>()
+                .join(","),
+            o.heading_seeds
+        ));
+    }
+    flags.push_str(&format!(" --design-seeds {}", o.design_seeds));
     let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}{flags}` ({} runs, {:.0} s wall time).",
         o.scenario.display(),
         o.variant.as_ref().map(|v| format!(" --variant {}", v.display())).unwrap_or_default(),
