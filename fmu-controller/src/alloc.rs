@@ -62,16 +62,24 @@ pub fn allocate(
     let (si, xs, sf, sr) = group_stats(units, avail, Group::Stern);
     let y = demand[1];
     let n = demand[2] - prop_moment;
+    // With one tunnel group lost, the other gives either the lateral force
+    // or the moment, not both: with heading priority the moment (the
+    // paper's rule, 2.5.3: position is given up to hold the heading),
+    // without it the force.
+    let one_group = bi.is_empty() != si.is_empty();
     let (fb, fs) = if !bi.is_empty() && !si.is_empty() {
         let fb = (n - xs * y) / (xb - xs);
         (fb, y - fb)
     } else if !bi.is_empty() {
-        (y, 0.0)
+        (if heading_priority { n / xb } else { y }, 0.0)
     } else if !si.is_empty() {
-        (0.0, y)
+        (0.0, if heading_priority { n / xs } else { y })
     } else {
         (0.0, 0.0)
     };
+    if one_group && heading_priority {
+        out.heading_priority = true;
+    }
     let within = |f: f64, fwd: f64, rev: f64| f <= fwd * (1.0 + 1e-12) && f >= -rev * (1.0 + 1e-12);
     let bow_ok = within(fb, bf, br);
     let stern_ok = within(fs, sf, sr);
@@ -135,4 +143,45 @@ pub fn pitch_for(u: &Unit, pd: &[f64], frac: &[f64], thrust: f64) -> f64 {
     };
     let p = crate::data::interp(frac, pd, f.min(1.0)) * u.pd_max;
     (if thrust >= 0.0 { p } else { -p }).clamp(-u.pd_max, u.pd_max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::ControllerData;
+
+    fn units() -> Vec<Unit> {
+        let p = concat!(env!("CARGO_MANIFEST_DIR"), "/resources/controller.toml");
+        ControllerData::load(std::path::Path::new(p)).unwrap().unit
+    }
+
+    #[test]
+    fn both_tunnel_groups_give_force_and_moment_exactly() {
+        let u = units();
+        let a = allocate(&u, &[true; 7], [1e5, 2e5, 3e6], true);
+        for (got, want) in a.achieved.iter().zip([1e5, 2e5, 3e6]) {
+            assert!((got - want).abs() < 1e-6 * want, "{got} vs {want}");
+        }
+        assert!(!a.heading_priority);
+    }
+
+    #[test]
+    fn with_the_stern_group_lost_heading_priority_keeps_the_moment() {
+        let u = units();
+        let mut avail = [true; 7];
+        for (i, un) in u.iter().enumerate() {
+            if un.group == Group::Stern {
+                avail[i] = false;
+            }
+        }
+        // A small demand the bow group can give either way.
+        let d = [0.0, 5e4, 2e6];
+        let hp = allocate(&u, &avail, d, true);
+        assert!((hp.achieved[2] - d[2]).abs() < 1e-6 * d[2], "moment kept: {:?}", hp.achieved);
+        assert!(hp.heading_priority);
+        let no = allocate(&u, &avail, d, false);
+        assert!((no.achieved[1] - d[1]).abs() < 1e-6 * d[1], "force kept: {:?}", no.achieved);
+        // Not vacuous: the two differ.
+        assert!((hp.achieved[1] - no.achieved[1]).abs() > 1e3);
+    }
 }
