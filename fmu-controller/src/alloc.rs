@@ -177,10 +177,18 @@ mod tests {
         // A small demand the bow group can give either way.
         let d = [0.0, 5e4, 2e6];
         let hp = allocate(&u, &avail, d, true);
-        assert!((hp.achieved[2] - d[2]).abs() < 1e-6 * d[2], "moment kept: {:?}", hp.achieved);
+        assert!(
+            (hp.achieved[2] - d[2]).abs() < 1e-6 * d[2],
+            "moment kept: {:?}",
+            hp.achieved
+        );
         assert!(hp.heading_priority);
         let no = allocate(&u, &avail, d, false);
-        assert!((no.achieved[1] - d[1]).abs() < 1e-6 * d[1], "force kept: {:?}", no.achieved);
+        assert!(
+            (no.achieved[1] - d[1]).abs() < 1e-6 * d[1],
+            "force kept: {:?}",
+            no.achieved
+        );
         // Not vacuous: the two differ.
         assert!((hp.achieved[1] - no.achieved[1]).abs() > 1e3);
     }

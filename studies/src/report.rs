@@ -309,6 +309,18 @@ fn footprint(dir: &Path, s: &Summary) -> Result<(), String> {
     std::fs::write(dir.join("footprint.svg"), svg).map_err(|e| e.to_string())
 }
 
+/// Mean of a headline figure over cases.
+fn mean_fig(rows: &[&Done], key: &str) -> f64 {
+    rows.iter().map(|d| fig(&d.summary, key)).sum::<f64>() / rows.len().max(1) as f64
+}
+
+/// Largest value of a headline figure over cases.
+fn worst_fig(rows: &[&Done], key: &str) -> f64 {
+    rows.iter()
+        .map(|d| fig(&d.summary, key))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 fn fig(s: &Summary, key: &str) -> f64 {
     s.headline.get(key).copied().unwrap_or(f64::NAN)
 }
@@ -610,7 +622,7 @@ fn write_report(
         "**Answer: {} of {} seeds keep station** (verdict `pass`); the largest radial error over all seeds is {:.2} m against a limit of {:.2} m.\n",
         pass(&a),
         a.len(),
-        a.iter().map(|d| fig(&d.summary, "largest radial error [m]")).fold(f64::NEG_INFINITY, f64::max),
+        worst_fig(&a, "largest radial error [m]"),
         0.06 * depth0
     );
     let _ = writeln!(r, "## Situation A, {depth0} m\n");
@@ -637,10 +649,7 @@ fn write_report(
                 done.iter().filter(|x| x.case.depth == Some(d)).collect()
             };
             let p = pass(&rows);
-            let worst = rows
-                .iter()
-                .map(|x| fig(&x.summary, "largest radial error [m]"))
-                .fold(f64::NEG_INFINITY, f64::max);
+            let worst = worst_fig(&rows, "largest radial error [m]");
             if p == rows.len() && smallest.is_none() && !rows.is_empty() {
                 smallest = Some(d);
             }
@@ -690,13 +699,8 @@ fn write_report(
                 .iter()
                 .filter(|d| d.case.name.starts_with(&format!("heading{h:+04.0}-")))
                 .collect();
-            let mean = |k: &str| {
-                rows.iter().map(|d| fig(&d.summary, k)).sum::<f64>() / rows.len().max(1) as f64
-            };
-            let worst = rows
-                .iter()
-                .map(|d| fig(&d.summary, "largest radial error [m]"))
-                .fold(f64::NEG_INFINITY, f64::max);
+            let mean = |k: &str| mean_fig(&rows, k);
+            let worst = worst_fig(&rows, "largest radial error [m]");
             let _ = writeln!(
                 r,
                 "| {h:.0} | {:.2} | {:.2} | {:.2} | {} of {} | {worst:.2} | {:.1} % | {:.1} % | {:.1} % |",
@@ -741,12 +745,8 @@ fn write_report(
         let seeds = o.design_seeds.min(o.seeds);
         let base_rows: Vec<&Done> = a.iter().copied().filter(|d| d.case.seed <= seeds).collect();
         let line = |r: &mut String, label: &str, rows: &[&Done]| {
-            let n = rows.len().max(1) as f64;
-            let mean = |k: &str| rows.iter().map(|d| fig(&d.summary, k)).sum::<f64>() / n;
-            let worst = rows
-                .iter()
-                .map(|d| fig(&d.summary, "largest radial error [m]"))
-                .fold(f64::NEG_INFINITY, f64::max);
+            let mean = |k: &str| mean_fig(rows, k);
+            let worst = worst_fig(rows, "largest radial error [m]");
             let _ = writeln!(
                 r,
                 "| {label} | {:.2} | {worst:.2} | {} of {} | {:.1} % | {:.1} % | {:.1} % | {:.0} |",

@@ -49,6 +49,11 @@ fn run(dir: &Path, args: &[&str]) -> (bool, String) {
     master_within(args, dir, 60)
 }
 
+/// `dp-master run SCENARIO --out OUT --set NAME=VALUE`.
+fn run_set(dir: &Path, scenario: &str, out: &str, set: &str) -> (bool, String) {
+    run(dir, &["run", scenario, "--out", out, "--set", set])
+}
+
 /// A one-oscillator scenario; `extra` is appended.
 fn osc_scenario(stop: &str, extra: &str) -> String {
     format!(
@@ -223,29 +228,16 @@ fn connections_are_checked_for_type_and_unit() {
 fn integers_are_never_saturated_or_truncated() {
     let d = scratch("robust_integers");
     write(&d, "s.toml", &osc_scenario("1.0", ""));
-    let (ok, out) = run(
-        &d,
-        &[
-            "run",
-            "s.toml",
-            "--out",
-            "o",
-            "--set",
-            "o.substeps=3000000000",
-        ],
-    );
+    let (ok, out) = run_set(&d, "s.toml", "o", "o.substeps=3000000000");
     assert!(
         !ok && out.contains("3000000000") && out.contains("range of an FMI Integer"),
         "{out}"
     );
     assert!(!out.contains("2147483647 "), "{out}");
-    let (ok, out) = run(
-        &d,
-        &["run", "s.toml", "--out", "o", "--set", "o.substeps=2.7"],
-    );
+    let (ok, out) = run_set(&d, "s.toml", "o", "o.substeps=2.7");
     assert!(!ok && out.contains("2.7 is not a whole number"), "{out}");
     // A Real given outside the model description's range is refused up front.
-    let (ok, out) = run(&d, &["run", "s.toml", "--out", "o", "--set", "o.c=-5"]);
+    let (ok, out) = run_set(&d, "s.toml", "o", "o.c=-5");
     assert!(
         !ok && out.contains("-5") && out.contains("outside the range of c"),
         "{out}"
@@ -264,17 +256,7 @@ fn a_rerun_never_leaves_old_results_beside_new_ones() {
     assert!(ok, "{out}");
     assert!(d.join("out/summary.json").is_file() && d.join("out/fig.svg").is_file());
     // The same folder, a run whose FMU kills the process at 1 s.
-    let (ok, _) = run(
-        &d,
-        &[
-            "run",
-            "s.toml",
-            "--out",
-            "out",
-            "--set",
-            "o.test.abort_time=1.0",
-        ],
-    );
+    let (ok, _) = run_set(&d, "s.toml", "out", "o.test.abort_time=1.0");
     assert!(!ok, "the process was aborted");
     assert!(
         !d.join("out/summary.json").exists(),
@@ -921,17 +903,7 @@ fn a_full_disk_is_reported_first_and_leaves_whole_rows() {
 fn an_fmu_that_ends_the_simulation_ends_the_run_cleanly() {
     let d = scratch("robust_terminated");
     write(&d, "s.toml", &osc_scenario("1.0", ""));
-    let (ok, out) = run(
-        &d,
-        &[
-            "run",
-            "s.toml",
-            "--out",
-            "o",
-            "--set",
-            "o.test.end_time=0.5",
-        ],
-    );
+    let (ok, out) = run_set(&d, "s.toml", "o", "o.test.end_time=0.5");
     assert!(ok, "{out}");
     assert!(
         out.contains("instance o ended the simulation at t = 0.5 s")
@@ -985,17 +957,7 @@ fn fmu_messages_reach_the_user_at_the_chosen_level() {
     assert!(!ok && out.contains("loud"), "{out}");
     // A discard without rollback: the error carries the FMU's reason.
     write(&d, "o.toml", &osc_scenario("1.0", ""));
-    let (ok, out) = run(
-        &d,
-        &[
-            "run",
-            "o.toml",
-            "--out",
-            "o",
-            "--set",
-            "o.test.discard_step=0.001",
-        ],
-    );
+    let (ok, out) = run_set(&d, "o.toml", "o", "o.test.discard_step=0.001");
     assert!(
         !ok && out.contains("fmi2Discard") && out.contains("longer than test.discard_step"),
         "{out}"
@@ -1283,7 +1245,7 @@ fn ssd_and_simulate_coercions_and_messages_for_people() {
             assert!(!out.contains(bad), "{set}: {bad:?} in {out}");
         }
     }
-    let (_, out) = run(&d, &["run", "s.toml", "--out", "o", "--set", "o.x=1"]);
+    let (_, out) = run_set(&d, "s.toml", "o", "o.x=1");
     assert!(
         out.contains("o.x is an output variable; only parameters and inputs can be given values"),
         "{out}"
