@@ -4,5 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo xtask package
-cargo build --release -q -p dp-master
+cargo build --release -q -p dp-master -p dp-studies
 ./target/release/dp-master run scenarios/storm.toml --out out/storm "$@"
