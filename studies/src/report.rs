@@ -396,10 +396,11 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         }
     }
     if o.convergence {
-        let variants: [(&str, &str, f64); 3] = [
+        let variants: [(&str, &str, f64); 4] = [
             ("dt005", "plant.sim.dt", 0.05),
             ("comp100", "plant.env.wave_components", 100.0),
             ("comp400", "plant.env.wave_components", 400.0),
+            ("comp800", "plant.env.wave_components", 800.0),
         ];
         for (tag, var, x) in variants {
             for seed in 1..=o.seeds {
@@ -801,6 +802,7 @@ fn write_report(
             ("dt005", "plant step 0.05 s"),
             ("comp100", "100 wave components"),
             ("comp400", "400 wave components"),
+            ("comp800", "800 wave components"),
         ] {
             let rows: Vec<&Done> = done
                 .iter()
