@@ -552,28 +552,23 @@ impl<M: Model> Instance<M> {
                 Ok(())
             }
             Err(ModelError {
-                kind: ErrorKind::Terminate,
+                kind: kind @ (ErrorKind::Discard | ErrorKind::Terminate),
                 message,
             }) => {
+                // Both are fmi2Discard; Terminate also sets fmi2Terminated.
+                let ends = kind == ErrorKind::Terminate;
+                let what = if ends {
+                    "the model ends the simulation: "
+                } else {
+                    ""
+                };
                 self.log.log(
                     Category::Discard,
-                    &format!("fmi2DoStep at t = {now}: the model ends the simulation: {message}"),
+                    &format!("fmi2DoStep at t = {now}: {what}{message}"),
                 );
                 self.mode = Mode::StepFailed;
                 self.last_status = 2;
-                self.terminated = true;
-                Err(Status::Discard)
-            }
-            Err(ModelError {
-                kind: ErrorKind::Discard,
-                message,
-            }) => {
-                self.log.log(
-                    Category::Discard,
-                    &format!("fmi2DoStep at t = {now}: {message}"),
-                );
-                self.mode = Mode::StepFailed;
-                self.last_status = 2;
+                self.terminated |= ends;
                 Err(Status::Discard)
             }
             Err(ModelError {

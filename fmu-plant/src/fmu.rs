@@ -221,9 +221,10 @@ const POWER: [V; UNITS] = [
     V::Power_stern_2,
 ];
 
-/// Read the parameters from FMI values.
-pub fn params(v: &Values) -> Params {
-    Params {
+/// Read the parameters from FMI values (an unknown gust spectrum name
+/// is the one value that can be wrong after the table's range checks).
+pub fn params(v: &Values) -> Result<Params, String> {
+    Ok(Params {
         seed: v.get_int(V::Seed) as u64,
         hs: v.get(V::Hs),
         t_mean: v.get(V::TMean),
@@ -244,9 +245,7 @@ pub fn params(v: &Values) -> Params {
         wind_dir: v.get(V::WindDir),
         wind_dir_var: v.get(V::WindDirVar),
         wind_gusts: v.get_bool(V::WindGusts),
-        // Checked in initialize (an unknown name is an error there).
-        gust_spectrum: crate::env::GustSpectrum::parse(v.get_str(V::GustSpectrum))
-            .unwrap_or(crate::env::GustSpectrum::Davenport),
+        gust_spectrum: crate::env::GustSpectrum::parse(v.get_str(V::GustSpectrum))?,
         wind_height: v.get(V::WindHeight),
         water_depth: v.get(V::WaterDepth),
         transponder: [v.get(V::TransponderNorth), v.get(V::TransponderEast)],
@@ -267,7 +266,7 @@ pub fn params(v: &Values) -> Params {
         avail: AVAIL.map(|a| v.get_bool(a)),
         limit: LIMIT.map(|a| v.get(a)),
         init_pd: INIT_PD.map(|a| v.get(a)),
-    }
+    })
 }
 
 fn write_outputs(o: &plant::Outputs, v: &mut Values) {
@@ -347,7 +346,7 @@ impl Model for PlantFmu {
         t0: f64,
         ctx: &Context,
     ) -> Result<plant::State, ModelError> {
-        crate::env::GustSpectrum::parse(v.get_str(V::GustSpectrum)).map_err(ModelError::error)?;
+        let p = params(v).map_err(ModelError::error)?;
         let path = ctx.resource_path(v.get_str(V::VesselData))?;
         let vessel =
             Vessel::load(&path).map_err(|e| ModelError::error(format!("vessel.data: {e}")))?;
@@ -356,7 +355,7 @@ impl Model for PlantFmu {
             vessel.name,
             path.display()
         ));
-        let plant = Plant::new(vessel, params(v)).map_err(ModelError::error)?;
+        let plant = Plant::new(vessel, p).map_err(ModelError::error)?;
         let s = plant.init(t0);
         write_outputs(&plant.outputs(&s, &plant.params), v);
         self.plant = Some(plant);

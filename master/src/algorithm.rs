@@ -31,6 +31,13 @@ pub struct Connection {
     pub convert: Option<(f64, f64)>,
 }
 
+impl Connection {
+    /// Whether this connection sets variable `var` of slave `slave`.
+    pub fn feeds(&self, slave: usize, var: &VarInfo) -> bool {
+        self.to == slave && self.to_var.vr == var.vr && self.to_var.ty == var.ty
+    }
+}
+
 /// A timed event: set a variable at a tick.
 #[derive(Clone, Debug)]
 pub struct Event {

@@ -108,6 +108,19 @@ pub fn scenario_fingerprint(sc: &Scenario) -> Result<BTreeMap<String, String>, S
     Ok(m)
 }
 
+/// The keys whose values differ between two maps (a key missing on one
+/// side counts), with both values, in key order.
+fn changed<'a>(
+    a: &'a BTreeMap<String, String>,
+    b: &'a BTreeMap<String, String>,
+) -> Vec<(&'a String, Option<&'a String>, Option<&'a String>)> {
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    keys.into_iter()
+        .map(|k| (k, a.get(k), b.get(k)))
+        .filter(|(_, x, y)| x != y)
+        .collect()
+}
+
 /// How the recorded case of a folder differs from the planned one.
 fn differences(planned: &Case, recorded: &Case) -> Vec<String> {
     let mut d = Vec::new();
@@ -117,30 +130,15 @@ fn differences(planned: &Case, recorded: &Case) -> Vec<String> {
             planned.seed, recorded.seed
         ));
     }
-    let keys: std::collections::BTreeSet<&String> = planned
-        .values
-        .keys()
-        .chain(recorded.values.keys())
-        .collect();
-    for k in keys {
-        let (a, b) = (planned.values.get(k), recorded.values.get(k));
-        if a != b {
-            d.push(format!(
-                "{k} = {} planned, {} recorded",
-                a.map_or("(not set)", |s| s.as_str()),
-                b.map_or("(not set)", |s| s.as_str())
-            ));
-        }
+    for (k, a, b) in changed(&planned.values, &recorded.values) {
+        d.push(format!(
+            "{k} = {} planned, {} recorded",
+            a.map_or("(not set)", |s| s.as_str()),
+            b.map_or("(not set)", |s| s.as_str())
+        ));
     }
-    let keys: std::collections::BTreeSet<&String> = planned
-        .fingerprint
-        .keys()
-        .chain(recorded.fingerprint.keys())
-        .collect();
-    for k in keys {
-        if planned.fingerprint.get(k) != recorded.fingerprint.get(k) {
-            d.push(format!("the {k} file changed"));
-        }
+    for (k, _, _) in changed(&planned.fingerprint, &recorded.fingerprint) {
+        d.push(format!("the {k} file changed"));
     }
     if planned.name != recorded.name || planned.index != recorded.index {
         d.push(format!(
@@ -156,11 +154,8 @@ fn differences(planned: &Case, recorded: &Case) -> Vec<String> {
 pub enum CaseState {
     /// No folder (or no summary): to run.
     Missing,
-    /// Ran for the planned case; `ok` whether its status was "ok".
-    Done {
-        /// The run's status was "ok".
-        ok: bool,
-    },
+    /// Ran for the planned case: its summary.
+    Done(Box<Summary>),
     /// The folder holds another case's results (the differences).
     Stale(Vec<String>),
 }
@@ -369,9 +364,7 @@ impl Campaign {
             Some(r) => {
                 let d = differences(case, &r);
                 if d.is_empty() {
-                    CaseState::Done {
-                        ok: summary.status == "ok",
-                    }
+                    CaseState::Done(Box::new(summary))
                 } else {
                     CaseState::Stale(d)
                 }
@@ -381,18 +374,7 @@ impl Campaign {
 
     /// Whether a case completed successfully before, for this very case.
     pub fn complete(&self, case: &Case) -> bool {
-        self.state(case) == CaseState::Done { ok: true }
-    }
-
-    /// Cases whose folders hold results of another case, with how they differ.
-    pub fn stale(&self) -> Vec<(&Case, Vec<String>)> {
-        self.cases
-            .iter()
-            .filter_map(|c| match self.state(c) {
-                CaseState::Stale(d) => Some((c, d)),
-                _ => None,
-            })
-            .collect()
+        matches!(self.state(case), CaseState::Done(s) if s.status == "ok")
     }
 
     /// Remove the temporary folders (`cases/.case-NNNN.tmp-PID`) of case
@@ -411,8 +393,7 @@ impl Campaign {
             else {
                 continue;
             };
-            let alive = pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
-            if !alive && std::fs::remove_dir_all(e.path()).is_ok() {
+            if !crate::util::process_alive(pid) && std::fs::remove_dir_all(e.path()).is_ok() {
                 removed.push(e.path());
             }
         }
@@ -568,7 +549,18 @@ impl Campaign {
         let _lock = self.lock()?;
         self.plan()?;
         self.sweep_partial();
-        let stale = self.stale();
+        // Each case folder is read once: stale folders refuse the run,
+        // complete ones are skipped.
+        let states: Vec<CaseState> = self.cases.iter().map(|c| self.state(c)).collect();
+        let stale: Vec<(&Case, &Vec<String>)> = self
+            .cases
+            .iter()
+            .zip(&states)
+            .filter_map(|(c, s)| match s {
+                CaseState::Stale(d) => Some((c, d)),
+                _ => None,
+            })
+            .collect();
         if !stale.is_empty() {
             let n = stale.len();
             let list: Vec<String> = stale
@@ -586,7 +578,13 @@ impl Campaign {
                 self.out.join("cases").display()
             ));
         }
-        let todo: Vec<&Case> = self.cases.iter().filter(|c| !self.complete(c)).collect();
+        let todo: Vec<&Case> = self
+            .cases
+            .iter()
+            .zip(&states)
+            .filter(|(_, s)| !matches!(s, CaseState::Done(s) if s.status == "ok"))
+            .map(|(c, _)| c)
+            .collect();
         let skipped = self.cases.len() - todo.len();
         let bar = if progress {
             indicatif::ProgressBar::new(todo.len() as u64)
@@ -655,20 +653,18 @@ impl Campaign {
         let mut heads: Vec<String> = Vec::new();
         let mut rows = Vec::new();
         for c in &self.cases {
-            let p = self.case_dir(c).join("summary.json");
             let s: Option<Summary> = match self.state(c) {
                 // Another case's results are never shown under this case's values.
-                CaseState::Stale(d) => Some(Summary::failed(
-                    &self.scenario.file.display().to_string(),
-                    format!("stale: the folder holds another case ({})", d.join("; ")),
-                ))
-                .map(|mut s| {
+                CaseState::Stale(d) => {
+                    let mut s = Summary::failed(
+                        &self.scenario.file.display().to_string(),
+                        format!("stale: the folder holds another case ({})", d.join("; ")),
+                    );
                     s.status = "stale".into();
-                    s
-                }),
-                _ => std::fs::read_to_string(&p)
-                    .ok()
-                    .and_then(|t| serde_json::from_str(&t).ok()),
+                    Some(s)
+                }
+                CaseState::Done(s) => Some(*s),
+                CaseState::Missing => None,
             };
             if let Some(s) = &s {
                 for k in s.headline.keys() {

@@ -220,7 +220,7 @@ struct Keep {
 impl Observer for Keep {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
         crate::record::read(sys, &self.signals, &mut self.row)?;
-        if t >= self.from - 1e-9 * self.from.abs().max(1.0) {
+        if crate::verdict::in_window(t, self.from) {
             for (a, &c) in self.acc.iter_mut().zip(&self.head) {
                 a.add(self.row[c]);
             }

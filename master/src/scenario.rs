@@ -655,13 +655,8 @@ fn resolve_values(
         let (i, var) = lookup(names, fmus, k)?;
         if !matches!(var.causality.as_str(), "parameter" | "input") {
             return Err(format!(
-                "{k} is {} {} variable; only parameters and inputs can be given values",
-                if var.causality.starts_with(['a', 'e', 'i', 'o', 'u']) {
-                    "an"
-                } else {
-                    "a"
-                },
-                var.causality
+                "{k} is {} variable; only parameters and inputs can be given values",
+                crate::util::with_article(&var.causality)
             ));
         }
         let val = to_value(v, &var, &fmus[i], k)?;
@@ -685,8 +680,9 @@ fn resolve_connections(
         );
         if av.causality != "output" || bv.causality != "input" {
             return Err(format!(
-                "{what} must go from an output to an input (it goes from an {} to an {})",
-                av.causality, bv.causality
+                "{what} must go from an output to an input (it goes from {} to {})",
+                crate::util::with_article(&av.causality),
+                crate::util::with_article(&bv.causality)
             ));
         }
         let compatible = av.ty == bv.ty
@@ -762,10 +758,7 @@ fn resolve_connections(
         }
     }
     for (k, c) in connections.iter().enumerate() {
-        if connections[..k]
-            .iter()
-            .any(|d| d.to == c.to && d.to_var.vr == c.to_var.vr && d.to_var.ty == c.to_var.ty)
-        {
+        if connections[..k].iter().any(|d| d.feeds(c.to, &c.to_var)) {
             return Err(format!(
                 "input {}.{} is connected twice",
                 names[c.to], c.to_var.name
@@ -907,10 +900,7 @@ fn resolve_events(
                 var.causality, var.variability
             ));
         }
-        if connections
-            .iter()
-            .any(|c| c.to == i && c.to_var.vr == var.vr && c.to_var.ty == var.ty)
-        {
+        if connections.iter().any(|c| c.feeds(i, &var)) {
             return Err(format!(
                 "{ctx}: {k} is connected to an output, which sets it before every step; the event would have no effect"
             ));

@@ -22,3 +22,19 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>, n: usi
     v.sort();
     v.into_iter().take(n).map(|(_, c)| c.to_string()).collect()
 }
+
+/// Whether a process with this id runs (this process, or one `/proc`
+/// shows): leftovers named after a pid that does not are a dead
+/// process's and may be removed.
+pub fn process_alive(pid: u32) -> bool {
+    pid == std::process::id() || std::path::Path::new(&format!("/proc/{pid}")).exists()
+}
+
+/// "a parameter", "an input", "an Integer": the word with its article.
+pub fn with_article(word: &str) -> String {
+    let an = word
+        .chars()
+        .next()
+        .is_some_and(|c| "aeiouAEIOU".contains(c));
+    format!("{} {word}", if an { "an" } else { "a" })
+}

@@ -277,6 +277,12 @@ pub fn statistics_from(sc: &Scenario, b: &Built) -> Result<f64, String> {
     }
 }
 
+/// Whether a sample at `t` counts for statistics that start at `from`
+/// (to rounding: the tick time of `from` itself counts).
+pub fn in_window(t: f64, from: f64) -> bool {
+    t >= from - 1e-9 * from.abs().max(1.0)
+}
+
 fn resolve_bound(b: Bound, of: Option<(f64, &str)>) -> (f64, String) {
     match (b, of) {
         (Bound::Value(x), _) => (x, "given".into()),
@@ -289,7 +295,7 @@ impl Observer for Judge {
     fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
         read(sys, &self.signals, &mut self.row)?;
         let mut c = 0;
-        let in_window = t >= self.from - 1e-9 * self.from.abs().max(1.0);
+        let in_window = in_window(t, self.from);
         if in_window {
             self.n += 1;
         }

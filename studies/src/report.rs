@@ -53,8 +53,10 @@ pub struct Design {
 /// (K ∝ ω_n², τ_i and τ_d ∝ 1/ω_n, all zones), integral and derivative
 /// times, zone boundaries, feed-forward and its filter, heading priority,
 /// the wave filter, the sampling period, the gust spectrum.
-fn design_variants(base: &Scenario) -> Result<Vec<Design>, String> {
-    let fmus = dp_master::scenario::load_fmus(base)?;
+fn design_variants(
+    base: &Scenario,
+    fmus: &[std::sync::Arc<dp_master::fmi::Fmu>],
+) -> Result<Vec<Design>, String> {
     let ci = base
         .system
         .instances
@@ -189,6 +191,22 @@ struct Case {
     failure: Option<(f64, Vec<String>)>,
     /// Instance steps to change (instance, multiple of the base step).
     steps: Vec<(String, u64)>,
+}
+
+impl Case {
+    /// A case of `scenario` with `seed` and nothing changed.
+    fn new(name: String, scenario: &Path, seed: u64) -> Case {
+        Case {
+            name,
+            scenario: scenario.to_path_buf(),
+            seed,
+            depth: None,
+            plots: false,
+            set: vec![],
+            failure: None,
+            steps: vec![],
+        }
+    }
 }
 
 /// A finished case.
@@ -338,7 +356,8 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
     let t0 = std::time::Instant::now();
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
     let base = Scenario::load(&o.scenario)?;
-    let guids: Vec<String> = dp_master::scenario::load_fmus(&base)?
+    let fmus = dp_master::scenario::load_fmus(&base)?;
+    let guids: Vec<String> = fmus
         .iter()
         .zip(&base.system.instances)
         .map(|(f, i)| format!("{} = {} {}", i.name, f.md.model_identifier, f.md.guid))
@@ -357,41 +376,23 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
     let mut cases = Vec::new();
     for seed in 1..=o.seeds {
         cases.push(Case {
-            name: format!("a-seed{seed:02}"),
-            scenario: o.scenario.clone(),
-            seed,
-            depth: None,
             plots: seed == 1,
-            set: vec![],
-            failure: None,
-            steps: vec![],
+            ..Case::new(format!("a-seed{seed:02}"), &o.scenario, seed)
         });
     }
     if let Some(v) = &o.variant {
         for seed in 1..=o.seeds {
             cases.push(Case {
-                name: format!("heading0-seed{seed:02}"),
-                scenario: v.clone(),
-                seed,
-                depth: None,
                 plots: seed == 1,
-                set: vec![],
-                failure: None,
-                steps: vec![],
+                ..Case::new(format!("heading0-seed{seed:02}"), v, seed)
             });
         }
     }
     for &d in o.depths.iter().filter(|d| (**d - depth0).abs() > 1e-9) {
         for seed in 1..=o.seeds {
             cases.push(Case {
-                name: format!("depth{d:.0}-seed{seed:02}"),
-                scenario: o.scenario.clone(),
-                seed,
                 depth: Some(d),
-                plots: false,
-                set: vec![],
-                failure: None,
-                steps: vec![],
+                ..Case::new(format!("depth{d:.0}-seed{seed:02}"), &o.scenario, seed)
             });
         }
     }
@@ -405,42 +406,21 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         for (tag, var, x) in variants {
             for seed in 1..=o.seeds {
                 cases.push(Case {
-                    name: format!("conv-{tag}-seed{seed:02}"),
-                    scenario: o.scenario.clone(),
-                    seed,
-                    depth: None,
-                    plots: false,
                     set: vec![(var.to_string(), ValueSpec::Num(x, None))],
-                    failure: None,
-                    steps: vec![],
+                    ..Case::new(format!("conv-{tag}-seed{seed:02}"), &o.scenario, seed)
                 });
             }
         }
         for seed in o.seeds + 1..=2 * o.seeds {
-            cases.push(Case {
-                name: format!("a-seed{seed:02}"),
-                scenario: o.scenario.clone(),
-                seed,
-                depth: None,
-                plots: false,
-                set: vec![],
-                failure: None,
-                steps: vec![],
-            });
+            cases.push(Case::new(format!("a-seed{seed:02}"), &o.scenario, seed));
         }
     }
     let t_fail = base.system.start + (o.duration / 2.0 / 0.5).round() * 0.5;
     for (tag, units) in FAILURES {
         for seed in 1..=o.failure_seeds.min(o.seeds) {
             cases.push(Case {
-                name: format!("fail-{tag}-seed{seed:02}"),
-                scenario: o.scenario.clone(),
-                seed,
-                depth: None,
-                plots: false,
-                set: vec![],
                 failure: Some((t_fail, units.iter().map(|u| u.to_string()).collect())),
-                steps: vec![],
+                ..Case::new(format!("fail-{tag}-seed{seed:02}"), &o.scenario, seed)
             });
         }
     }
@@ -461,34 +441,23 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         set.extend(w.overrides("plant", "controller"));
         for seed in 1..=o.heading_seeds.min(o.seeds) {
             cases.push(Case {
-                name: format!("heading{h:+04.0}-seed{seed:02}"),
-                scenario: o.scenario.clone(),
-                seed,
-                depth: None,
-                plots: false,
                 set: set.clone(),
-                failure: None,
-                steps: vec![],
+                ..Case::new(format!("heading{h:+04.0}-seed{seed:02}"), &o.scenario, seed)
             });
         }
         equilibria.push((h, w));
     }
     let designs = if o.design_seeds > 0 {
-        design_variants(&base)?
+        design_variants(&base, &fmus)?
     } else {
         vec![]
     };
     for (k, d) in designs.iter().enumerate() {
         for seed in 1..=o.design_seeds.min(o.seeds) {
             cases.push(Case {
-                name: format!("design{k:02}-seed{seed:02}"),
-                scenario: o.scenario.clone(),
-                seed,
-                depth: None,
-                plots: false,
                 set: d.set.clone(),
-                failure: None,
                 steps: d.steps.clone(),
+                ..Case::new(format!("design{k:02}-seed{seed:02}"), &o.scenario, seed)
             });
         }
     }

@@ -33,10 +33,7 @@ impl VarType {
     }
     /// "a Real", "an Integer", ... for messages.
     pub fn article_name(self) -> String {
-        match self {
-            VarType::Integer | VarType::Enumeration => format!("an {}", self.name()),
-            _ => format!("a {}", self.name()),
-        }
+        crate::util::with_article(self.name())
     }
 }
 

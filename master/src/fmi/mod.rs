@@ -230,7 +230,7 @@ pub fn sweep_stale_unpack_folders() {
                 .and_then(|r| r.split('-').next())
                 .and_then(|p| p.parse::<u32>().ok());
             if let Some(pid) = pid {
-                if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+                if !crate::util::process_alive(pid) {
                     let _ = std::fs::remove_dir_all(e.path());
                 }
             }
@@ -647,16 +647,22 @@ impl Instance {
         if vrs == values {
             return Ok(());
         }
-        Err(CallError {
+        Err(self.refused(
+            call,
+            format!("{call} not called: {vrs} value references but {values} values"),
+        ))
+    }
+
+    /// The error of a call the importer refused before it reached the FMU.
+    fn refused(&self, call: &'static str, message: String) -> CallError {
+        CallError {
             instance: self.name.clone(),
             call,
             status: "fmi2Error",
             code: 3,
             time: self.time,
-            messages: vec![format!(
-                "{call} not called: {vrs} value references but {values} values"
-            )],
-        })
+            messages: vec![message],
+        }
     }
 
     fn check(&self, call: &'static str, code: i32) -> Result<(), CallError> {
@@ -802,16 +808,12 @@ impl Instance {
             match CString::new(*s) {
                 Ok(c) => cs.push(c),
                 Err(_) => {
-                    return Err(CallError {
-                        instance: self.name.clone(),
-                        call: "fmi2SetString",
-                        status: "fmi2Error",
-                        code: 3,
-                        time: self.time,
-                        messages: vec![format!(
+                    return Err(self.refused(
+                        "fmi2SetString",
+                        format!(
                             "fmi2SetString not called: the text {s:?} holds a NUL character, which a C string cannot carry"
-                        )],
-                    })
+                        ),
+                    ))
                 }
             }
         }
