@@ -26,7 +26,10 @@ echo "== formatting and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release --quiet -- -D warnings
 
-echo "== build and package the FMUs (release), build the master"
+echo "== build tools venv (cargo-zigbuild, zig: tools/build-requirements.txt)"
+scripts/setup-build.sh
+
+echo "== build and package the FMUs (release, glibc 2.17 baseline), build the master"
 cargo xtask package
 cargo build --release -q -p dp-master
 

@@ -1,6 +1,14 @@
 //! `cargo xtask package` builds the FMU binaries in release mode and writes
 //! `target/fmu/<id>.fmu`; `cargo xtask md` regenerates `modelDescription/`;
 //! `cargo xtask check-md` fails if `modelDescription/` is stale.
+//!
+//! The packaged linux64 binaries are built against glibc 2.17 (CentOS 7,
+//! RHEL 7 and every later Linux) with `cargo zigbuild` from the build venv
+//! that `scripts/setup-build.sh` creates (`.venv-build`, pinned in
+//! `tools/build-requirements.txt`). `cargo xtask package --native` builds
+//! with the host's toolchain instead: the binaries then need this machine's
+//! glibc (2.34 or later here). On Windows and macOS the host build is the
+//! only one (`binaries/win64/<id>.dll`, `binaries/darwin64/<id>.dylib`).
 
 use anyhow::{bail, Context, Result};
 use fmi2_export::ModelInfo;
@@ -76,10 +84,59 @@ fn build_time() -> Option<i64> {
     String::from_utf8_lossy(&o.stdout).trim().parse().ok()
 }
 
-fn package() -> Result<()> {
-    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    cmd.current_dir(root())
-        .args(["build", "--release", "--quiet"]);
+/// The glibc baseline of the packaged binaries (cargo-zigbuild's target suffix).
+const GLIBC_BASELINE: &str = "2.17";
+/// The Rust target of the packaged linux64 binaries.
+const LINUX64: &str = "x86_64-unknown-linux-gnu";
+
+/// `cargo-zigbuild` from the build venv, or from PATH.
+fn zigbuild() -> Option<PathBuf> {
+    let venv = root().join(".venv-build").join("bin");
+    if venv.join("cargo-zigbuild").is_file() {
+        return Some(venv);
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path).find(|d| d.join("cargo-zigbuild").is_file())
+}
+
+/// The FMI 2.0 platform folder of this host and the name cargo gives the
+/// cdylib of model identifier `id` there.
+fn host_platform(id: &str) -> (&'static str, String) {
+    if cfg!(windows) {
+        ("win64", format!("{id}.dll"))
+    } else if cfg!(target_os = "macos") {
+        ("darwin64", format!("lib{id}.dylib"))
+    } else {
+        ("linux64", format!("lib{id}.so"))
+    }
+}
+
+fn package(native: bool) -> Result<()> {
+    // Only Linux has the glibc-baseline build; elsewhere the host build is it.
+    let native = native || !cfg!(target_os = "linux");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(&cargo);
+    cmd.current_dir(root());
+    let so_dir = if native {
+        cmd.args(["build", "--release", "--quiet"]);
+        target_dir().join("release")
+    } else {
+        let Some(bin) = zigbuild() else {
+            bail!(
+                "cargo-zigbuild not found (in .venv-build/bin or on PATH): run \
+                 scripts/setup-build.sh to install it, or `cargo xtask package --native` \
+                 for binaries that need this machine's glibc"
+            );
+        };
+        // python-zig and cargo-zigbuild must both be on PATH.
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        let mut dirs = vec![bin];
+        dirs.extend(std::env::split_paths(&path));
+        cmd.env("PATH", std::env::join_paths(dirs)?);
+        cmd.args(["zigbuild", "--release", "--quiet", "--target"])
+            .arg(format!("{LINUX64}.{GLIBC_BASELINE}"));
+        target_dir().join(LINUX64).join("release")
+    };
     for f in FMUS {
         cmd.args([
             "-p",
@@ -97,7 +154,9 @@ fn package() -> Result<()> {
         let info = (f.info)();
         fmi2_export::xml::check_table(info).map_err(anyhow::Error::msg)?;
         let id = info.model_identifier;
-        let so = target_dir().join("release").join(format!("lib{id}.so"));
+        let (platform, built) = host_platform(id);
+        let so = so_dir.join(&built);
+        let ext = built.rsplit('.').next().unwrap_or_default();
         let path = out.join(format!("{id}.fmu"));
         let tmp = out.join(format!(".{id}.fmu.tmp"));
         let file =
@@ -108,8 +167,8 @@ fn package() -> Result<()> {
         z.start_file("modelDescription.xml", opts)?;
         z.write_all(fmi2_export::xml::model_description_at(info, build_time()).as_bytes())?;
         z.add_directory("binaries/", opts)?;
-        z.add_directory("binaries/linux64/", opts)?;
-        z.start_file(format!("binaries/linux64/{id}.so"), opts)?;
+        z.add_directory(format!("binaries/{platform}/"), opts)?;
+        z.start_file(format!("binaries/{platform}/{id}.{ext}"), opts)?;
         z.write_all(&std::fs::read(&so).with_context(|| format!("reading {}", so.display()))?)?;
         z.add_directory("resources/", opts)?;
         if !f.resources.is_empty() {
@@ -149,9 +208,13 @@ fn md(check: bool) -> Result<()> {
 
 fn main() -> Result<()> {
     match std::env::args().nth(1).as_deref() {
-        Some("package") => package(),
+        Some("package") => match std::env::args().nth(2).as_deref() {
+            None => package(false),
+            Some("--native") => package(true),
+            Some(a) => bail!("cargo xtask package: unknown option {a:?} (expected --native)"),
+        },
         Some("md") => md(false),
         Some("check-md") => md(true),
-        _ => bail!("usage: cargo xtask package | md | check-md"),
+        _ => bail!("usage: cargo xtask package [--native] | md | check-md"),
     }
 }
