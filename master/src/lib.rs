@@ -6,6 +6,7 @@
 pub mod algorithm;
 pub mod campaign;
 pub mod fmi;
+pub mod osp;
 pub mod plot;
 pub mod record;
 pub mod run;

@@ -65,7 +65,7 @@ enum Cmd {
         #[arg(long)]
         timeout: Option<f64>,
     },
-    /// Run a scenario (TOML, or an SSP .ssd/.ssp) into a folder.
+    /// Run a scenario (TOML, an SSP .ssd/.ssp, or an OspSystemStructure.xml) into a folder.
     Run {
         scenario: PathBuf,
         /// Output folder.
@@ -93,6 +93,9 @@ enum Cmd {
     },
     /// Write the system of a scenario as SSP (.ssd, or .ssp with the FMUs inside).
     ExportSsp { scenario: PathBuf, output: PathBuf },
+    /// Write the system of a scenario as an OspSystemStructure.xml for
+    /// libcosim's `cosim run` (start values in SI, FMU paths relative to it).
+    ExportOsp { scenario: PathBuf, output: PathBuf },
     /// Show an FMU's interface.
     Info { fmu: PathBuf },
     /// Check an FMU without running it: its model description against the
@@ -298,6 +301,10 @@ fn real_main() -> Result<()> {
         }
         Cmd::ExportSsp { scenario, output } => {
             dp_master::ssp::export(&scenario, &output).map_err(anyhow::Error::msg)?;
+            println!("wrote {}", output.display());
+        }
+        Cmd::ExportOsp { scenario, output } => {
+            dp_master::osp::export(&scenario, &output).map_err(anyhow::Error::msg)?;
             println!("wrote {}", output.display());
         }
         Cmd::Info { fmu } => {

@@ -86,7 +86,8 @@ struct ScenarioToml {
     base_step: Option<f64>,
     method: Option<MethodSpec>,
     order: Option<Vec<String>>,
-    /// An SSP file (.ssd or .ssp) holding the system instead of [[instance]].
+    /// A system file holding the system instead of [[instance]]: SSP
+    /// (.ssd or .ssp) or an OspSystemStructure (.xml).
     system: Option<String>,
     #[serde(default)]
     instance: Vec<InstanceToml>,
@@ -230,7 +231,7 @@ fn rel(base: &Path, p: &str) -> PathBuf {
     if q.is_absolute() {
         q.to_path_buf()
     } else {
-        base.parent().unwrap_or(Path::new(".")).join(q)
+        crate::util::normalize(&base.parent().unwrap_or(Path::new(".")).join(q))
     }
 }
 
@@ -285,13 +286,22 @@ fn values_of(
         .collect()
 }
 
+/// A system file: SSP (`.ssd`, `.ssp`) or an OspSystemStructure (`.xml`).
+fn read_system(path: &Path) -> Result<SystemSpec, String> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("xml") => crate::osp::read(path),
+        _ => crate::ssp::read(path),
+    }
+}
+
 impl Scenario {
-    /// Read a scenario file (TOML), or an SSP file as a bare system.
+    /// Read a scenario file (TOML), or a system file as a bare system: SSP
+    /// (`.ssd`, `.ssp`) or OspSystemStructure (`.xml`).
     pub fn load(path: &Path) -> Result<Scenario, String> {
         let f = path.display().to_string();
         let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if ext == "ssd" || ext == "ssp" {
-            let system = crate::ssp::read(path)?;
+        if ext == "ssd" || ext == "ssp" || ext == "xml" {
+            let system = read_system(path)?;
             return Ok(Scenario {
                 file: path.to_path_buf(),
                 sources: vec![path.to_path_buf()],
@@ -322,7 +332,7 @@ impl Scenario {
             if !t.instance.is_empty() || !t.connection.is_empty() {
                 return Err(format!("{f}: give the system either as `system = \"{s}\"` or as [[instance]]/[[connection]], not both"));
             }
-            let mut sys = crate::ssp::read(&rel(path, s))?;
+            let mut sys = read_system(&rel(path, s))?;
             sys.start = t.start.unwrap_or(sys.start);
             sys.stop = t.stop;
             if let Some(b) = t.base_step {

@@ -11,12 +11,12 @@ use std::fmt::Write;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-fn child<'a>(n: roxmltree::Node<'a, 'a>, name: &str) -> Option<roxmltree::Node<'a, 'a>> {
+pub(crate) fn child<'a>(n: roxmltree::Node<'a, 'a>, name: &str) -> Option<roxmltree::Node<'a, 'a>> {
     n.children()
         .find(|c| c.is_element() && c.tag_name().name() == name)
 }
 
-fn children<'a>(
+pub(crate) fn children<'a>(
     n: roxmltree::Node<'a, 'a>,
     name: &'a str,
 ) -> impl Iterator<Item = roxmltree::Node<'a, 'a>> + 'a {
@@ -53,7 +53,12 @@ pub fn read(path: &Path) -> Result<SystemSpec, String> {
 /// Where a component's `source` points: a URI reference relative to the
 /// SSD (percent-encoding decoded; `file:` URIs allowed for a plain .ssd),
 /// and for an .ssp archive always inside the archive.
-fn resolve_source(source: &str, ssd: &Path, in_archive: bool, f: &str) -> Result<PathBuf, String> {
+pub(crate) fn resolve_source(
+    source: &str,
+    ssd: &Path,
+    in_archive: bool,
+    f: &str,
+) -> Result<PathBuf, String> {
     let dir = ssd
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -90,12 +95,12 @@ fn resolve_source(source: &str, ssd: &Path, in_archive: bool, f: &str) -> Result
     Ok(p)
 }
 
-fn attr<'a>(n: roxmltree::Node<'a, 'a>, a: &str, f: &str) -> Result<&'a str, String> {
+pub(crate) fn attr<'a>(n: roxmltree::Node<'a, 'a>, a: &str, f: &str) -> Result<&'a str, String> {
     n.attribute(a)
         .ok_or_else(|| format!("{f}: <{}> has no {a} attribute", n.tag_name().name()))
 }
 
-fn num(s: &str, f: &str, what: &str) -> Result<f64, String> {
+pub(crate) fn num(s: &str, f: &str, what: &str) -> Result<f64, String> {
     s.trim()
         .parse()
         .map_err(|_| format!("{f}: {what} = {s:?} is not a number"))
@@ -218,7 +223,7 @@ fn parse(text: &str, ssd: &Path, f: &str, in_archive: bool) -> Result<SystemSpec
     })
 }
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -354,8 +359,8 @@ pub fn write(
 
 /// A path to `target` relative to the folder `from` (for `source`).
 pub fn relative(target: &Path, from: &Path) -> PathBuf {
-    let t = std::path::absolute(target).unwrap_or(target.to_path_buf());
-    let f = std::path::absolute(from).unwrap_or(from.to_path_buf());
+    let t = crate::util::normalize(&std::path::absolute(target).unwrap_or(target.to_path_buf()));
+    let f = crate::util::normalize(&std::path::absolute(from).unwrap_or(from.to_path_buf()));
     let tc: Vec<_> = t.components().collect();
     let fc: Vec<_> = f.components().collect();
     let common = tc.iter().zip(fc.iter()).take_while(|(a, b)| a == b).count();

@@ -23,6 +23,32 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>, n: usi
     v.into_iter().take(n).map(|(_, c)| c.to_string()).collect()
 }
 
+/// A path as people read it: `a/./b/../c` is `a/c` (lexically, like
+/// Python's `os.path.normpath`; a `..` at the start of a relative path
+/// stays). For the paths a run prints and writes (`scenarios/../target/fmu`
+/// becomes `target/fmu`).
+pub fn normalize(p: &std::path::Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component> = Vec::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.last() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                Some(Component::RootDir) | Some(Component::Prefix(_)) => {}
+                _ => out.push(c),
+            },
+            _ => out.push(c),
+        }
+    }
+    if out.is_empty() {
+        return std::path::PathBuf::from(".");
+    }
+    out.iter().collect()
+}
+
 /// Whether a process with this id runs (this process, or one `/proc`
 /// shows): leftovers named after a pid that does not are a dead
 /// process's and may be removed.
@@ -45,5 +71,24 @@ pub fn with_article(word: &str) -> String {
 pub fn default_sigpipe() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalize;
+    use std::path::Path;
+
+    #[test]
+    fn paths_are_normalised_lexically() {
+        for (a, b) in [
+            ("scenarios/../target/fmu/x.fmu", "target/fmu/x.fmu"),
+            ("./a/./b", "a/b"),
+            ("../a/../../b", "../../b"),
+            ("/x/../../y", "/y"),
+            ("a/..", "."),
+        ] {
+            assert_eq!(normalize(Path::new(a)), Path::new(b), "{a}");
+        }
     }
 }

@@ -209,16 +209,9 @@ def test_closed_loop_in_a_python_master_over_fmpy_equals_the_rust_master(tmp_pat
     assert max_rel_diff(rs[: len(py2), 1:], py2[:, 1:]) > 1e-3
 
 
-def test_libcosim_runs_the_ssp_like_the_rust_master(tmp_path):
-    from libcosimpy.CosimExecution import CosimExecution
+def libcosim_storm(ex, stop):
+    """Run a libcosim execution of the storm system; the recorded outputs every 0.5 s."""
     from libcosimpy.CosimObserver import CosimObserver
-    sc = tmp_path / "storm.toml"
-    sc.write_text((SCENARIOS / "storm.toml").read_text().replace('fmu = "../target/', f'fmu = "{ROOT}/target/'))
-    ssp = tmp_path / "storm.ssp"
-    master("export-ssp", sc, ssp)
-    stop = 3600.0
-    rs = rust_master_storm(tmp_path, stop, system=ssp)
-    ex = CosimExecution.from_ssp_file(str(ssp))
     obs = CosimObserver.create_last_value()
     ex.add_observer(obs)
     ip = ex.slave_index_from_instance_name("plant")
@@ -233,9 +226,46 @@ def test_libcosim_runs_the_ssp_like_the_rust_master(tmp_path):
         if m > 0:
             assert ex.step(5)
         rows.append([m / 10] + list(obs.last_real_values(ip, rp)) + list(obs.last_real_values(ic, rc)))
-    lc = np.array(rows)
+    return np.array(rows)
+
+
+def test_libcosim_runs_the_ssp_like_the_rust_master(tmp_path):
+    from libcosimpy.CosimExecution import CosimExecution
+    sc = tmp_path / "storm.toml"
+    sc.write_text((SCENARIOS / "storm.toml").read_text().replace('fmu = "../target/', f'fmu = "{ROOT}/target/'))
+    ssp = tmp_path / "storm.ssp"
+    master("export-ssp", sc, ssp)
+    stop = 3600.0
+    rs = rust_master_storm(tmp_path, stop, system=ssp)
+    lc = libcosim_storm(CosimExecution.from_ssp_file(str(ssp)), stop)
     assert lc.shape == rs.shape
     # Row 0 is before the first step in libcosim (initial values), as in the master.
     worst = max_rel_diff(rs[1:, 1:], lc[1:, 1:])
     print(f"one hour of the storm from SSP, libcosim vs dp-master (Jacobi): largest relative difference {worst:.2e}")
     assert worst <= 1e-9
+
+
+@pytest.mark.parametrize("which", ["exported", "shipped"])
+def test_libcosim_runs_the_osp_system_structure_like_the_rust_master(which, tmp_path):
+    """OspSystemStructure.xml: the one `dp-master export-osp` writes (every
+    connection explicit) and the shipped scenarios/osp one (connected by the
+    OspModelDescription variable groups beside the FMUs) run in libcosim as
+    in the master."""
+    from libcosimpy.CosimExecution import CosimExecution
+    stop = 600.0
+    if which == "exported":
+        sc = tmp_path / "storm.toml"
+        sc.write_text((SCENARIOS / "storm.toml").read_text().replace('fmu = "../target/', f'fmu = "{ROOT}/target/'))
+        osp = tmp_path / "OspSystemStructure.xml"
+        master("export-osp", sc, osp)
+    else:
+        osp = SCENARIOS / "osp" / "OspSystemStructure.xml"
+    rs = rust_master_storm(tmp_path, stop, system=osp)
+    lc = libcosim_storm(CosimExecution.from_osp_config_file(str(osp)), stop)
+    assert lc.shape == rs.shape == (1201, 1 + len(STORM_OUTPUTS) + len(CTRL_OUTPUTS))
+    worst = max_rel_diff(rs[1:, 1:], lc[1:, 1:])
+    print(f"600 s of the storm from OspSystemStructure.xml ({which}), libcosim vs dp-master: largest relative difference {worst:.2e}")
+    assert worst <= 1e-9
+    # Not vacuous: the controller moves the pitch (the loop is closed).
+    i = 1 + len(STORM_OUTPUTS)
+    assert np.ptp(lc[1:, i]) > 0.01

@@ -20,6 +20,9 @@ struct Fmu {
     package: &'static str,
     info: fn() -> &'static ModelInfo,
     resources: &'static str,
+    /// The FMU's OspModelDescription (OSP-IS variable groups), written
+    /// beside the .fmu as libcosim looks for it; empty: none.
+    osp: &'static str,
 }
 
 const FMUS: &[Fmu] = &[
@@ -27,16 +30,19 @@ const FMUS: &[Fmu] = &[
         package: "fmu-plant",
         info: dp_plant::model_info,
         resources: "fmu-plant/resources",
+        osp: "fmu-plant/osp/dp_plant_OspModelDescription.xml",
     },
     Fmu {
         package: "fmu-controller",
         info: dp_controller::model_info,
         resources: "fmu-controller/resources",
+        osp: "fmu-controller/osp/dp_controller_OspModelDescription.xml",
     },
     Fmu {
         package: "fmi2-oscillator",
         info: oscillator::model_info,
         resources: "",
+        osp: "",
     },
 ];
 
@@ -177,6 +183,12 @@ fn package(native: bool) -> Result<()> {
         z.finish()?;
         std::fs::rename(&tmp, &path)?;
         println!("wrote {}", path.display());
+        if !f.osp.is_empty() {
+            let src = root().join(f.osp);
+            let dst = out.join(src.file_name().unwrap());
+            std::fs::copy(&src, &dst).with_context(|| format!("copying {}", src.display()))?;
+            println!("wrote {}", dst.display());
+        }
     }
     Ok(())
 }
