@@ -83,7 +83,8 @@ enum Cmd {
         /// Run for this long from the start, s.
         #[arg(long)]
         duration: Option<f64>,
-        /// Print "N % complete, t = ..." lines to stderr as the run goes.
+        /// Print "N % complete, t = ..." lines to stderr as the run goes
+        /// (without it: a progress bar when stderr is a terminal).
         #[arg(long, visible_alias = "mr-progress")]
         progress: bool,
         /// FMU messages shown: error, warning, info, debug (default: the
@@ -268,7 +269,10 @@ fn real_main() -> Result<()> {
                     sc.system.start
                 );
             }
-            sc.progress = progress;
+            sc.progress = dp_master::run::ProgressOutput::choose(
+                progress,
+                std::io::IsTerminal::is_terminal(&std::io::stderr()),
+            );
             let mut ov = Vec::new();
             for s in &set {
                 ov.push(dp_master::spec::parse_set(s).map_err(anyhow::Error::msg)?);

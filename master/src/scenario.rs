@@ -221,9 +221,9 @@ pub struct Scenario {
     /// How much of the FMUs' logging the run shows (`log_level`; the
     /// command line's `--log-level` overrides it).
     pub log_level: crate::fmi::LogLevel,
-    /// Print "N % complete, t = ..." lines to stderr as the run goes (set
-    /// by the command line, not by the file).
-    pub progress: bool,
+    /// Progress output on stderr as the run goes (set by the command line,
+    /// not by the file).
+    pub progress: crate::run::ProgressOutput,
 }
 
 fn rel(base: &Path, p: &str) -> PathBuf {
@@ -315,7 +315,7 @@ impl Scenario {
                 plots: vec![],
                 headlines: vec![],
                 log_level: Default::default(),
-                progress: false,
+                progress: Default::default(),
                 statistics_from: None,
                 verdict: None,
             });
@@ -428,7 +428,7 @@ impl Scenario {
             statistics_from: t.statistics_from,
             verdict: t.verdict,
             log_level: t.log_level.unwrap_or_default(),
-            progress: false,
+            progress: Default::default(),
         })
     }
 }

@@ -226,7 +226,7 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
         plots: vec![],
         headlines: vec![],
         log_level: o.log_level,
-        progress: false,
+        progress: Default::default(),
         statistics_from: None,
         verdict: None,
     };

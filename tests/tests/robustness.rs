@@ -1666,3 +1666,39 @@ fn run_takes_time_options_and_reports_progress() {
     }
     assert_eq!(out.matches("% complete").count(), 10, "{out}");
 }
+
+/// Issue 12, item 5: on a terminal `run` shows a progress bar (drawn on
+/// stderr, cleared at the end); on a pipe it prints no progress at all
+/// unless `--progress` asks for lines. The terminal is a pseudo-terminal
+/// from util-linux's `script` (Debian's essential bsdutils).
+#[test]
+fn run_shows_a_progress_bar_on_a_terminal_only() {
+    let d = scratch("run-bar");
+    // Long enough (1e5 oscillator ticks) for the bar to draw.
+    let sc = write(&d, "osc.toml", &osc_scenario("10000.0", ""));
+    let exe = dp_tests::master_exe();
+    let cmd = format!(
+        "{} run {} --out {}",
+        exe.display(),
+        sc.display(),
+        d.join("tty").display()
+    );
+    let o = std::process::Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .output()
+        .expect("util-linux script");
+    let tty = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(o.status.success(), "{tty}");
+    assert!(
+        tty.contains("░") || tty.contains("█"),
+        "no bar on the terminal: {tty:?}"
+    );
+    assert!(tty.contains(" % t = "), "{tty:?}");
+    // A pipe: neither bar nor lines.
+    let (ok, out) = run(&d, &["run", sc.to_str().unwrap(), "--out", "pipe"]);
+    assert!(ok, "{out}");
+    assert!(
+        !out.contains("% complete") && !out.contains(" % t = ") && !out.contains('░'),
+        "{out}"
+    );
+}
