@@ -3,7 +3,7 @@
 //! disk whatever happens.
 
 use crate::algorithm::{run, Observer, Outcome, RunError, System};
-use crate::plot::{stacked_svg, Channel};
+use crate::plot::Channel;
 use crate::record::{CsvRecorder, SignalSummary};
 use crate::scenario::{build, Scenario, Stat, ValueSpec};
 use serde::Serialize;
@@ -340,6 +340,68 @@ impl Observer for Progress {
     }
 }
 
+/// The most points an x–y trace (footprint, polar) keeps: beyond it,
+/// neighbouring points are merged two into one, keeping the one farther out
+/// (the larger radius), so that memory stays bounded and the trace's
+/// envelope (the largest excursion) is never lost.
+pub const TRACE_POINTS: usize = 20_000;
+
+/// An x–y trace kept as it arrives (SI values).
+struct PairSeries {
+    /// Columns of x and y in the kept signals.
+    cols: (usize, usize),
+    /// How far out a point is: hypot for a footprint, the radius for a polar plot.
+    radius: fn(f64, f64) -> f64,
+    points: Vec<(f64, f64)>,
+    /// Raw samples per point (a power of two) and the open point's fill.
+    width: u64,
+    fill: u64,
+}
+
+impl PairSeries {
+    fn new(cols: (usize, usize), kind: crate::scenario::PlotKind) -> PairSeries {
+        PairSeries {
+            cols,
+            radius: match kind {
+                crate::scenario::PlotKind::Polar => |_, r| r.abs(),
+                _ => |a: f64, b: f64| a.hypot(b),
+            },
+            points: vec![],
+            width: 1,
+            fill: 0,
+        }
+    }
+    fn farther(&self, p: (f64, f64), q: (f64, f64)) -> (f64, f64) {
+        // NaN counts as farthest: a broken sample is never hidden.
+        let (rp, rq) = ((self.radius)(p.0, p.1), (self.radius)(q.0, q.1));
+        if rq > rp || rq.is_nan() {
+            q
+        } else {
+            p
+        }
+    }
+    fn push(&mut self, p: (f64, f64)) {
+        if self.fill == 0 {
+            self.points.push(p);
+        } else {
+            let last = *self.points.last().unwrap();
+            *self.points.last_mut().unwrap() = self.farther(last, p);
+        }
+        self.fill += 1;
+        if self.fill == self.width {
+            self.fill = 0;
+            if self.points.len() >= TRACE_POINTS {
+                let n = self.points.len() / 2;
+                for k in 0..n {
+                    self.points[k] = self.farther(self.points[2 * k], self.points[2 * k + 1]);
+                }
+                self.points.truncate(n);
+                self.width *= 2;
+            }
+        }
+    }
+}
+
 /// A headline figure accumulated as the samples arrive.
 struct Acc {
     stats: crate::record::Stats,
@@ -385,6 +447,8 @@ struct Keep {
     plot: Vec<usize>,
     series: Decimated,
     plot_row: Vec<f64>,
+    /// The x–y traces of footprint and polar plots.
+    pairs: Vec<PairSeries>,
     last_time: Option<f64>,
     /// Headline statistics count samples from this time.
     from: f64,
@@ -401,9 +465,63 @@ impl Observer for Keep {
         self.plot_row.clear();
         self.plot_row.extend(self.plot.iter().map(|&c| self.row[c]));
         self.series.push(t, &self.plot_row);
+        for p in &mut self.pairs {
+            let q = (self.row[p.cols.0], self.row[p.cols.1]);
+            p.push(q);
+        }
         self.last_time = Some(t);
         Ok(())
     }
+}
+
+/// The display unit of channel `j` of plot `p`: the channel's own, else
+/// degrees for the bearing of a polar plot kept in radians, else none (the
+/// variable's SI unit).
+fn plot_unit(p: &crate::scenario::PlotSpec, j: usize, s: &crate::record::Signal) -> Option<String> {
+    let ch = &p.channels[j];
+    if ch.unit.is_some() {
+        return ch.unit.clone();
+    }
+    if p.kind == crate::scenario::PlotKind::Polar
+        && j.is_multiple_of(2)
+        && s.var.unit.as_deref() == Some("rad")
+    {
+        return Some("deg".into());
+    }
+    s.var.unit.clone()
+}
+
+/// The circle of a footprint or polar plot in the plot's display unit
+/// `unit`: a verdict limit by name (its resolved limit, e.g. 6 % of the
+/// water depth) or a value with a unit. `s` is the radius channel's signal.
+fn plot_limit(
+    p: &crate::scenario::PlotSpec,
+    verdict: Option<&crate::verdict::Verdict>,
+    unit: &str,
+    fmus: &[std::sync::Arc<crate::fmi::Fmu>],
+    s: &crate::record::Signal,
+) -> Result<Option<(f64, String)>, String> {
+    let Some(l) = &p.limit else {
+        return Ok(None);
+    };
+    let md = &fmus[s.slave].md;
+    let to_display = |si: f64| -> Result<f64, String> {
+        Ok(si / crate::units::to_si(1.0, unit, s.var.unit.as_deref(), md)?)
+    };
+    if let Some(v) = verdict {
+        if let Some(r) = v.limits.iter().find(|r| &r.name == l) {
+            return Ok(Some((
+                to_display(r.limit)?,
+                format!("{l} limit ({})", r.limit_source),
+            )));
+        }
+    }
+    let (x, u) = crate::units::split(l)?;
+    let si = match &u {
+        Some(u) => crate::units::to_si(x, u, s.var.unit.as_deref(), md)?,
+        None => x,
+    };
+    Ok(Some((to_display(si)?, format!("limit {l}"))))
 }
 
 /// Output of a run.
@@ -478,11 +596,25 @@ pub fn run_scenario(
         });
         Ok(kept.len() - 1)
     };
+    // Per plot channel, its kept column; stacked channels also get a place
+    // in the decimated series, x–y pairs a trace each.
     let mut plot_cols = Vec::new();
+    let mut stacked_cols = Vec::new();
+    let mut pairs = Vec::new();
     for p in &sc.plots {
-        for c in &p.channels {
-            plot_cols.push(col_of(&c.variable)?);
+        let cols: Vec<usize> = p
+            .channels
+            .iter()
+            .map(|c| col_of(&c.variable))
+            .collect::<Result<_, _>>()?;
+        if p.kind == crate::scenario::PlotKind::Stacked {
+            stacked_cols.extend(&cols);
+        } else {
+            for c in cols.chunks(2) {
+                pairs.push(PairSeries::new((c[0], c[1]), p.kind));
+            }
         }
+        plot_cols.extend(cols);
     }
     let mut head_cols = Vec::new();
     for h in &sc.headlines {
@@ -510,14 +642,37 @@ pub fn run_scenario(
     let mut plot_k = Vec::new();
     let mut pc = plot_cols.iter();
     for p in &sc.plots {
-        for ch in &p.channels {
+        for (j, ch) in p.channels.iter().enumerate() {
             let c = *pc.next().unwrap();
             plot_k.push(factor(
                 &format!("plot {}: {}", p.file, ch.variable),
-                ch.unit.as_deref(),
+                plot_unit(p, j, &kept[c]).as_deref(),
                 &kept[c],
             )?);
         }
+    }
+    // A plot's limit circle is checked now too: a verdict limit's name, or
+    // a value whose unit fits the plot's radius channel.
+    let mut first = 0;
+    for p in &sc.plots {
+        if let (Some(l), Some(c)) = (&p.limit, plot_cols.get(first + 1)) {
+            let is_verdict = sc
+                .verdict
+                .iter()
+                .any(|v| v.limit.iter().any(|x| &x.name == l));
+            if !is_verdict {
+                let unit = plot_unit(p, 1, &kept[*c]).unwrap_or_default();
+                plot_limit(p, None, &unit, &b.fmus, &kept[*c]).map_err(|e| {
+                    format!(
+                        "{}: plot {}: limit {l:?} is neither a verdict limit nor a value in a unit of {}: {e}",
+                        sc.file.display(),
+                        p.file,
+                        p.channels[1].variable
+                    )
+                })?;
+            }
+        }
+        first += p.channels.len();
     }
     let mut judge = crate::verdict::Judge::new(sc, &b)?;
     let from = crate::verdict::statistics_from(sc, &b)?;
@@ -537,9 +692,10 @@ pub fn run_scenario(
             })
             .collect(),
         head: head_cols.clone(),
-        series: Decimated::new(plot_cols.len()),
-        plot: plot_cols.clone(),
+        series: Decimated::new(stacked_cols.len()),
+        plot: stacked_cols.clone(),
         plot_row: vec![],
+        pairs,
         last_time: None,
         from,
     };
@@ -604,31 +760,90 @@ pub fn run_scenario(
     let mut files = vec![csv_path];
     // Plots: a failure is reported in the summary, which is written anyway.
     let (time, data) = keep.series.series();
-    let mut k = 0;
+    let mut k = 0; // channel index over all plots
+    let mut ks = 0; // stacked channel index
+    let mut kp = 0; // pair index
     for p in &sc.plots {
-        let mut chans = Vec::new();
-        for ch in &p.channels {
-            let s = &kept[plot_cols[k]];
-            let f = plot_k[k];
-            chans.push(Channel {
-                label: ch.label.clone().unwrap_or_else(|| ch.variable.clone()),
-                unit: ch
-                    .unit
-                    .clone()
-                    .or_else(|| s.var.unit.clone())
-                    .unwrap_or_default(),
-                values: data[k].iter().map(|x| x * f).collect(),
-            });
-            k += 1;
-        }
-        let svg = stacked_svg(p.title.as_deref().unwrap_or(&sc.description), &time, &chans);
         let path = out.join(&p.file);
-        match std::fs::write(&path, svg) {
+        let title = p.title.clone().unwrap_or_else(|| sc.description.clone());
+        let k0 = k;
+        let unit_of =
+            |k: usize| -> String { plot_unit(p, k - k0, &kept[plot_cols[k]]).unwrap_or_default() };
+        let label_of = |k: usize| -> String {
+            let ch = &p.channels[k - k0];
+            ch.label.clone().unwrap_or_else(|| ch.variable.clone())
+        };
+        let drawn = match p.kind {
+            crate::scenario::PlotKind::Stacked => {
+                let mut chans = Vec::new();
+                for _ in &p.channels {
+                    let f = plot_k[k];
+                    chans.push(Channel {
+                        label: label_of(k),
+                        unit: unit_of(k),
+                        values: data[ks].iter().map(|x| x * f).collect(),
+                    });
+                    k += 1;
+                    ks += 1;
+                }
+                crate::plot::stacked(&path, &title, &time, &chans)
+            }
+            kind => {
+                let unit = unit_of(k + 1);
+                let limit = plot_limit(
+                    p,
+                    summary.verdict.as_ref(),
+                    &unit,
+                    &b.fmus,
+                    &kept[plot_cols[k + 1]],
+                );
+                let mut traces = Vec::new();
+                for _ in 0..p.channels.len() / 2 {
+                    let (fa, fb) = (plot_k[k], plot_k[k + 1]);
+                    let pts = &keep.pairs[kp].points;
+                    traces.push(crate::plot::Trace {
+                        label: label_of(k),
+                        points: match kind {
+                            // (north, east) → (east, north)
+                            crate::scenario::PlotKind::Footprint => {
+                                pts.iter().map(|&(n, e)| (e * fb, n * fa)).collect()
+                            }
+                            _ => pts.iter().map(|&(a, r)| (a * fa, r * fb)).collect(),
+                        },
+                    });
+                    k += 2;
+                    kp += 1;
+                }
+                limit.and_then(|limit| match kind {
+                    crate::scenario::PlotKind::Footprint => crate::plot::footprint(
+                        &path,
+                        &crate::plot::Footprint {
+                            title,
+                            traces,
+                            limit,
+                            unit,
+                        },
+                    ),
+                    _ => crate::plot::polar(
+                        &path,
+                        &crate::plot::Polar {
+                            title,
+                            traces,
+                            unit,
+                            closed: false,
+                            mark: limit,
+                            r_max: None,
+                        },
+                    ),
+                })
+            }
+        };
+        match drawn {
             Ok(()) => files.push(path),
             Err(e) => {
                 if summary.error.is_none() {
                     summary.status = "error".into();
-                    summary.error = Some(format!("{}: cannot write the plot: {e}", path.display()));
+                    summary.error = Some(format!("cannot write the plot: {e}"));
                 }
             }
         }
@@ -646,4 +861,54 @@ pub fn run_scenario(
         }
     }
     Ok(RunOutput { summary, files })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A long series keeps every channel's exact minimum and maximum
+    /// (a 3-hour run at 0.5 s is 21,600 samples, decimated to 4,000 points).
+    #[test]
+    fn decimation_keeps_every_extreme() {
+        let mut d = Decimated::new(2);
+        let n = 100_003;
+        for i in 0..n {
+            let x = (i as f64 * 0.01).sin();
+            let y = if i == 77_777 { 9.062 } else { x.cos() };
+            d.push(i as f64, &[x, if i == 12_345 { -3.0 } else { y }]);
+        }
+        let (t, v) = d.series();
+        assert!(
+            t.len() <= PLOT_POINTS && t.len() >= PLOT_POINTS / 4,
+            "{}",
+            t.len()
+        );
+        let max = |c: &[f64]| c.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let min = |c: &[f64]| c.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert_eq!(max(&v[1]), 9.062);
+        assert_eq!(min(&v[1]), -3.0);
+        assert!(max(&v[0]) > 0.99999 && min(&v[0]) < -0.99999);
+        assert_eq!((t[0], *t.last().unwrap()), (0.0, (n - 1) as f64));
+    }
+
+    /// A footprint trace stays bounded and keeps its farthest point.
+    #[test]
+    fn footprint_traces_keep_the_largest_excursion() {
+        let mut p = PairSeries::new((0, 1), crate::scenario::PlotKind::Footprint);
+        for i in 0..100_000 {
+            let a = i as f64 * 0.001;
+            let r = if i == 54_321 { 7.5 } else { 2.0 + a.sin() };
+            p.push((r * a.cos(), r * a.sin()));
+        }
+        assert!(p.points.len() < TRACE_POINTS, "{}", p.points.len());
+        let far = p.points.iter().map(|q| q.0.hypot(q.1)).fold(0.0, f64::max);
+        assert!((far - 7.5).abs() < 1e-12, "{far}");
+        // A polar trace compares radii (the second component) only.
+        let mut q = PairSeries::new((0, 1), crate::scenario::PlotKind::Polar);
+        for i in 0..50_000 {
+            q.push((350.0, if i == 4_242 { 40.0 } else { 20.0 }));
+        }
+        assert!(q.points.iter().any(|x| x.1 == 40.0));
+    }
 }

@@ -68,12 +68,36 @@ pub struct ChannelSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlotSpec {
-    /// File name (.svg) in the output folder.
+    /// File name in the output folder: `.svg` or `.png`.
     pub file: String,
     /// Title.
     pub title: Option<String>,
-    /// Channels, top to bottom.
+    /// What kind of plot (default: stacked time histories).
+    #[serde(default)]
+    pub kind: PlotKind,
+    /// Stacked: the channels, top to bottom. Footprint: pairs of (north,
+    /// east) channels, one trace per pair (e.g. the total and the
+    /// low-frequency position), labelled by the pair's first label. Polar:
+    /// pairs of (bearing, radius) channels; a bearing is shown in degrees.
     pub channels: Vec<ChannelSpec>,
+    /// Footprint and polar: a circle to draw, the name of a verdict limit
+    /// (`"radial error"`: its resolved limit, e.g. 6 % of the water depth)
+    /// or a value with a unit (`"6 m"`).
+    pub limit: Option<String>,
+}
+
+/// The kinds of plot a scenario can ask for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlotKind {
+    /// Time histories in strips over a common time axis (the paper's figure 31).
+    #[default]
+    Stacked,
+    /// North–east position traces with equal scales, the well-head and a
+    /// limit circle.
+    Footprint,
+    /// Radius against compass bearing (0° up, clockwise).
+    Polar,
 }
 
 #[derive(Debug, Deserialize)]
@@ -262,8 +286,27 @@ pub fn check_plot_files(plots: &[PlotSpec]) -> Result<(), String> {
                 "plot file {name:?} would overwrite the run's own {name}"
             ));
         }
-        if !name.ends_with(".svg") {
-            return Err(format!("plot file {name:?} must end in .svg"));
+        if crate::plot::Format::of(Path::new(name)).is_none() {
+            return Err(format!("plot file {name:?} must end in .svg or .png"));
+        }
+        if p.kind != PlotKind::Stacked
+            && (p.channels.is_empty() || !p.channels.len().is_multiple_of(2))
+        {
+            return Err(format!(
+                "plot {name:?} ({:?}): channels come in pairs ({}), {} given",
+                p.kind,
+                if p.kind == PlotKind::Footprint {
+                    "north, east"
+                } else {
+                    "bearing, radius"
+                },
+                p.channels.len()
+            ));
+        }
+        if p.kind == PlotKind::Stacked && p.limit.is_some() {
+            return Err(format!(
+                "plot {name:?}: `limit` is for footprint and polar plots"
+            ));
         }
         if seen.iter().any(|s| s.eq_ignore_ascii_case(name)) {
             return Err(format!("plot file {name:?} is used by two plots"));

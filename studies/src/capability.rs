@@ -462,76 +462,34 @@ pub fn level2(st: &Standard, m: &Models, step_deg: f64) -> Result<Plot, String> 
     })
 }
 
-/// A polar capability plot (north up = bow, clockwise, the direction the
-/// weather comes from; radius: DP capability number 0–11).
-pub fn polar_svg(title: &str, plot: &Plot) -> String {
-    use std::fmt::Write;
-    let (w, h, cx, cy, r) = (720.0, 560.0, 280.0, 290.0, 220.0);
-    let mut s = dp_master::plot::svg_open(w, h, 11, title, (cx, 24.0), 14);
-    let rad = |bf: f64| r * bf / 11.0;
-    for bf in 1..=11 {
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{cx}" cy="{cy}" r="{:.1}" fill="none" stroke="{}"/>"##,
-            rad(bf as f64),
-            if bf % 2 == 0 { "#bbb" } else { "#e5e5e5" }
-        );
-        if bf % 2 == 0 {
-            let _ = writeln!(
-                s,
-                r##"<text x="{:.1}" y="{:.1}" fill="#777">{bf}</text>"##,
-                cx + 3.0,
-                cy - rad(bf as f64) + 12.0
-            );
-        }
-    }
-    for k in 0..12 {
-        let a = (k as f64 * 30.0).to_radians();
-        let (x, y) = (cx + r * a.sin(), cy - r * a.cos());
-        let _ = writeln!(
-            s,
-            r##"<line x1="{cx}" y1="{cy}" x2="{x:.1}" y2="{y:.1}" stroke="#e5e5e5"/><text x="{:.1}" y="{:.1}" text-anchor="middle">{}°</text>"##,
-            cx + (r + 16.0) * a.sin(),
-            cy - (r + 16.0) * a.cos() + 4.0,
-            k * 30
-        );
-    }
+/// A polar capability plot (up = bow, clockwise, the direction the weather
+/// comes from; radius: DP capability number 0–11), drawn by the master's
+/// polar plot into `path` (.svg or .png).
+pub fn polar_plot(path: &std::path::Path, title: &str, plot: &Plot) -> Result<(), String> {
     let worst: Vec<u32> = plot.worst().iter().map(|w| w.0).collect();
-    for (vals, color, label, k) in [
-        (&plot.intact, "#1f77b4", "intact", 0),
-        (&worst, "#d62728", "worst single failure", 1),
-    ] {
-        let mut d = String::new();
-        for (i, (dir, bf)) in plot.dirs.iter().zip(vals.iter()).enumerate() {
-            let a = dir.to_radians();
-            let rr = rad(*bf as f64);
-            let _ = write!(
-                d,
-                "{}{:.1},{:.1} ",
-                if i == 0 { "M" } else { "L" },
-                cx + rr * a.sin(),
-                cy - rr * a.cos()
-            );
-        }
-        d.push('Z');
-        let _ = writeln!(
-            s,
-            r#"<path d="{d}" fill="none" stroke="{color}" stroke-width="2"/>"#
-        );
-        let y = 60.0 + 18.0 * k as f64;
-        let _ = writeln!(
-            s,
-            r#"<line x1="520" y1="{y}" x2="544" y2="{y}" stroke="{color}" stroke-width="2"/><text x="550" y="{}">{label}</text>"#,
-            y + 4.0
-        );
-    }
-    let _ = writeln!(
-        s,
-        r#"<text x="{cx}" y="{}" text-anchor="middle">direction the weather comes from, off the bow; radius: DP capability number (Beaufort)</text>"#,
-        h - 12.0
-    );
-    s.push_str("</svg>\n");
-    s
+    let trace = |label: &str, vals: &[u32]| dp_master::plot::Trace {
+        label: label.into(),
+        points: plot
+            .dirs
+            .iter()
+            .zip(vals)
+            .map(|(d, bf)| (*d, *bf as f64))
+            .collect(),
+    };
+    dp_master::plot::polar(
+        path,
+        &dp_master::plot::Polar {
+            title: format!("{title}, weather from off the bow"),
+            traces: vec![
+                trace("intact", &plot.intact),
+                trace("worst single failure", &worst),
+            ],
+            unit: "DP capability number, Beaufort".into(),
+            closed: true,
+            mark: None,
+            r_max: Some(11.0),
+        },
+    )
 }
 
 /// The study into `out`; returns the Markdown.
@@ -546,16 +504,15 @@ pub fn study(m: &Models, out: &std::path::Path) -> Result<String, String> {
         let p = out.join(name);
         std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
     };
-    write(
-        "capability-level1.svg",
-        &polar_svg("DP capability Level 1 (DNV-ST-0111 formulas)", &l1),
+    polar_plot(
+        &out.join("capability-level1.svg"),
+        "DP capability Level 1 (DNV-ST-0111 formulas)",
+        &l1,
     )?;
-    write(
-        "capability-level2.svg",
-        &polar_svg(
-            "DP capability Level 2 (the plant's loads and thrust losses)",
-            &l2,
-        ),
+    polar_plot(
+        &out.join("capability-level2.svg"),
+        "DP capability Level 2 (the plant's loads and thrust losses)",
+        &l2,
     )?;
     let n1 = l1.numbers();
     let n2 = l2.numbers();

@@ -248,83 +248,10 @@ fn run_case(c: &Case, o: &ReportOptions) -> Result<Summary, String> {
         }
     }
     let dir = o.out.join("cases").join(&c.name);
+    // The scenario's own plots (figure 31 and the footprint with the
+    // verdict's limit circle) when the case keeps them.
     let r = run_scenario(&sc, &over, &dir)?;
-    if c.plots {
-        footprint(&dir, &r.summary)?;
-    }
     Ok(r.summary)
-}
-
-/// The north–east footprint of the CoG with the limit circle, as SVG.
-fn footprint(dir: &Path, s: &Summary) -> Result<(), String> {
-    let text = std::fs::read_to_string(dir.join("results.csv")).map_err(|e| e.to_string())?;
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let ci = |n: &str| head.iter().position(|h| h.trim_matches('"') == n);
-    let (Some(n), Some(e)) = (ci("plant.ship.north"), ci("plant.ship.east")) else {
-        return Err("footprint: north/east not recorded".into());
-    };
-    let pts: Vec<(f64, f64)> = lines
-        .filter_map(|l| {
-            let v: Vec<f64> = l
-                .split(',')
-                .map(|x| x.parse().unwrap_or(f64::NAN))
-                .collect();
-            Some((v.get(e).copied()?, v.get(n).copied()?))
-        })
-        .collect();
-    let limit = s
-        .verdict
-        .as_ref()
-        .and_then(|v| v.limits.first())
-        .map_or(6.0, |l| l.limit);
-    let r = pts.iter().map(|(x, y)| x.hypot(*y)).fold(limit, f64::max) * 1.15;
-    let (w, c) = (520.0, 260.0);
-    let k = 220.0 / r;
-    let mut svg = format!(
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{w}" font-family="sans-serif" font-size="12">
-<rect width="100%" height="100%" fill="white"/>
-<text x="{c}" y="18" text-anchor="middle">CoG north–east footprint (m) with the limit circle of {limit:.1} m</text>
-<line x1="40" x2="{}" y1="{c}" y2="{c}" stroke="#bbb"/><line y1="40" y2="{}" x1="{c}" x2="{c}" stroke="#bbb"/>
-<text x="{}" y="{}">east</text><text x="{}" y="36">north</text>
-<circle cx="{c}" cy="{c}" r="{:.1}" fill="none" stroke="#c0392b" stroke-width="1.5"/>
-<text x="{:.1}" y="{:.1}" fill="#c0392b">{limit:.1} m</text>
-"##,
-        w - 40.0,
-        w - 40.0,
-        w - 70.0,
-        c - 6.0,
-        c + 6.0,
-        limit * k,
-        c + 0.72 * limit * k,
-        c - 0.72 * limit * k
-    );
-    // Every 4th point keeps the file small (0.5 s recording, 2 s here).
-    let mut d = String::new();
-    for (i, (x, y)) in pts.iter().enumerate().step_by(4) {
-        let _ = write!(
-            d,
-            "{}{:.1},{:.1}",
-            if i == 0 { "M" } else { " L" },
-            c + x * k,
-            c - y * k
-        );
-    }
-    let _ = writeln!(
-        svg,
-        r##"<path d="{d}" fill="none" stroke="#1f4e9a" stroke-width="0.6"/>"##
-    );
-    for t in [-1.0, 1.0] {
-        let _ = writeln!(
-            svg,
-            r##"<text x="{:.1}" y="{:.1}" font-size="10">{:.0}</text>"##,
-            c + t * limit * k - 8.0,
-            c + 14.0,
-            t * limit
-        );
-    }
-    svg.push_str("</svg>\n");
-    std::fs::write(dir.join("footprint.svg"), svg).map_err(|e| e.to_string())
 }
 
 /// Mean of a headline figure over cases.

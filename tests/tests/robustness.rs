@@ -168,7 +168,7 @@ fn plot_files_are_confined_to_the_output_folder() {
         (abs.to_str().unwrap(), "plain file name"),
         ("sub/y.svg", "plain file name"),
         (".hidden.svg", "plain file name"),
-        ("plot.png", "must end in .svg"),
+        ("plot.pdf", "must end in .svg or .png"),
     ] {
         let plot = format!("[[plot]]\nfile = \"{name}\"\n[[plot.channels]]\nvariable = \"o.x\"\n");
         write(&d, "s.toml", &osc_scenario("1.0", &plot));

@@ -1,0 +1,129 @@
+//! Scenario plots (issue 12 item 9): stacked, footprint and polar kinds, SVG
+//! and PNG, checked before the run, drawn from bounded series that keep the
+//! extremes.
+
+use std::path::Path;
+
+fn storm_with(plots: &str, stop: f64, dir: &Path) -> String {
+    let toml = std::fs::read_to_string(dp_tests::root().join("scenarios/storm.toml")).unwrap();
+    let head = &toml[..toml.find("[[plot]]").unwrap()];
+    let head = head
+        .replace("stop = 3600.0", &format!("stop = {stop}"))
+        .replace(
+            "fmu = \"../target/",
+            &format!("fmu = \"{}/target/", dp_tests::root().display()),
+        );
+    let p = dir.join("s.toml");
+    std::fs::write(&p, format!("{head}\n{plots}")).unwrap();
+    p.display().to_string()
+}
+
+/// The text contents of an SVG's `<text>` elements, trimmed.
+fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = t.split_once('>')?.1;
+            Some(body.split("</text>").next()?.trim().to_string())
+        })
+        .collect()
+}
+
+const FOOTPRINT: &str = r#"
+[[plot]]
+file = "footprint.svg"
+kind = "footprint"
+limit = "radial error"
+channels = [
+  { variable = "plant.ship.north", label = "total motion" },
+  { variable = "plant.ship.east" },
+  { variable = "plant.ship.north_lf", label = "low-frequency motion" },
+  { variable = "plant.ship.east_lf" },
+]
+
+[[plot]]
+file = "footprint.png"
+kind = "footprint"
+limit = "6 m"
+channels = [{ variable = "plant.ship.north" }, { variable = "plant.ship.east" }]
+
+[[plot]]
+file = "wind.svg"
+kind = "polar"
+title = "wind speed against direction"
+channels = [{ variable = "plant.wind.dir", label = "wind" }, { variable = "plant.wind.speed", unit = "kt" }]
+
+[[plot]]
+file = "power.png"
+channels = [{ variable = "plant.power.total", label = "power", unit = "kW" }]
+"#;
+
+#[test]
+fn footprint_polar_and_png_plots_are_drawn_from_a_scenario() {
+    let d = dp_tests::scratch("plots-kinds");
+    let sc = storm_with(FOOTPRINT, 300.0, &d);
+    let (ok, out, err) = dp_tests::master(&["run", &sc, "--out", "out"], &d);
+    assert!(ok, "{out}{err}");
+    let fp = std::fs::read_to_string(d.join("out/footprint.svg")).unwrap();
+    let t = texts(&fp);
+    let has = |s: &str| t.iter().any(|x| x == s);
+    // The verdict's own limit (6 % of 100 m), its source in the legend.
+    assert!(
+        has("radial error limit (6 % of plant.site.water_depth = 100)"),
+        "{t:?}"
+    );
+    assert!(
+        has("total motion") && has("low-frequency motion") && has("east [m]") && has("north [m]")
+    );
+    assert!(has("6"), "a tick at the limit's 6 m: {t:?}");
+    let wind = texts(&std::fs::read_to_string(d.join("out/wind.svg")).unwrap());
+    assert!(
+        wind.iter().any(|x| x == "radius [kt]") && wind.iter().any(|x| x == "150°"),
+        "{wind:?}"
+    );
+    // 45 kt mean wind, gusting: rings reach past 45 kt.
+    let rings: Vec<f64> = wind.iter().filter_map(|x| x.parse().ok()).collect();
+    assert!(
+        rings.iter().cloned().fold(0.0, f64::max) >= 45.0,
+        "{rings:?}"
+    );
+    for png in ["footprint.png", "power.png"] {
+        let b = std::fs::read(d.join("out").join(png)).unwrap();
+        assert_eq!(&b[1..4], b"PNG", "{png}");
+    }
+    let summary = std::fs::read_to_string(d.join("out/summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"ok\""), "{summary}");
+}
+
+#[test]
+fn plot_kinds_are_checked_before_the_run() {
+    let d = dp_tests::scratch("plots-checks");
+    for (plot, want) in [
+        (
+            "[[plot]]\nfile = \"f.svg\"\nkind = \"footprint\"\nchannels = [{ variable = \"plant.ship.north\" }]\n",
+            "channels come in pairs (north, east), 1 given",
+        ),
+        (
+            "[[plot]]\nfile = \"f.svg\"\nkind = \"footprint\"\nlimit = \"radial eror\"\nchannels = [{ variable = \"plant.ship.north\" }, { variable = \"plant.ship.east\" }]\n",
+            "limit \"radial eror\" is neither a verdict limit nor a value in a unit of plant.ship.east",
+        ),
+        (
+            "[[plot]]\nfile = \"f.svg\"\nkind = \"footprint\"\nlimit = \"6 s\"\nchannels = [{ variable = \"plant.ship.north\" }, { variable = \"plant.ship.east\" }]\n",
+            "limit \"6 s\"",
+        ),
+        (
+            "[[plot]]\nfile = \"f.svg\"\nlimit = \"6 m\"\nchannels = [{ variable = \"plant.ship.north\" }]\n",
+            "`limit` is for footprint and polar plots",
+        ),
+        (
+            "[[plot]]\nfile = \"f.svg\"\nkind = \"scatter\"\nchannels = [{ variable = \"plant.ship.north\" }]\n",
+            "unknown variant `scatter`",
+        ),
+    ] {
+        let sc = storm_with(plot, 10.0, &d);
+        let (ok, out, err) = dp_tests::master(&["run", &sc, "--out", "out"], &d);
+        assert!(!ok, "{plot}: must be refused");
+        assert!(err.contains(want), "{plot}: {out}{err}");
+        assert!(!d.join("out/results.csv").exists(), "refused before the run");
+    }
+}
