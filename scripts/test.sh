@@ -46,6 +46,9 @@ DP_CALL_SEQ_ROUNDS="${DP_CALL_SEQ_ROUNDS:-3}" DP_CYCLES="${DP_CYCLES:-200}" \
   valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
   "$bin" --test-threads=1
 
-echo "== Python tests (fmpy, libcosim, pythonfmu)"
+echo "== Python tests (fmpy, libcosim, pythonfmu; every documented command: test_docs.py)"
 export DP_MASTER="$PWD/target/release/dp-master"
 .venv/bin/python -m pytest -q tests/python
+
+echo "== a campaign on a one-node Slurm (docs/campaigns.md's job array and collect job)"
+scripts/slurm-test.sh

@@ -227,10 +227,10 @@ impl Campaign {
         )
         .map_err(|e| format!("{f}: {e}"))?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let scenario = Scenario::load(&dir.join(&t.scenario))?;
-        let out = out
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| dir.join(t.output.clone().unwrap_or_else(|| "campaign".into())));
+        let scenario = Scenario::load(&crate::util::normalize(&dir.join(&t.scenario)))?;
+        let out = out.map(Path::to_path_buf).unwrap_or_else(|| {
+            crate::util::normalize(&dir.join(t.output.clone().unwrap_or_else(|| "campaign".into())))
+        });
         // Grid: cartesian product in key order.
         let mut points: Vec<BTreeMap<String, String>> = vec![BTreeMap::new()];
         for (k, vs) in &t.grid {
