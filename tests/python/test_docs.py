@@ -1,9 +1,12 @@
 """Every command in README.md and docs/*.md runs as written (issue 12 item 14).
 
 The documents give commands in fenced blocks with a language:
-- ``sh``: run from the repository root with bash (``set -euo pipefail``),
-  after the ``export`` lines of the file's earlier sh blocks;
-- ``python``: run with this venv's Python from the repository root;
+- ``sh``: run with bash (``set -euo pipefail``) after the ``export`` lines
+  of the file's earlier sh blocks, from a fresh copy of the repository root
+  (symbolic links to every entry but ``out/``, so the outputs a document
+  writes land in a fresh ``out/`` and an earlier run's results never get in
+  the way, as on a clean clone);
+- ``python``: run with this venv's Python from the same folder;
 - ``toml``: parsed (a fragment of a scenario must be valid TOML);
 - ``text``: output shown, not run;
 - ``bash slurm-array`` / ``bash slurm-submit``: the cluster job, run by
@@ -74,6 +77,7 @@ def test_every_block_says_what_it_is():
 def env():
     e = dict(os.environ)
     e["PATH"] = f"{ROOT / '.venv' / 'bin'}:{e['PATH']}"
+    e.pop("CARGO_TARGET_DIR", None)
     e.pop("DP_MASTER", None)
     return e
 
@@ -108,8 +112,18 @@ def test_the_blocks_that_cannot_run_here_are_named():
     assert len(elsewhere) == 2, "the Slurm blocks scripts/slurm-test.sh runs"
 
 
+@pytest.fixture(scope="module")
+def clone(tmp_path_factory):
+    """The repository root as a clean clone sees it: every entry but out/."""
+    d = tmp_path_factory.mktemp("docs-clone")
+    for e in ROOT.iterdir():
+        if e.name != "out":
+            (d / e.name).symlink_to(e)
+    return d
+
+
 @pytest.mark.parametrize("bid,path,line,kind,text,prelude", RUNNABLE, ids=[r[0] for r in RUNNABLE])
-def test_documented_block_runs(bid, path, line, kind, text, prelude):
+def test_documented_block_runs(bid, path, line, kind, text, prelude, clone):
     where = f"{path.relative_to(ROOT)}:{line}"
     if kind == "toml":
         tomllib.loads(text)
@@ -118,7 +132,7 @@ def test_documented_block_runs(bid, path, line, kind, text, prelude):
         cmd = ["bash", "-euo", "pipefail", "-c", prelude + "\n" + text]
     else:
         cmd = [sys.executable, "-c", text]
-    r = subprocess.run(cmd, cwd=ROOT, env=env(), capture_output=True, text=True, timeout=600)
+    r = subprocess.run(cmd, cwd=clone, env=env(), capture_output=True, text=True, timeout=600)
     out = r.stdout + r.stderr
     assert r.returncode == 0, f"{where}: exit {r.returncode}\n{text}\n--- output (tail):\n{out[-3000:]}"
     # A documented command prints what a person reads, not a flood
