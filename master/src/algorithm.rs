@@ -11,6 +11,14 @@
 //!    outputs, then all due slaves step t_m → t_m + ratio·base.
 //!    Gauss–Seidel: in the stated order, each due slave gets its inputs,
 //!    steps, and publishes at once, so later slaves see its new outputs.
+//!
+//! Observers see, never touch (libcosim's observer interface is the
+//! model): each says once which [`Signal`]s it reads; at each sampling
+//! tick the algorithm reads the union of them (one fmi2GetReal per slave
+//! for the Real ones) and hands every observer the values of its own
+//! signals, read-only. A slave in the middle of a longer step already holds
+//! the values of its step's end, so its signals keep their values from the
+//! sample at which its last step ended.
 
 use crate::fmi::CallError;
 use crate::slave::{Slave, Value, VarInfo};
@@ -68,11 +76,17 @@ pub struct System {
     pub connections: Vec<Connection>,
     /// Start values set before initialization.
     pub start_values: Vec<(usize, VarInfo, Value)>,
-    /// Per slave: whether its outputs are at the current sampling time
-    /// (its last step ended now). A slave in the middle of a longer step
-    /// already holds the values of its step's end; observers keep its
-    /// earlier values instead. Set by the algorithm before each sample.
-    pub fresh: Vec<bool>,
+}
+
+/// A signal an observer reads: slave index, variable, column name.
+#[derive(Clone, Debug)]
+pub struct Signal {
+    /// Slave index.
+    pub slave: usize,
+    /// Variable.
+    pub var: VarInfo,
+    /// Column name ("plant.ship.north", or "ship.north" for one FMU).
+    pub column: String,
 }
 
 /// The stepping parameters.
@@ -105,12 +119,109 @@ impl Stepping {
     }
 }
 
-/// What the system looks like to an observer at a sampling point.
+/// Watches a run: reads values, never sets or steps anything.
 pub trait Observer {
-    /// Called at each sampling tick (tick 0 after initialization, and the last tick).
-    fn sample(&mut self, tick: u64, t: f64, sys: &mut System) -> Result<(), String>;
+    /// The signals this observer reads, asked once before the run; the
+    /// values passed to [`Observer::sample`] are in this order.
+    fn signals(&self) -> Vec<Signal> {
+        Vec::new()
+    }
+    /// Called at each sampling tick (tick 0 after initialization, and the
+    /// last tick) with the values of its signals (Integers and Booleans as
+    /// numbers).
+    fn sample(&mut self, tick: u64, t: f64, values: &[f64]) -> Result<(), String>;
     /// Called once when the run ends, also after an error.
     fn finish(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Reads the observers' signals once per sampling tick.
+struct Sampler {
+    /// The union of the observers' signals (each variable once).
+    signals: Vec<Signal>,
+    /// Per observer, the index in `signals` of each of its signals.
+    of: Vec<Vec<usize>>,
+    /// Per slave: indices in `signals` of its Real signals and their value
+    /// references, read with one fmi2GetReal.
+    real: Vec<(Vec<usize>, Vec<u32>)>,
+    /// Indices of the other signals (read one by one).
+    other: Vec<usize>,
+    /// The latest values of `signals` (NaN: never read).
+    row: Vec<f64>,
+    /// Per observer, its values at this tick.
+    views: Vec<Vec<f64>>,
+    buf: Vec<f64>,
+}
+
+impl Sampler {
+    fn new(observers: &[&mut dyn Observer], slaves: usize) -> Sampler {
+        let mut signals: Vec<Signal> = Vec::new();
+        let mut of = Vec::new();
+        for o in observers {
+            let mine = o
+                .signals()
+                .into_iter()
+                .map(|s| {
+                    match signals.iter().position(|u| {
+                        u.slave == s.slave && u.var.vr == s.var.vr && u.var.ty == s.var.ty
+                    }) {
+                        Some(k) => k,
+                        None => {
+                            signals.push(s);
+                            signals.len() - 1
+                        }
+                    }
+                })
+                .collect::<Vec<_>>();
+            of.push(mine);
+        }
+        let mut real = vec![(Vec::new(), Vec::new()); slaves];
+        let mut other = Vec::new();
+        for (k, s) in signals.iter().enumerate() {
+            if s.var.ty == crate::fmi::VarType::Real {
+                real[s.slave].0.push(k);
+                real[s.slave].1.push(s.var.vr);
+            } else {
+                other.push(k);
+            }
+        }
+        let views = of.iter().map(|v| vec![f64::NAN; v.len()]).collect();
+        Sampler {
+            row: vec![f64::NAN; signals.len()],
+            signals,
+            of,
+            real,
+            other,
+            views,
+            buf: Vec::new(),
+        }
+    }
+
+    /// Read the signals of the slaves whose step ended now (`fresh`), and
+    /// of any other slave not read yet.
+    fn read(&mut self, sys: &mut System, fresh: impl Fn(usize) -> bool) -> Result<(), CallError> {
+        for (slave, (idx, vrs)) in self.real.iter().enumerate() {
+            if idx.is_empty() || !(fresh(slave) || idx.iter().any(|&k| self.row[k].is_nan())) {
+                continue;
+            }
+            self.buf.resize(vrs.len(), 0.0);
+            sys.slaves[slave].get_real(vrs, &mut self.buf)?;
+            for (&k, v) in idx.iter().zip(&self.buf) {
+                self.row[k] = *v;
+            }
+        }
+        for &k in &self.other {
+            let s = &self.signals[k];
+            if fresh(s.slave) || self.row[k].is_nan() {
+                self.row[k] = sys.slaves[s.slave].get_value(&s.var)?.as_f64();
+            }
+        }
+        for (view, idx) in self.views.iter_mut().zip(&self.of) {
+            for (x, &k) in view.iter_mut().zip(idx) {
+                *x = self.row[k];
+            }
+        }
         Ok(())
     }
 }
@@ -252,6 +363,7 @@ fn run_inner(
     for i in 0..n {
         publish(sys, &mut cache, i)?;
     }
+    let mut sampler = Sampler::new(observers, n);
     let mut ev = events.to_vec();
     ev.sort_by_key(|e| e.tick);
     let mut next_event = 0;
@@ -269,9 +381,9 @@ fn run_inner(
             }
         }
         if m % interval == 0 || m == st.ticks {
-            sys.fresh = (0..n).map(|i| m % st.ratios[i] == 0).collect();
-            for o in observers.iter_mut() {
-                o.sample(m, t, sys).map_err(RunError::Observer)?;
+            sampler.read(sys, |i| m % st.ratios[i] == 0)?;
+            for (o, v) in observers.iter_mut().zip(&sampler.views) {
+                o.sample(m, t, v).map_err(RunError::Observer)?;
             }
         }
         if m == st.ticks {
@@ -346,18 +458,139 @@ fn step(sys: &mut System, i: usize, t: f64, h: f64, outcome: &mut Outcome) -> Re
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::slave::MockSlave;
+    use crate::fmi::VarType;
 
-    struct Rec(Vec<(u64, f64, Vec<f64>)>);
-    impl Observer for Rec {
-        fn sample(&mut self, tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
-            let mut v = Vec::new();
-            for s in sys.slaves.iter_mut() {
-                let mut x = [0.0; 2];
-                s.get_real(&[1, 2], &mut x).map_err(|e| e.to_string())?;
-                v.extend_from_slice(&x);
+    /// A scripted slave for unit tests: its output `y` is `gain · u` of its
+    /// input `u` as sampled at the start of each step, plus the step count in
+    /// `n`; it records every call.
+    pub struct MockSlave {
+        name: String,
+        vars: Vec<VarInfo>,
+        /// Values by value reference: 0 = u (input), 1 = y (output), 2 = n (output), 3 = gain (parameter).
+        pub values: [f64; 4],
+        /// Calls as text, in order ("do_step 0 0.1", …).
+        pub calls: Vec<String>,
+        /// Fail with fmi2Error at this step count.
+        pub fail_at: Option<u64>,
+        in_init: bool,
+    }
+
+    impl MockSlave {
+        /// A mock with `y = gain · u`.
+        pub fn new(name: &str, gain: f64) -> MockSlave {
+            let v = |n: &str, vr: u32, c: &str, var: &str| VarInfo {
+                name: n.into(),
+                vr,
+                ty: VarType::Real,
+                causality: c.into(),
+                variability: var.into(),
+                unit: None,
+            };
+            MockSlave {
+                name: name.into(),
+                vars: vec![
+                    v("u", 0, "input", "continuous"),
+                    v("y", 1, "output", "continuous"),
+                    v("n", 2, "output", "discrete"),
+                    v("gain", 3, "parameter", "tunable"),
+                ],
+                values: [0.0, 0.0, 0.0, gain],
+                calls: vec![],
+                fail_at: None,
+                in_init: false,
             }
-            self.0.push((tick, t, v));
+        }
+    }
+
+    impl Slave for MockSlave {
+        fn name(&self) -> &str {
+            &self.name
+        }
+        fn variables(&self) -> &[VarInfo] {
+            &self.vars
+        }
+        fn setup(&mut self, start: f64, _stop: Option<f64>) -> Result<(), CallError> {
+            self.calls.push(format!("setup {start}"));
+            Ok(())
+        }
+        fn enter_init(&mut self) -> Result<(), CallError> {
+            self.calls.push("enter_init".into());
+            self.in_init = true;
+            self.values[1] = self.values[3] * self.values[0];
+            Ok(())
+        }
+        fn exit_init(&mut self) -> Result<(), CallError> {
+            self.calls.push("exit_init".into());
+            self.in_init = false;
+            self.values[1] = self.values[3] * self.values[0];
+            Ok(())
+        }
+        fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+            for (r, x) in vr.iter().zip(v) {
+                self.values[*r as usize] = *x;
+            }
+            Ok(())
+        }
+        fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+            for (r, x) in vr.iter().zip(v.iter_mut()) {
+                *x = self.values[*r as usize];
+            }
+            Ok(())
+        }
+        fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+            self.values[var.vr as usize] = v.as_f64();
+            if self.in_init {
+                // Outputs are calculated in initialization mode, as an FMU's are.
+                self.values[1] = self.values[3] * self.values[0];
+            }
+            Ok(())
+        }
+        fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+            Ok(Value::Real(self.values[var.vr as usize]))
+        }
+        fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+            self.calls.push(format!("do_step {t} {h}"));
+            if self.fail_at == Some(self.values[2] as u64) {
+                return Err(CallError {
+                    instance: self.name.clone(),
+                    call: "fmi2DoStep",
+                    status: "fmi2Error",
+                    code: 3,
+                    time: t,
+                    messages: vec!["mock failure".into()],
+                });
+            }
+            self.values[1] = self.values[3] * self.values[0];
+            self.values[2] += 1.0;
+            Ok(())
+        }
+        fn terminate(&mut self) -> Result<(), CallError> {
+            self.calls.push("terminate".into());
+            Ok(())
+        }
+    }
+
+    /// Records vr 1 and 2 of each of `n` mock slaves.
+    struct Rec(Vec<(u64, f64, Vec<f64>)>, usize);
+    impl Observer for Rec {
+        fn signals(&self) -> Vec<Signal> {
+            let m = MockSlave::new("m", 1.0);
+            (0..self.1)
+                .flat_map(|slave| {
+                    m.variables()
+                        .iter()
+                        .filter(|v| v.vr == 1 || v.vr == 2)
+                        .map(move |v| Signal {
+                            slave,
+                            var: v.clone(),
+                            column: format!("{slave}.{}", v.name),
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        }
+        fn sample(&mut self, tick: u64, t: f64, values: &[f64]) -> Result<(), String> {
+            self.0.push((tick, t, values.to_vec()));
             Ok(())
         }
     }
@@ -387,7 +620,6 @@ mod tests {
             slaves: vec![Box::new(a), Box::new(b)],
             connections: vec![c],
             start_values: vec![],
-            fresh: vec![],
         };
         let u = sys.slaves[0].variables()[0].clone();
         sys.start_values.push((0, u, Value::Real(1.0)));
@@ -424,7 +656,7 @@ mod tests {
                 ratios: vec![1, 1],
                 method,
             };
-            let mut rec = Rec(vec![]);
+            let mut rec = Rec(vec![], 2);
             run(&mut sys, &st, &[], &mut [&mut rec], 1).unwrap();
             assert_eq!(rec.0.len(), 4);
             assert_eq!(rec.0[3].2[2], want_b);
@@ -440,14 +672,14 @@ mod tests {
             var: u.clone(),
             value: Value::Real(10.0),
         }];
-        let mut rec = Rec(vec![]);
+        let mut rec = Rec(vec![], 2);
         run(&mut sys, &st, &ev, &mut [&mut rec], 1).unwrap();
         // tick 1: a steps with u = 10 → y_a = 20 at tick 2; b steps at tick 2 with 20 → 60 at tick 3.
         let yb: Vec<f64> = rec.0.iter().map(|r| r.2[2]).collect();
         assert_eq!(yb, vec![6.0, 6.0, 6.0, 60.0, 60.0]);
         let mut sys = chain();
         let st = stepping(0.0, 4, vec![1, 1], Method::GaussSeidel(vec![0, 1]));
-        let mut rec = Rec(vec![]);
+        let mut rec = Rec(vec![], 2);
         run(&mut sys, &st, &ev, &mut [&mut rec], 1).unwrap();
         let yb: Vec<f64> = rec.0.iter().map(|r| r.2[2]).collect();
         assert_eq!(yb, vec![6.0, 6.0, 60.0, 60.0, 60.0]);
@@ -457,7 +689,7 @@ mod tests {
     fn multi_rate_steps_slow_slaves_at_their_ratio() {
         let mut sys = chain();
         let st = stepping(1.0, 10, vec![1, 5], Method::Jacobi);
-        let mut rec = Rec(vec![]);
+        let mut rec = Rec(vec![], 2);
         run(&mut sys, &st, &[], &mut [&mut rec], 5).unwrap();
         // b stepped twice (ticks 0 and 5) with h = 0.5, a ten times.
         let last = &rec.0.last().unwrap().2;
@@ -477,7 +709,7 @@ mod tests {
         b.fail_at = Some(2);
         sys.slaves[1] = Box::new(b);
         let st = stepping(0.0, 10, vec![1, 1], Method::Jacobi);
-        let mut rec = Rec(vec![]);
+        let mut rec = Rec(vec![], 2);
         let e = run(&mut sys, &st, &[], &mut [&mut rec], 1).unwrap_err();
         let msg = e.to_string();
         assert!(
@@ -485,5 +717,119 @@ mod tests {
             "{msg}"
         );
         assert_eq!(rec.0.len(), 3, "samples up to the last good step are kept");
+    }
+
+    /// Several observers of the same variables: the algorithm reads them
+    /// once per sample, one fmi2GetReal per slave, and hands each observer
+    /// its own signals in its own order.
+    #[test]
+    fn observers_share_one_read_per_slave_and_sample() {
+        struct Calls(std::sync::Arc<std::sync::Mutex<Vec<String>>>, MockSlave);
+        impl Slave for Calls {
+            fn name(&self) -> &str {
+                self.1.name()
+            }
+            fn variables(&self) -> &[VarInfo] {
+                self.1.variables()
+            }
+            fn setup(&mut self, s: f64, e: Option<f64>) -> Result<(), CallError> {
+                self.1.setup(s, e)
+            }
+            fn enter_init(&mut self) -> Result<(), CallError> {
+                self.1.enter_init()
+            }
+            fn exit_init(&mut self) -> Result<(), CallError> {
+                self.1.exit_init()
+            }
+            fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+                self.1.set_real(vr, v)
+            }
+            fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+                self.0.lock().unwrap().push(format!("get_real {vr:?}"));
+                self.1.get_real(vr, v)
+            }
+            fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+                self.1.set_value(var, v)
+            }
+            fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+                self.0.lock().unwrap().push(format!("get_value {}", var.vr));
+                self.1.get_value(var)
+            }
+            fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+                self.1.do_step(t, h)
+            }
+            fn terminate(&mut self) -> Result<(), CallError> {
+                self.1.terminate()
+            }
+        }
+        let log = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let a = MockSlave::new("a", 2.0);
+        let u = a.variables()[0].clone();
+        let mut sys = System {
+            slaves: vec![Box::new(Calls(log.clone(), a))],
+            connections: vec![],
+            start_values: vec![(0, u, Value::Real(1.0))],
+        };
+        struct Obs(Vec<u32>, Vec<Vec<f64>>);
+        impl Observer for Obs {
+            fn signals(&self) -> Vec<Signal> {
+                let m = MockSlave::new("m", 1.0);
+                self.0
+                    .iter()
+                    .map(|&vr| Signal {
+                        slave: 0,
+                        var: m.variables()[vr as usize].clone(),
+                        column: vr.to_string(),
+                    })
+                    .collect()
+            }
+            fn sample(&mut self, _tick: u64, _t: f64, values: &[f64]) -> Result<(), String> {
+                self.1.push(values.to_vec());
+                Ok(())
+            }
+        }
+        let (mut o1, mut o2) = (Obs(vec![1, 2], vec![]), Obs(vec![2, 1, 1], vec![]));
+        let st = stepping(0.0, 3, vec![1], Method::Jacobi);
+        run(&mut sys, &st, &[], &mut [&mut o1, &mut o2], 1).unwrap();
+        let reads: Vec<String> = log
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|c| c.starts_with("get_real [1, 2]"))
+            .cloned()
+            .collect();
+        assert_eq!(
+            reads.len(),
+            4,
+            "one read per sample (ticks 0..=3): {reads:?}"
+        );
+        assert_eq!(o1.1.len(), 4);
+        for (a, b) in o1.1.iter().zip(&o2.1) {
+            assert_eq!(
+                vec![a[1], a[0], a[0]],
+                *b,
+                "each observer gets its own order"
+            );
+        }
+        assert_eq!(o1.1[3], vec![2.0, 3.0], "y = 2u, three steps");
+    }
+
+    /// A slave in the middle of a longer step already holds its step's end;
+    /// observers keep the values of the sample at which its step ended.
+    #[test]
+    fn a_slow_slaves_values_are_held_between_its_steps() {
+        let mut sys = chain();
+        let st = stepping(0.0, 10, vec![1, 5], Method::Jacobi);
+        let mut rec = Rec(vec![], 2);
+        run(&mut sys, &st, &[], &mut [&mut rec], 1).unwrap();
+        // b's step count (vr 2): 0 at ticks 0..4, 1 at 5..9, 2 at 10;
+        // unheld, ticks 1..4 would already show 1 (its step to tick 5).
+        let nb: Vec<f64> = rec.0.iter().map(|r| r.2[3]).collect();
+        assert_eq!(
+            nb,
+            vec![0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0]
+        );
+        let na: Vec<f64> = rec.0.iter().map(|r| r.2[1]).collect();
+        assert_eq!(na, (0..=10).map(|k| k as f64).collect::<Vec<_>>());
     }
 }

@@ -2,66 +2,12 @@
 //! interrupted run leaves a valid file), and running statistics for the
 //! JSON summary.
 
-use crate::algorithm::{Observer, System};
-use crate::slave::VarInfo;
+use crate::algorithm::Observer;
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// A recorded signal: slave index, variable, column name.
-#[derive(Clone, Debug)]
-pub struct Signal {
-    /// Slave index.
-    pub slave: usize,
-    /// Variable.
-    pub var: VarInfo,
-    /// Column name ("plant.ship.north", or "ship.north" for one FMU).
-    pub column: String,
-}
-
-/// Read the signals into `row`, keeping the previous value of slaves that
-/// are in the middle of a step (their outputs belong to its end).
-pub fn read(sys: &mut System, signals: &[Signal], row: &mut Vec<f64>) -> Result<(), String> {
-    row.resize(signals.len(), f64::NAN);
-    // The Real signals of each slave whose step just ended in one
-    // fmi2GetReal call (the value references in the recorded order).
-    let mut done = vec![false; signals.len()];
-    for slave in 0..sys.slaves.len() {
-        if !sys.fresh.get(slave).copied().unwrap_or(true) {
-            continue;
-        }
-        let idx: Vec<usize> = signals
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| s.slave == slave && s.var.ty == crate::fmi::md::VarType::Real)
-            .map(|(k, _)| k)
-            .collect();
-        if idx.is_empty() {
-            continue;
-        }
-        let vrs: Vec<u32> = idx.iter().map(|&k| signals[k].var.vr).collect();
-        let mut vals = vec![0.0; vrs.len()];
-        sys.slaves[slave]
-            .get_real(&vrs, &mut vals)
-            .map_err(|e| e.to_string())?;
-        for (&k, v) in idx.iter().zip(vals) {
-            row[k] = v;
-            done[k] = true;
-        }
-    }
-    for (k, s) in signals.iter().enumerate() {
-        if done[k] {
-            continue;
-        }
-        if sys.fresh.get(s.slave).copied().unwrap_or(true) || row[k].is_nan() {
-            let v = sys.slaves[s.slave]
-                .get_value(&s.var)
-                .map_err(|e| e.to_string())?;
-            row[k] = v.as_f64();
-        }
-    }
-    Ok(())
-}
+pub use crate::algorithm::Signal;
 
 /// Writes `time` and the signals to a CSV file as the run goes.
 pub struct CsvRecorder {
@@ -73,7 +19,6 @@ pub struct CsvRecorder {
     good_len: u64,
     line: String,
     signals: Vec<Signal>,
-    row: Vec<f64>,
     /// Statistics of every signal over the recorded samples.
     pub stats: Vec<Stats>,
     /// Samples written.
@@ -104,7 +49,6 @@ impl CsvRecorder {
             out: f,
             good_len: 0,
             signals,
-            row: Vec::new(),
             stats,
             rows: 0,
             line: String::new(),
@@ -140,15 +84,17 @@ impl CsvRecorder {
 }
 
 impl Observer for CsvRecorder {
-    fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
-        read(sys, &self.signals, &mut self.row)?;
+    fn signals(&self) -> Vec<Signal> {
+        self.signals.clone()
+    }
+    fn sample(&mut self, _tick: u64, t: f64, values: &[f64]) -> Result<(), String> {
         let mut line = std::mem::take(&mut self.line);
         line.clear();
         // Shortest round-trip form (ryu), with an exponent where that is
         // shorter: 7e-331 stays short, and every reader gets the same bits.
         let mut b = ryu::Buffer::new();
         line.push_str(b.format(t));
-        for x in &self.row {
+        for x in values {
             line.push(',');
             line.push_str(b.format(*x));
         }
@@ -156,7 +102,7 @@ impl Observer for CsvRecorder {
         let r = self.write_line(&line);
         self.line = line;
         r?;
-        for (x, st) in self.row.iter().zip(self.stats.iter_mut()) {
+        for (x, st) in values.iter().zip(self.stats.iter_mut()) {
             st.add(*x);
         }
         self.rows += 1;

@@ -2,7 +2,7 @@
 //! `summary.json` and the plots. Results up to the last good step are on
 //! disk whatever happens.
 
-use crate::algorithm::{run, Observer, Outcome, RunError, System};
+use crate::algorithm::{run, Observer, Outcome, RunError};
 use crate::plot::Channel;
 use crate::record::{CsvRecorder, SignalSummary};
 use crate::scenario::{build, Scenario, Stat, ValueSpec};
@@ -318,7 +318,7 @@ impl Progress {
 }
 
 impl Observer for Progress {
-    fn sample(&mut self, tick: u64, t: f64, _sys: &mut System) -> Result<(), String> {
+    fn sample(&mut self, tick: u64, t: f64, _values: &[f64]) -> Result<(), String> {
         if let Some(b) = &self.bar {
             b.set_position(tick);
             b.set_message(format!("{t:.0}"));
@@ -439,7 +439,6 @@ impl Acc {
 /// decimated.
 struct Keep {
     signals: Vec<crate::record::Signal>,
-    row: Vec<f64>,
     /// Per headline, the index of its signal in `signals`.
     head: Vec<usize>,
     acc: Vec<Acc>,
@@ -455,18 +454,20 @@ struct Keep {
 }
 
 impl Observer for Keep {
-    fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
-        crate::record::read(sys, &self.signals, &mut self.row)?;
+    fn signals(&self) -> Vec<crate::record::Signal> {
+        self.signals.clone()
+    }
+    fn sample(&mut self, _tick: u64, t: f64, row: &[f64]) -> Result<(), String> {
         if crate::verdict::in_window(t, self.from) {
             for (a, &c) in self.acc.iter_mut().zip(&self.head) {
-                a.add(self.row[c]);
+                a.add(row[c]);
             }
         }
         self.plot_row.clear();
-        self.plot_row.extend(self.plot.iter().map(|&c| self.row[c]));
+        self.plot_row.extend(self.plot.iter().map(|&c| row[c]));
         self.series.push(t, &self.plot_row);
         for p in &mut self.pairs {
-            let q = (self.row[p.cols.0], self.row[p.cols.1]);
+            let q = (row[p.cols.0], row[p.cols.1]);
             p.push(q);
         }
         self.last_time = Some(t);
@@ -682,7 +683,6 @@ pub fn run_scenario(
     let mut csv = CsvRecorder::create(&csv_path, b.signals.clone())?;
     let mut keep = Keep {
         signals: kept.clone(),
-        row: vec![],
         acc: head_cols
             .iter()
             .map(|&c| Acc {

@@ -1053,7 +1053,6 @@ pub fn instantiate(sc: &Scenario, r: Resolved, fmus: Vec<Arc<Fmu>>) -> Result<Bu
             slaves,
             connections: r.connections,
             start_values: r.start_values,
-            fresh: vec![],
         },
         stepping: r.stepping,
         events: r.events,

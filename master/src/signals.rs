@@ -35,12 +35,7 @@ pub fn received() -> Option<&'static str> {
 pub struct Interrupt;
 
 impl crate::algorithm::Observer for Interrupt {
-    fn sample(
-        &mut self,
-        _tick: u64,
-        t: f64,
-        _sys: &mut crate::algorithm::System,
-    ) -> Result<(), String> {
+    fn sample(&mut self, _tick: u64, t: f64, _values: &[f64]) -> Result<(), String> {
         match received() {
             None => Ok(()),
             Some(s) => Err(format!("interrupted by {s} at t = {t} s")),

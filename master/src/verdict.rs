@@ -6,8 +6,8 @@
 //! and one that did not reach its stop time without either is
 //! "incomplete", never "pass".
 
-use crate::algorithm::{Observer, System};
-use crate::record::{read, Signal};
+use crate::algorithm::Observer;
+use crate::record::Signal;
 use crate::scenario::{Built, LimitSpec, Scenario, ValueSpec};
 use serde::{Deserialize, Serialize};
 
@@ -130,7 +130,6 @@ pub struct Judge {
     limits: Vec<Limit>,
     from: f64,
     signals: Vec<Signal>,
-    row: Vec<f64>,
     /// Per limit: resolved limit and lost bound (after the first sample).
     bounds: Vec<Option<(f64, Option<f64>, String)>>,
     largest: Vec<(f64, f64)>,
@@ -197,7 +196,6 @@ impl Judge {
             limits,
             from: statistics_from(sc, b)?,
             signals,
-            row: vec![],
             bounds: vec![None; n],
             largest: vec![(f64::NEG_INFINITY, f64::NAN); n],
             over: vec![0; n],
@@ -292,18 +290,20 @@ fn resolve_bound(b: Bound, of: Option<(f64, &str)>) -> (f64, String) {
 }
 
 impl Observer for Judge {
-    fn sample(&mut self, _tick: u64, t: f64, sys: &mut System) -> Result<(), String> {
-        read(sys, &self.signals, &mut self.row)?;
+    fn signals(&self) -> Vec<Signal> {
+        self.signals.clone()
+    }
+    fn sample(&mut self, _tick: u64, t: f64, row: &[f64]) -> Result<(), String> {
         let mut c = 0;
         let in_window = in_window(t, self.from);
         if in_window {
             self.n += 1;
         }
         for (k, l) in self.limits.iter().enumerate() {
-            let x = self.row[c];
+            let x = row[c];
             c += 1;
             let of = if l.of.is_some() {
-                let v = self.row[c];
+                let v = row[c];
                 c += 1;
                 Some(v)
             } else {

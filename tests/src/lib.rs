@@ -104,18 +104,15 @@ impl Series {
     }
 }
 
-struct Mem<'a>(&'a mut Series, Vec<dp_master::record::Signal>, Vec<f64>);
+struct Mem<'a>(&'a mut Series, Vec<dp_master::record::Signal>);
 
 impl dp_master::algorithm::Observer for Mem<'_> {
-    fn sample(
-        &mut self,
-        _tick: u64,
-        t: f64,
-        sys: &mut dp_master::algorithm::System,
-    ) -> Result<(), String> {
-        dp_master::record::read(sys, &self.1, &mut self.2)?;
+    fn signals(&self) -> Vec<dp_master::record::Signal> {
+        self.1.clone()
+    }
+    fn sample(&mut self, _tick: u64, t: f64, values: &[f64]) -> Result<(), String> {
         self.0.time.push(t);
-        for (k, x) in self.2.iter().enumerate() {
+        for (k, x) in values.iter().enumerate() {
             self.0.data[k].push(*x);
         }
         Ok(())
@@ -143,7 +140,7 @@ pub fn try_run_toml(toml: &str) -> Result<Series, String> {
         data: vec![vec![]; b.signals.len()],
     };
     let sig = b.signals.clone();
-    let mut m = Mem(&mut s, sig, vec![]);
+    let mut m = Mem(&mut s, sig);
     dp_master::algorithm::run(
         &mut b.system,
         &b.stepping,
