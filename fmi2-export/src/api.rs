@@ -92,12 +92,12 @@ fn null_arg<M: Model>(inst: &mut Instance<M>, call: &str) -> Status {
 }
 
 /// fmi2GetTypesPlatform.
-pub fn get_types_platform() -> *const fmi2Char {
+pub fn get_types_platform<M: Model>() -> *const fmi2Char {
     c"default".as_ptr()
 }
 
 /// fmi2GetVersion.
-pub fn get_version() -> *const fmi2Char {
+pub fn get_version<M: Model>() -> *const fmi2Char {
     c"2.0".as_ptr()
 }
 
@@ -626,4 +626,60 @@ pub unsafe fn get_string_status<M: Model>(
             "fmi2GetStringStatus: status kind {k} is not available (no step is ever pending)"
         )))
     })
+}
+
+/// fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative is false).
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    _u: *const fmi2ValueReference,
+    _nu: usize,
+    _z: *const fmi2ValueReference,
+    _nz: usize,
+    _du: *const fmi2Real,
+    _dz: *mut fmi2Real,
+) -> fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2GetDirectionalDerivative",
+        "providesDirectionalDerivative is false",
+    )
+}
+
+/// fmi2SetRealInputDerivatives: not supported (canInterpolateInputs is false).
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _n: usize,
+    _order: *const fmi2Integer,
+    _v: *const fmi2Real,
+) -> fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2SetRealInputDerivatives",
+        "canInterpolateInputs is false",
+    )
+}
+
+/// fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder is 0).
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _n: usize,
+    _order: *const fmi2Integer,
+    _v: *mut fmi2Real,
+) -> fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        "maxOutputDerivativeOrder is 0",
+    )
+}
+
+/// fmi2CancelStep: steps are never asynchronous.
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2CancelStep",
+        "steps are never asynchronous (canRunAsynchronuously is false)",
+    )
 }

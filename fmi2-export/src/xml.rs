@@ -317,6 +317,11 @@ pub fn check_table(info: &ModelInfo) -> Result<(), String> {
                 }
             }
             Causality::CalculatedParameter => {}
+            Causality::Independent => {
+                return Err(ctx(
+                    "a Co-Simulation FMU of this layer has no independent variable (time is the importer's)",
+                ))
+            }
         }
         if v.ty != VarType::Real && v.variability == Variability::Continuous {
             return Err(ctx("only Real variables can be continuous"));

@@ -441,7 +441,7 @@ fn run_inner(
 fn step(sys: &mut System, i: usize, t: f64, h: f64, outcome: &mut Outcome) -> Result<(), RunError> {
     match sys.slaves[i].do_step(t, h) {
         Ok(()) => Ok(()),
-        Err(e) if e.code == 2 && sys.slaves[i].terminated() => {
+        Err(e) if e.is(fmi2_sys::Status::Discard) && sys.slaves[i].terminated() => {
             if outcome.ended.is_none() {
                 outcome.ended = Some(Ended {
                     instance: sys.slaves[i].name().to_string(),
@@ -482,8 +482,8 @@ mod tests {
                 name: n.into(),
                 vr,
                 ty: VarType::Real,
-                causality: c.into(),
-                variability: var.into(),
+                causality: crate::fmi::Causality::parse(c).unwrap(),
+                variability: crate::fmi::Variability::parse(var).unwrap(),
                 unit: None,
             };
             MockSlave {
@@ -554,8 +554,7 @@ mod tests {
                 return Err(CallError {
                     instance: self.name.clone(),
                     call: "fmi2DoStep",
-                    status: "fmi2Error",
-                    code: 3,
+                    status: crate::fmi::Returned::Status(fmi2_sys::Status::Error),
                     time: t,
                     messages: vec!["mock failure".into()],
                 });

@@ -297,14 +297,14 @@ pub fn read(path: &Path) -> Result<SystemSpec, String> {
             values,
         });
     }
-    let causality = |sim: &str, var: &str| -> Result<String, String> {
+    let causality = |sim: &str, var: &str| -> Result<crate::fmi::Causality, String> {
         let m = models.get(sim).ok_or_else(|| {
             format!("{f}: connection names simulator {sim:?}, which is not in <Simulators>")
         })?;
         m.md.variables
             .iter()
             .find(|v| v.name == var)
-            .map(|v| v.causality.clone())
+            .map(|v| v.causality)
             .ok_or_else(|| {
                 format!(
                     "{f}: connection names {sim}.{var}: no such variable in {}",
@@ -316,8 +316,12 @@ pub fn read(path: &Path) -> Result<SystemSpec, String> {
     let orient =
         |a: (&str, &str), b: (&str, &str)| -> Result<(String, String, String, String), String> {
             let ca = causality(a.0, a.1)?;
-            let source = |c: &str| c == "output" || c == "calculatedParameter";
-            let (from, to) = if source(&ca) { (a, b) } else { (b, a) };
+            use crate::fmi::Causality as C;
+            let (from, to) = if matches!(ca, C::Output | C::CalculatedParameter) {
+                (a, b)
+            } else {
+                (b, a)
+            };
             Ok((from.0.into(), from.1.into(), to.0.into(), to.1.into()))
         };
     let mut connections = Vec::new();

@@ -100,7 +100,7 @@ pub fn provenance(b: &crate::scenario::Built) -> Provenance {
     for (i, f) in b.fmus.iter().enumerate() {
         for v in &f.md.variables {
             let key = format!("{}.{}", b.names[i], v.name);
-            if v.causality == "parameter" && !set.contains_key(&key) {
+            if v.causality == crate::fmi::Causality::Parameter && !set.contains_key(&key) {
                 if let Some(st) = &v.start {
                     defaults.insert(key, st.clone());
                 }

@@ -4,7 +4,7 @@
 //! closest names that exist.
 
 use crate::algorithm::{Connection, Event, Method, Stepping, System};
-use crate::fmi::{Fmu, VarType};
+use crate::fmi::{Causality, Fmu, VarType};
 use crate::record::Signal;
 use crate::slave::{FmuSlave, Slave, Value, VarInfo};
 pub use crate::spec::{InstanceSpec, SystemSpec, ValueSpec};
@@ -719,10 +719,10 @@ fn resolve_values(
     let mut start_values = Vec::new();
     for (k, v) in &all {
         let (i, var) = lookup(names, fmus, k)?;
-        if !matches!(var.causality.as_str(), "parameter" | "input") {
+        if !matches!(var.causality, Causality::Parameter | Causality::Input) {
             return Err(format!(
                 "{k} is {} variable; only parameters and inputs can be given values",
-                crate::util::with_article(&var.causality)
+                crate::util::with_article(var.causality.xml_name())
             ));
         }
         let val = to_value(v, &var, &fmus[i], k)?;
@@ -744,11 +744,11 @@ fn resolve_connections(
             "connection {}.{} -> {}.{}",
             names[a], av.name, names[b], bv.name
         );
-        if av.causality != "output" || bv.causality != "input" {
+        if av.causality != Causality::Output || bv.causality != Causality::Input {
             return Err(format!(
                 "{what} must go from an output to an input (it goes from {} to {})",
-                crate::util::with_article(&av.causality),
-                crate::util::with_article(&bv.causality)
+                crate::util::with_article(av.causality.xml_name()),
+                crate::util::with_article(bv.causality.xml_name())
             ));
         }
         let compatible = av.ty == bv.ty
@@ -800,7 +800,12 @@ fn resolve_connections(
         .collect();
     if sc.system.connect_by_name {
         for (b, fb) in fmus.iter().enumerate() {
-            for inp in fb.md.variables.iter().filter(|v| v.causality == "input") {
+            for inp in fb
+                .md
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Input)
+            {
                 if explicit.iter().any(|(t, n)| *t == b && *n == inp.name) {
                     continue;
                 }
@@ -810,7 +815,7 @@ fn resolve_connections(
                             && fmus[*a]
                                 .md
                                 .variable(&inp.name)
-                                .is_some_and(|v| v.causality == "output")
+                                .is_some_and(|v| v.causality == Causality::Output)
                     })
                     .collect();
                 if src.len() > 1 {
@@ -958,8 +963,9 @@ fn resolve_events(
             ));
         }
         let (i, var) = lookup(names, fmus, k).map_err(|e| format!("{ctx}: {e}"))?;
-        let tunable = var.causality == "input"
-            || (var.causality == "parameter" && var.variability == "tunable");
+        let tunable = var.causality == Causality::Input
+            || (var.causality == Causality::Parameter
+                && var.variability == crate::fmi::Variability::Tunable);
         if !tunable {
             return Err(format!(
                 "{ctx}: {k} is {} {}; only inputs and tunable parameters can change during a run",
@@ -1018,7 +1024,7 @@ fn resolve_signals(
                     .md
                     .variables
                     .iter()
-                    .filter(|v| v.causality == "output" && v.ty != VarType::String)
+                    .filter(|v| v.causality == Causality::Output && v.ty != VarType::String)
                 {
                     signals.push(Signal {
                         slave: i,

@@ -5,7 +5,7 @@
 //! step, continuous Real inputs interpolated linearly, others held).
 
 use crate::algorithm::{run_with, InputSource, System};
-use crate::fmi::{CallError, Fmu, VarType};
+use crate::fmi::{CallError, Causality, Fmu, VarType};
 use crate::record::{CsvRecorder, Signal};
 use crate::scenario::{
     instantiate, resolve, InstanceSpec, MethodSpec, RecordSpec, Scenario, SystemSpec, ValueSpec,
@@ -46,7 +46,12 @@ impl InputTable {
         }
         // fmpy's warning for an input the file does not give: it keeps
         // its start value.
-        for v in fmu.md.variables.iter().filter(|v| v.causality == "input") {
+        for v in fmu
+            .md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+        {
             if !headers[1..].contains(&v.name) {
                 eprintln!(
                     "warning: {f} has no column for the input {}; it keeps its start value",
@@ -63,13 +68,14 @@ impl InputTable {
                     fmu.md.closest_names(h, 4).join(", ")
                 )
             })?;
-            if v.causality != "input" {
+            if v.causality != Causality::Input {
                 return Err(format!(
                     "{f}: column {h:?} is a {} variable, not an input",
                     v.causality
                 ));
             }
-            let continuous = v.ty == VarType::Real && v.variability == "continuous";
+            let continuous =
+                v.ty == VarType::Real && v.variability == crate::fmi::Variability::Continuous;
             cols.push((VarInfo::from(v), Vec::new(), continuous));
         }
         let mut time = Vec::new();
@@ -189,7 +195,7 @@ pub fn simulate(fmu_path: &Path, o: &SimulateOptions) -> Result<u64, String> {
     let outputs: Vec<String> = if o.outputs.is_empty() {
         md.variables
             .iter()
-            .filter(|v| v.causality == "output" && v.ty != VarType::String)
+            .filter(|v| v.causality == Causality::Output && v.ty != VarType::String)
             .map(|v| format!("{name}.{}", v.name))
             .collect()
     } else {

@@ -39,9 +39,9 @@ pub struct VarInfo {
     /// Type.
     pub ty: VarType,
     /// causality.
-    pub causality: String,
+    pub causality: crate::fmi::Causality,
     /// variability.
-    pub variability: String,
+    pub variability: crate::fmi::Variability,
     /// Unit.
     pub unit: Option<String>,
 }
@@ -52,8 +52,8 @@ impl From<&ScalarVariable> for VarInfo {
             name: v.name.clone(),
             vr: v.vr,
             ty: v.ty,
-            causality: v.causality.clone(),
-            variability: v.variability.clone(),
+            causality: v.causality,
+            variability: v.variability,
             unit: v.unit.clone(),
         }
     }
@@ -141,7 +141,7 @@ impl FmuSlave {
     ) -> Result<(), CallError> {
         match self.inst.do_step(t, h) {
             Ok(()) => Ok(()),
-            Err(e) if e.code == 2 && depth < 8 => {
+            Err(e) if e.is(fmi2_sys::Status::Discard) && depth < 8 => {
                 let Some(s) = saved else { return Err(e) };
                 self.inst.set_state(s)?;
                 self.retries += 1;

@@ -26,7 +26,7 @@ fn illegal_call_sequences_give_error_and_a_log_line() {
     // DoStep before initialization.
     let mut i = f.instantiate("a", false).unwrap();
     let e = i.do_step(0.0, 0.1).unwrap_err();
-    assert_eq!(e.status, "fmi2Error");
+    assert!(e.is(fmi2_sys::Status::Error), "{e}");
     assert!(
         e.messages
             .iter()
@@ -161,7 +161,7 @@ fn a_panic_inside_the_model_becomes_fatal_and_the_host_survives() {
     i.do_step(0.0, 0.1).unwrap();
     i.do_step(0.1, 0.1).unwrap();
     let e = i.do_step(0.2, 0.1).unwrap_err();
-    assert_eq!(e.status, "fmi2Fatal");
+    assert!(e.is(fmi2_sys::Status::Fatal), "{e}");
     assert!(
         e.messages
             .iter()
@@ -171,7 +171,7 @@ fn a_panic_inside_the_model_becomes_fatal_and_the_host_survives() {
     );
     // Every later call refuses with fatal; the process is still here.
     let e = i.do_step(0.3, 0.1).unwrap_err();
-    assert_eq!(e.status, "fmi2Fatal");
+    assert!(e.is(fmi2_sys::Status::Fatal), "{e}");
     assert!(i.reset().is_err());
     // Other instances of the same binary are unaffected.
     let mut j = ready(&f, "q");

@@ -182,21 +182,23 @@ fn outputs_do_not_depend_directly_on_inputs() {
             "{id}: every output declares dependencies=\"\""
         );
         // Each input with two values inside its range.
-        let inputs: Vec<(u32, [f64; 2])> =
-            f.md.variables
-                .iter()
-                .filter(|v| v.causality == "input" && v.ty == VarType::Real)
-                .map(|v| {
-                    let (lo, hi) = (v.min.unwrap_or(-1.0), v.max.unwrap_or(1.0));
-                    (v.vr, [lo + 0.3 * (hi - lo), lo + 0.6 * (hi - lo)])
-                })
-                .collect();
-        let outputs: Vec<u32> =
-            f.md.variables
-                .iter()
-                .filter(|v| v.causality == "output" && v.ty == VarType::Real)
-                .map(|v| v.vr)
-                .collect();
+        let inputs: Vec<(u32, [f64; 2])> = f
+            .md
+            .variables
+            .iter()
+            .filter(|v| v.causality == dp_master::fmi::Causality::Input && v.ty == VarType::Real)
+            .map(|v| {
+                let (lo, hi) = (v.min.unwrap_or(-1.0), v.max.unwrap_or(1.0));
+                (v.vr, [lo + 0.3 * (hi - lo), lo + 0.6 * (hi - lo)])
+            })
+            .collect();
+        let outputs: Vec<u32> = f
+            .md
+            .variables
+            .iter()
+            .filter(|v| v.causality == dp_master::fmi::Causality::Output && v.ty == VarType::Real)
+            .map(|v| v.vr)
+            .collect();
         assert!(!inputs.is_empty() && !outputs.is_empty(), "{id}");
         let mut i = f.instantiate("dep", false).unwrap();
         i.setup_experiment(0.0, None).unwrap();

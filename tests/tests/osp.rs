@@ -173,7 +173,10 @@ fn each_fmu_ships_variable_groups_that_name_its_variables() {
                 );
             }
             assert!(
-                v.causality == "input" || v.causality == "output",
+                matches!(
+                    v.causality,
+                    dp_master::fmi::Causality::Input | dp_master::fmi::Causality::Output
+                ),
                 "{r}: causality {}",
                 v.causality
             );

@@ -2,6 +2,7 @@
 //! fmpy applies to causality, variability, initial, start values, units and
 //! ModelStructure.
 
+pub use fmi2_sys::{Causality, Initial, Variability};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -109,12 +110,12 @@ pub struct ScalarVariable {
     pub vr: u32,
     /// Type.
     pub ty: VarType,
-    /// causality attribute (default "local").
-    pub causality: String,
-    /// variability attribute (default "continuous").
-    pub variability: String,
+    /// causality attribute (default local).
+    pub causality: Causality,
+    /// variability attribute (default continuous).
+    pub variability: Variability,
     /// initial attribute, if given.
-    pub initial: Option<String>,
+    pub initial: Option<Initial>,
     /// start attribute, as text.
     pub start: Option<String>,
     /// unit attribute.
@@ -336,16 +337,33 @@ impl ModelDescription {
                 "Enumeration" => VarType::Enumeration,
                 t => return Err(err(format!("variable {name}: unknown type element <{t}>"))),
             };
+            let c = sv.attribute("causality").unwrap_or("local");
+            let causality = Causality::parse(c).ok_or_else(|| {
+                err(format!(
+                    "variable {name}: causality=\"{c}\" is not an FMI 2.0 causality"
+                ))
+            })?;
+            let var = sv.attribute("variability").unwrap_or("continuous");
+            let variability = Variability::parse(var).ok_or_else(|| {
+                err(format!(
+                    "variable {name}: variability=\"{var}\" is not an FMI 2.0 variability"
+                ))
+            })?;
+            let initial = match sv.attribute("initial") {
+                None => None,
+                Some(i) => Some(Initial::parse(i).ok_or_else(|| {
+                    err(format!(
+                        "variable {name}: initial=\"{i}\" is not exact, approx or calculated"
+                    ))
+                })?),
+            };
             let v = ScalarVariable {
                 name: name.clone(),
                 vr,
                 ty,
-                causality: sv.attribute("causality").unwrap_or("local").to_string(),
-                variability: sv
-                    .attribute("variability")
-                    .unwrap_or("continuous")
-                    .to_string(),
-                initial: sv.attribute("initial").map(str::to_string),
+                causality,
+                variability,
+                initial,
                 start: tn.attribute("start").map(str::to_string),
                 unit: tn.attribute("unit").map(str::to_string),
                 description: sv.attribute("description").unwrap_or("").to_string(),
@@ -372,7 +390,7 @@ impl ModelDescription {
                             variables.len()
                         )));
                     }
-                    if variables[i - 1].causality != "output" {
+                    if variables[i - 1].causality != Causality::Output {
                         return Err(err(format!(
                             "ModelStructure/Outputs: index {i} is {}, which is not an output",
                             variables[i - 1].name
@@ -382,7 +400,10 @@ impl ModelDescription {
                 }
             }
         }
-        let n_out = variables.iter().filter(|v| v.causality == "output").count();
+        let n_out = variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
         if outputs.len() != n_out {
             return Err(err(format!(
                 "ModelStructure/Outputs lists {} variables but there are {n_out} outputs",
@@ -448,23 +469,10 @@ impl ModelDescription {
 }
 
 fn check_variable(v: &ScalarVariable, units: &HashMap<String, UnitDef>) -> Result<(), String> {
-    let c = v.causality.as_str();
-    let var = v.variability.as_str();
-    if !matches!(
-        c,
-        "parameter" | "calculatedParameter" | "input" | "output" | "local" | "independent"
-    ) {
-        return Err(format!("causality=\"{c}\" is not an FMI 2.0 causality"));
-    }
-    if !matches!(
-        var,
-        "constant" | "fixed" | "tunable" | "discrete" | "continuous"
-    ) {
-        return Err(format!(
-            "variability=\"{var}\" is not an FMI 2.0 variability"
-        ));
-    }
-    if var == "continuous" && v.ty != VarType::Real {
+    use Causality as C;
+    use Variability as V;
+    let (c, var) = (v.causality, v.variability);
+    if var == V::Continuous && v.ty != VarType::Real {
         return Err(format!(
             "a {:?} variable cannot be continuous (variability defaults to continuous)",
             v.ty
@@ -473,47 +481,37 @@ fn check_variable(v: &ScalarVariable, units: &HashMap<String, UnitDef>) -> Resul
     // FMI 2.0 table of legal causality/variability combinations.
     let legal = matches!(
         (var, c),
-        ("constant", "output" | "local")
+        (V::Constant, C::Output | C::Local)
             | (
-                "fixed" | "tunable",
-                "parameter" | "calculatedParameter" | "local"
+                V::Fixed | V::Tunable,
+                C::Parameter | C::CalculatedParameter | C::Local
             )
-            | ("discrete" | "continuous", "input" | "output" | "local")
-            | ("continuous", "independent")
+            | (V::Discrete | V::Continuous, C::Input | C::Output | C::Local)
+            | (V::Continuous, C::Independent)
     );
     if !legal {
         return Err(format!(
             "causality=\"{c}\" with variability=\"{var}\" is not allowed in FMI 2.0"
         ));
     }
-    if let Some(i) = &v.initial {
-        if !matches!(i.as_str(), "exact" | "approx" | "calculated") {
-            return Err(format!(
-                "initial=\"{i}\" is not exact, approx or calculated"
-            ));
-        }
-        if matches!(c, "input" | "independent") {
-            return Err(format!("a {c} must not have an initial attribute"));
-        }
+    if v.initial.is_some() && matches!(c, C::Input | C::Independent) {
+        return Err(format!("a {c} must not have an initial attribute"));
     }
-    let initial = v.initial.clone().unwrap_or_else(|| {
-        match (c, var) {
-            ("parameter", _) | (_, "constant") => "exact",
-            ("calculatedParameter", _) => "calculated",
-            ("input", _) | ("independent", _) => "",
-            _ => "calculated",
-        }
-        .to_string()
+    // The default of `initial` (None: no initial, for inputs and time).
+    let initial = v.initial.or(match (c, var) {
+        (C::Parameter, _) | (_, V::Constant) => Some(Initial::Exact),
+        (C::Input | C::Independent, _) => None,
+        _ => Some(Initial::Calculated),
     });
-    let needs_start = matches!(c, "input" | "parameter")
-        || var == "constant"
-        || matches!(initial.as_str(), "exact" | "approx");
+    let needs_start = matches!(c, C::Input | C::Parameter)
+        || var == V::Constant
+        || matches!(initial, Some(Initial::Exact | Initial::Approx));
     if needs_start && v.start.is_none() {
         return Err(
             "a start value is required here (input, parameter, or initial exact/approx)".into(),
         );
     }
-    if initial == "calculated" && v.start.is_some() {
+    if initial == Some(Initial::Calculated) && v.start.is_some() {
         return Err("initial=\"calculated\" must not have a start value".into());
     }
     if let (Some(s), VarType::Real | VarType::Integer) = (&v.start, v.ty) {

@@ -4,7 +4,11 @@
 pub mod md;
 pub mod raw;
 
-pub use md::{check_xml_depth, MdError, ModelDescription, ScalarVariable, VarType, MAX_XML_DEPTH};
+pub use fmi2_sys::Status;
+pub use md::{
+    check_xml_depth, Causality, Initial, MdError, ModelDescription, ScalarVariable, VarType,
+    Variability, MAX_XML_DEPTH,
+};
 pub use raw::{Api, CallbackFunctions};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
@@ -43,14 +47,41 @@ pub struct CallError {
     pub instance: String,
     /// The FMI function.
     pub call: &'static str,
-    /// Status name.
-    pub status: &'static str,
-    /// Status code.
-    pub code: i32,
+    /// What it returned.
+    pub status: Returned,
     /// Communication time of the call.
     pub time: f64,
     /// Log messages the FMU gave with it.
     pub messages: Vec<String>,
+}
+
+impl CallError {
+    /// Whether the call returned this status.
+    pub fn is(&self, s: fmi2_sys::Status) -> bool {
+        self.status == Returned::Status(s)
+    }
+}
+
+/// What a failed FMI call returned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Returned {
+    /// A status other than fmi2OK and fmi2Warning (fmi2Error also for a
+    /// call the importer refused before it reached the FMU).
+    Status(fmi2_sys::Status),
+    /// fmi2Instantiate returned NULL.
+    Null,
+    /// A code FMI 2.0 does not define.
+    Undefined(i32),
+}
+
+impl std::fmt::Display for Returned {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Returned::Status(s) => f.write_str(s.name()),
+            Returned::Null => f.write_str("NULL"),
+            Returned::Undefined(c) => write!(f, "the undefined status code {c}"),
+        }
+    }
 }
 
 /// An unpacked FMU's description and platforms (see [`Fmu::inspect`]).
@@ -451,11 +482,11 @@ impl Fmu {
         let cname = CString::new(name).unwrap_or_default();
         let res = CString::new(self.resource_uri()).unwrap_or_default();
         let callbacks = Box::new(CallbackFunctions {
-            logger: dp_master_logger as *const c_void,
-            allocate: calloc_cb as *const c_void,
-            free: free_cb as *const c_void,
-            step_finished: std::ptr::null(),
-            env: Arc::as_ptr(&sink) as *mut c_void,
+            logger: Some(dp_master_logger),
+            allocateMemory: Some(calloc_cb),
+            freeMemory: Some(free_cb),
+            stepFinished: None,
+            componentEnvironment: Arc::as_ptr(&sink) as *mut c_void,
         });
         let c = unsafe {
             (self.api.instantiate)(
@@ -472,8 +503,7 @@ impl Fmu {
             return Err(CallError {
                 instance: name.into(),
                 call: "fmi2Instantiate",
-                status: "NULL",
-                code: 3,
+                status: Returned::Null,
                 time: 0.0,
                 messages: sink.take(),
             });
@@ -697,28 +727,23 @@ impl Instance {
         CallError {
             instance: self.name.clone(),
             call,
-            status: "fmi2Error",
-            code: 3,
+            status: Returned::Status(fmi2_sys::Status::Error),
             time: self.time,
             messages: vec![message],
         }
     }
 
     fn check(&self, call: &'static str, code: i32) -> Result<(), CallError> {
-        if code == 0 || code == 1 {
-            return Ok(());
-        }
+        use fmi2_sys::Status;
+        let status = match Status::from_code(code) {
+            Some(Status::Ok | Status::Warning) => return Ok(()),
+            Some(s) => Returned::Status(s),
+            None => Returned::Undefined(code),
+        };
         Err(CallError {
             instance: self.name.clone(),
             call,
-            status: match code {
-                2 => "fmi2Discard",
-                3 => "fmi2Error",
-                4 => "fmi2Fatal",
-                5 => "fmi2Pending",
-                _ => "unknown status",
-            },
-            code,
+            status,
             time: self.time,
             messages: self.sink.take(),
         })

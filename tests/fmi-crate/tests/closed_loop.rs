@@ -90,12 +90,12 @@ fn the_fmi_crate_runs_the_closed_loop_like_dp_master() {
                 .md
                 .variables
                 .iter()
-                .filter(|v| v.causality == "input")
+                .filter(|v| v.causality == dp_master::fmi::Causality::Input)
             {
                 if let Some(o) = sides[a]
                     .md
                     .variable(&v.name)
-                    .filter(|o| o.causality == "output")
+                    .filter(|o| o.causality == dp_master::fmi::Causality::Output)
                 {
                     conns.push((a, o.vr, b, v.vr));
                 }
