@@ -5,6 +5,7 @@
 
 pub mod algorithm;
 pub mod campaign;
+pub mod export;
 pub mod fmi;
 pub mod osp;
 pub mod plot;

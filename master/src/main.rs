@@ -304,11 +304,11 @@ fn real_main() -> Result<()> {
             }
         }
         Cmd::ExportSsp { scenario, output } => {
-            dp_master::ssp::export(&scenario, &output).map_err(anyhow::Error::msg)?;
+            dp_master::export::ssp(&scenario, &output).map_err(anyhow::Error::msg)?;
             println!("wrote {}", output.display());
         }
         Cmd::ExportOsp { scenario, output } => {
-            dp_master::osp::export(&scenario, &output).map_err(anyhow::Error::msg)?;
+            dp_master::export::osp(&scenario, &output).map_err(anyhow::Error::msg)?;
             println!("wrote {}", output.display());
         }
         Cmd::Info { fmu } => {

@@ -14,7 +14,7 @@
 //! `Functions`, `SignalConnection`s and `EccoConfiguration` (libcosim's
 //! functions and its adaptive algorithm) are refused with a message.
 //!
-//! Written by [`export`] (`dp-master export-osp`): the system of a scenario
+//! Written by [`crate::export::osp`] (`dp-master export-osp`): the system of a scenario
 //! with its start values in SI, every connection explicit, FMU sources
 //! relative to the file.
 
@@ -22,7 +22,7 @@ use crate::algorithm::Stepping;
 use crate::fmi::{Fmu, ModelDescription};
 use crate::slave::Value;
 use crate::spec::{InstanceSpec, SystemSpec, ValueSpec};
-use crate::ssp::{attr, child, children, esc, num, relative, resolve_source};
+use crate::ssp::{attr, child, children, esc, num, resolve_source};
 use std::collections::HashMap;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -468,60 +468,4 @@ pub fn write(
     let _ = writeln!(s, "    </Connections>");
     let _ = writeln!(s, "</OspSystemStructure>");
     s
-}
-
-/// Write the system of a scenario file as an OspSystemStructure.xml (FMU
-/// sources relative to it; start values in SI; every connection explicit).
-/// A connection that converts units is refused: OSP has no conversion.
-pub fn export(scenario: &Path, output: &Path) -> Result<(), String> {
-    let sc = crate::scenario::Scenario::load(scenario)?;
-    let b = crate::scenario::build(&sc, &[])?;
-    let dir = output
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut connections = Vec::new();
-    for k in &b.system.connections {
-        if let Some((a, c)) = k.convert {
-            return Err(format!(
-                "{}: connection {}.{} -> {}.{} converts units ({} -> {}: ×{a} + {c}); an OspSystemStructure has no unit conversion: connect variables of the same unit",
-                scenario.display(),
-                b.names[k.from],
-                k.from_var.name,
-                b.names[k.to],
-                k.to_var.name,
-                k.from_var.unit.as_deref().unwrap_or("-"),
-                k.to_var.unit.as_deref().unwrap_or("-"),
-            ));
-        }
-        connections.push((
-            b.names[k.from].clone(),
-            k.from_var.name.clone(),
-            b.names[k.to].clone(),
-            k.to_var.name.clone(),
-        ));
-    }
-    let instances: Vec<_> = sc
-        .system
-        .instances
-        .iter()
-        .enumerate()
-        .map(|(i, inst)| {
-            let values = b
-                .system
-                .start_values
-                .iter()
-                .filter(|(s, _, _)| *s == i)
-                .map(|(_, v, x)| (v.name.clone(), x.clone()))
-                .collect();
-            SimulatorOut {
-                name: inst.name.clone(),
-                source: relative(&inst.fmu, dir).display().to_string(),
-                step: inst.step,
-                values,
-            }
-        })
-        .collect();
-    let xml = write(&instances, &connections, &b.stepping);
-    std::fs::write(output, xml).map_err(|e| format!("{}: {e}", output.display()))
 }

@@ -8,7 +8,6 @@ use crate::algorithm::{Connection, Stepping};
 use crate::slave::{Value, VarInfo};
 use crate::spec::{InstanceSpec, SystemSpec, ValueSpec};
 use std::fmt::Write;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 pub(crate) fn child<'a>(n: roxmltree::Node<'a, 'a>, name: &str) -> Option<roxmltree::Node<'a, 'a>> {
@@ -372,83 +371,4 @@ pub fn relative(target: &Path, from: &Path) -> PathBuf {
         p.push(c);
     }
     p
-}
-
-/// Write the system of a scenario file as SSP: an `.ssd` (FMU sources
-/// relative to it) or an `.ssp` archive with the FMUs inside.
-pub fn export(scenario: &Path, output: &Path) -> Result<(), String> {
-    let sc = crate::scenario::Scenario::load(scenario)?;
-    let b = crate::scenario::build(&sc, &[])?;
-    let is_ssp = output.extension().and_then(|e| e.to_str()) == Some("ssp");
-    let dir = output
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    // Inside an .ssp each distinct FMU gets its own entry: the file name,
-    // made unique (name-2.fmu, ...) when different FMUs share one.
-    let mut entries: Vec<(PathBuf, String)> = Vec::new();
-    for inst in &sc.system.instances {
-        let key = std::fs::canonicalize(&inst.fmu).unwrap_or_else(|_| inst.fmu.clone());
-        if entries.iter().any(|(p, _)| *p == key) {
-            continue;
-        }
-        let file = inst.fmu.file_name().unwrap().to_string_lossy().to_string();
-        let (stem, ext) = file.rsplit_once('.').unwrap_or((file.as_str(), "fmu"));
-        let mut name = file.clone();
-        let mut k = 2;
-        while entries.iter().any(|(_, n)| *n == name) {
-            name = format!("{stem}-{k}.{ext}");
-            k += 1;
-        }
-        entries.push((key, name));
-    }
-    let entry = |fmu: &Path| -> String {
-        let key = std::fs::canonicalize(fmu).unwrap_or_else(|_| fmu.to_path_buf());
-        entries
-            .iter()
-            .find(|(p, _)| *p == key)
-            .map(|(_, n)| n.clone())
-            .unwrap_or_default()
-    };
-    let mut comps = Vec::new();
-    for (i, inst) in sc.system.instances.iter().enumerate() {
-        let source = if is_ssp {
-            format!("resources/{}", entry(&inst.fmu))
-        } else {
-            relative(&inst.fmu, dir).display().to_string()
-        };
-        let values = b
-            .system
-            .start_values
-            .iter()
-            .filter(|(s, _, _)| *s == i)
-            .map(|(_, v, x)| (v.clone(), x.clone()))
-            .collect();
-        comps.push(ComponentOut {
-            name: inst.name.clone(),
-            source,
-            step: inst.step,
-            values,
-        });
-    }
-    let xml = write(&sc.system.name, &comps, &b.system.connections, &b.stepping);
-    if is_ssp {
-        let o_ = output.display().to_string();
-        let zerr = |e: zip::result::ZipError| format!("{o_}: {e}");
-        let ierr = |e: std::io::Error| format!("{o_}: {e}");
-        let f = std::fs::File::create(output).map_err(ierr)?;
-        let mut z = zip::ZipWriter::new(f);
-        let o = zip::write::SimpleFileOptions::default();
-        z.start_file("SystemStructure.ssd", o).map_err(zerr)?;
-        z.write_all(xml.as_bytes()).map_err(ierr)?;
-        for (path, name) in &entries {
-            z.start_file(format!("resources/{name}"), o).map_err(zerr)?;
-            let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            z.write_all(&bytes).map_err(ierr)?;
-        }
-        z.finish().map_err(zerr)?;
-    } else {
-        std::fs::write(output, xml).map_err(|e| format!("{}: {e}", output.display()))?;
-    }
-    Ok(())
 }
