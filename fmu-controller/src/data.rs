@@ -8,7 +8,7 @@ use std::path::Path;
 /// A filter as the data file gives it.
 #[derive(Clone, Debug, Deserialize)]
 pub struct FilterSpec {
-    /// K_f.
+    /// K_f: the filter's gain (paper section 2.3).
     pub gain: f64,
     /// Zeros z_k.
     pub zeros: Vec<C>,
@@ -29,11 +29,11 @@ pub struct WindLoads {
     pub length: f64,
     /// Angle the wind comes from off the bow, deg, 0..180.
     pub gamma_deg: Vec<f64>,
-    /// Coefficients.
+    /// Surge force coefficient C_X at each angle (force = ½ρ_a V² A_T C_X).
     pub cx: Vec<f64>,
-    /// Coefficients.
+    /// Sway force coefficient C_Y at each angle (on A_L).
     pub cy: Vec<f64>,
-    /// Coefficients.
+    /// Yaw moment coefficient C_N at each angle (on A_L·L).
     pub cn: Vec<f64>,
 }
 
@@ -61,9 +61,9 @@ pub enum Group {
 /// A propulsor as the controller knows it.
 #[derive(Clone, Debug, Deserialize)]
 pub struct Unit {
-    /// Name.
+    /// Unit name as the plant names it (prop_1, bow_2, ...).
     pub name: String,
-    /// Group.
+    /// The allocation group it belongs to (propellers, bow or stern tunnels).
     pub group: Group,
     /// Position x, m.
     pub x: f64,

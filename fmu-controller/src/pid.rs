@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// Gains of one channel in one zone.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Gains {
-    /// K.
+    /// K: proportional gain, N per m (N·m per rad for the heading).
     pub k: f64,
     /// τ_i, s.
     pub ti: f64,

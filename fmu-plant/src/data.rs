@@ -137,7 +137,7 @@ pub enum Kind {
 pub struct Propulsor {
     /// Name: prop_1, prop_2, bow_1..3, stern_1..2.
     pub name: String,
-    /// Kind.
+    /// Main propeller (thrust along x) or tunnel thruster (along y).
     pub kind: Kind,
     /// Position from the CoG, m (x forward).
     pub x: f64,
@@ -199,7 +199,7 @@ pub struct Propulsion {
 /// A complete vessel data set.
 #[derive(Clone, Debug, Deserialize)]
 pub struct Vessel {
-    /// Name.
+    /// The data set's name, logged when it is read ("Pelican (IHC Gusto, 1972), drilling vessel").
     pub name: String,
     /// Rigid body.
     pub ship: Ship,

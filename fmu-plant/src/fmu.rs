@@ -3,8 +3,8 @@
 //! plain-Rust [`crate::plant`] model.
 
 use crate::data::Vessel;
-use crate::env::PeriodDef;
 use crate::plant::{self, Params, Plant, UNITS};
+use crate::weather::PeriodDef;
 use fmi2_export::{
     variables, Context, DefaultExperiment, Model, ModelError, ModelInfo, Values, Var,
     STANDARD_UNITS,
@@ -264,7 +264,7 @@ pub fn params(v: &Values) -> Result<Params, String> {
         wind_dir: v.get(V::WindDir),
         wind_dir_var: v.get(V::WindDirVar),
         wind_gusts: v.get_bool(V::WindGusts),
-        gust_spectrum: crate::env::GustSpectrum::parse(v.get_str(V::GustSpectrum))?,
+        gust_spectrum: crate::weather::GustSpectrum::parse(v.get_str(V::GustSpectrum))?,
         wind_height: v.get(V::WindHeight),
         water_depth: v.get(V::WaterDepth),
         transponder: [v.get(V::TransponderNorth), v.get(V::TransponderEast)],

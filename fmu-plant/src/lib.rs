@@ -6,9 +6,9 @@
 //! through the shared `fmi2-export` layer.
 
 pub mod data;
-pub mod env;
 pub mod fmu;
 pub mod plant;
+pub mod weather;
 
 pub use fmu::{model_info, PlantFmu};
 

@@ -5,7 +5,7 @@
 //! sensors. Plain Rust: no FMI here.
 
 use crate::data::{column, interp, Kind, Vessel};
-use crate::env::*;
+use crate::weather::*;
 use dp_math::{cmul, wrap};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

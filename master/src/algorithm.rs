@@ -53,7 +53,7 @@ pub struct Event {
     pub tick: u64,
     /// Slave index.
     pub slave: usize,
-    /// Variable.
+    /// The variable it sets.
     pub var: VarInfo,
     /// Value (SI).
     pub value: Value,
@@ -70,9 +70,9 @@ pub enum Method {
 
 /// The system: slaves, connections, start values.
 pub struct System {
-    /// Slaves.
+    /// The slaves, by index (scenario instance order).
     pub slaves: Vec<Box<dyn Slave>>,
-    /// Connections.
+    /// Output-to-input connections between them, exchanged by the algorithm.
     pub connections: Vec<Connection>,
     /// Start values set before initialization.
     pub start_values: Vec<(usize, VarInfo, Value)>,
@@ -83,7 +83,7 @@ pub struct System {
 pub struct Signal {
     /// Slave index.
     pub slave: usize,
-    /// Variable.
+    /// The variable read.
     pub var: VarInfo,
     /// Column name ("plant.ship.north", or "ship.north" for one FMU).
     pub column: String,

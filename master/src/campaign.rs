@@ -168,7 +168,7 @@ pub struct Campaign {
     pub scenario: Scenario,
     /// Output folder.
     pub out: PathBuf,
-    /// Cases.
+    /// Every case of the campaign, by index (grid × explicit cases × seeds).
     pub cases: Vec<Case>,
     /// Wall-clock limit of one case (`case_timeout`, s).
     pub case_timeout: Option<std::time::Duration>,

@@ -15,7 +15,7 @@ use std::path::Path;
 /// One channel of a stacked plot: label, display unit, samples (display
 /// units, one per time).
 pub struct Channel {
-    /// Label.
+    /// Label written beside the strip ("1 R").
     pub label: String,
     /// Display unit.
     pub unit: String,
@@ -29,7 +29,7 @@ pub struct Channel {
 pub struct Trace {
     /// Legend label.
     pub label: String,
-    /// Points.
+    /// The points, in the plot's units, in the order they are joined.
     pub points: Vec<(f64, f64)>,
 }
 
@@ -243,7 +243,7 @@ fn render_dyn(
 /// A north–east footprint: traces of (east, north) in metres, equal scales,
 /// the well-head at the origin and an optional limit circle.
 pub struct Footprint {
-    /// Title.
+    /// Title drawn above the plot.
     pub title: String,
     /// Traces (east, north), drawn in order (the first in the lightest line).
     pub traces: Vec<Trace>,

@@ -120,13 +120,13 @@ impl Observer for CsvRecorder {
 pub struct Stats {
     /// Signal name.
     pub name: String,
-    /// Samples.
+    /// Number of samples taken (NaN ones included).
     pub n: u64,
-    /// Minimum.
+    /// Smallest non-NaN sample so far (+∞ before the first; see [`Stats::summary`]).
     pub min: f64,
-    /// Maximum.
+    /// Largest non-NaN sample so far (−∞ before the first).
     pub max: f64,
-    /// Mean.
+    /// Running mean (Welford); NaN once a sample was NaN.
     pub mean: f64,
     #[serde(skip)]
     m2: f64,
@@ -152,16 +152,16 @@ pub fn map_f64_or_nan<'de, D: serde::Deserializer<'de>>(
 /// The summary of a signal as written to JSON.
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct SignalSummary {
-    /// Minimum.
+    /// Smallest recorded value, in the variable's SI unit (null: no samples).
     #[serde(deserialize_with = "f64_or_nan")]
     pub min: f64,
-    /// Maximum.
+    /// Largest recorded value, SI.
     #[serde(deserialize_with = "f64_or_nan")]
     pub max: f64,
-    /// Mean.
+    /// Mean over the recorded samples, SI.
     #[serde(deserialize_with = "f64_or_nan")]
     pub mean: f64,
-    /// Standard deviation.
+    /// Population standard deviation over the recorded samples, SI.
     #[serde(deserialize_with = "f64_or_nan")]
     pub std: f64,
     /// Significant double amplitude, 4σ.

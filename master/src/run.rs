@@ -75,9 +75,9 @@ pub struct FmuSource {
     pub instance: String,
     /// The FMU file (or folder) as given.
     pub file: String,
-    /// modelIdentifier.
+    /// The FMU's CoSimulation modelIdentifier (its binary's name).
     pub model_identifier: String,
-    /// GUID.
+    /// The model description's guid: which build of the model ran.
     pub guid: String,
     /// SHA-256 of the file (of a folder: its files), hex.
     pub sha256: String,

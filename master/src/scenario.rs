@@ -70,7 +70,7 @@ pub struct ChannelSpec {
 pub struct PlotSpec {
     /// File name in the output folder: `.svg` or `.png`.
     pub file: String,
-    /// Title.
+    /// Title drawn above the plot (default: the scenario's description).
     pub title: Option<String>,
     /// What kind of plot (default: stacked time histories).
     #[serde(default)]
@@ -220,7 +220,7 @@ pub struct Scenario {
     /// Every file the scenario was read from: the scenario itself and the
     /// SSP system file it names (the FMUs are in `system.instances`).
     pub sources: Vec<PathBuf>,
-    /// Description.
+    /// What the scenario is, in a sentence (the default plot title).
     pub description: String,
     /// The system.
     pub system: SystemSpec,
@@ -232,9 +232,9 @@ pub struct Scenario {
     pub values: Vec<(String, ValueSpec)>,
     /// Events (time, "instance.variable", value).
     pub events: Vec<(f64, String, ValueSpec)>,
-    /// Recording.
+    /// What results.csv records, and how often.
     pub record: RecordSpec,
-    /// Plots.
+    /// The plots drawn into the output folder after the run.
     pub plots: Vec<PlotSpec>,
     /// Headline figures.
     pub headlines: Vec<HeadlineSpec>,
@@ -480,9 +480,9 @@ impl Scenario {
 pub struct Built {
     /// The system.
     pub system: System,
-    /// Stepping.
+    /// Start, base step, ticks and each instance's step ratio.
     pub stepping: Stepping,
-    /// Events.
+    /// Timed value changes, resolved to ticks and value references.
     pub events: Vec<Event>,
     /// Recorded signals.
     pub signals: Vec<Signal>,
@@ -646,11 +646,11 @@ pub fn load_fmus(sc: &Scenario) -> Result<Vec<Arc<Fmu>>, String> {
 pub struct Resolved {
     /// Start values (instance, variable, value).
     pub start_values: Vec<(usize, VarInfo, Value)>,
-    /// Connections.
+    /// Output-to-input connections, checked for type and unit.
     pub connections: Vec<Connection>,
-    /// Stepping.
+    /// Start, base step, ticks and each instance's step ratio.
     pub stepping: Stepping,
-    /// Events.
+    /// Timed value changes, resolved to ticks and value references.
     pub events: Vec<Event>,
     /// Recorded signals.
     pub signals: Vec<Signal>,

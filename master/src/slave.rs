@@ -32,17 +32,17 @@ impl Value {
 /// A variable as a slave describes it.
 #[derive(Clone, Debug)]
 pub struct VarInfo {
-    /// Name.
+    /// Variable name in the model description ("ship.north").
     pub name: String,
     /// Value reference.
     pub vr: u32,
-    /// Type.
+    /// Base type (Real, Integer, Boolean, String; Enumeration as Integer).
     pub ty: VarType,
-    /// causality.
+    /// causality (input, output, parameter, ...).
     pub causality: crate::fmi::Causality,
-    /// variability.
+    /// variability (fixed, tunable, continuous, ...).
     pub variability: crate::fmi::Variability,
-    /// Unit.
+    /// The SI unit the value is in ("m/s"), if the model declares one.
     pub unit: Option<String>,
 }
 

@@ -86,7 +86,7 @@ pub fn parse_set(s: &str) -> Result<(String, ValueSpec), String> {
 /// An instance of the system description.
 #[derive(Clone, Debug)]
 pub struct InstanceSpec {
-    /// Name.
+    /// Instance name (no '.': variables are named "instance.variable").
     pub name: String,
     /// FMU path (resolved).
     pub fmu: PathBuf,
@@ -101,9 +101,9 @@ pub struct InstanceSpec {
 /// A system: instances, connections, base step and times.
 #[derive(Clone, Debug)]
 pub struct SystemSpec {
-    /// Name.
+    /// System name (from the file: TOML `name`, SSD system, OSP folder).
     pub name: String,
-    /// Instances.
+    /// The instances, in file order (their index is the slave index).
     pub instances: Vec<InstanceSpec>,
     /// Connections (from instance, variable; to instance, variable).
     pub connections: Vec<(String, String, String, String)>,

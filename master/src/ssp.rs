@@ -241,7 +241,7 @@ fn type_el(v: &VarInfo) -> &'static str {
 /// One component to write: name, FMU source as written, step multiple,
 /// parameter values (SI) and the connectors it needs.
 pub struct ComponentOut {
-    /// Name.
+    /// Component (instance) name.
     pub name: String,
     /// `source` attribute (a path relative to the .ssd).
     pub source: String,

@@ -13,7 +13,7 @@
 //! low-frequency excursion.
 
 use dp_plant::data::{column, interp, Vessel};
-use dp_plant::env::{wave_number, IttcSpectrum, PeriodDef};
+use dp_plant::weather::{wave_number, IttcSpectrum, PeriodDef};
 
 /// A sea state and the current the encounter frequency sees.
 #[derive(Clone, Copy, Debug)]

@@ -258,7 +258,7 @@ fn slowly_varying_drift_in_a_narrow_band_sea() {
 
 #[test]
 fn wind_gusts_follow_the_spectrum() {
-    use dp_plant::env::GustSpectrum;
+    use dp_plant::weather::GustSpectrum;
     let u0 = 45.0 * 0.514_444_444_444_444_5;
     for (name, spec) in GustSpectrum::NAMES {
         let vals = format!("\"env.wind_speed\" = \"45 kt\"\n\"env.wind_gusts\" = true\n\"env.gust_spectrum\" = \"{name}\"\n\"env.wave_components\" = 10\n\"seed\" = 21");
@@ -267,7 +267,7 @@ fn wind_gusts_follow_the_spectrum() {
         let sigma = spec.band_variance(u0, 10.0).sqrt();
         // Share of the variance at periods above 5 minutes: NPD's long-period
         // energy, which Davenport and Harris lack.
-        let (lo, _) = dp_plant::env::GUST_BAND;
+        let (lo, _) = dp_plant::weather::GUST_BAND;
         let slow = {
             let (a, b, n) = (lo, 2.0 * std::f64::consts::PI / 300.0, 4000);
             (0..n)
@@ -314,7 +314,7 @@ fn wind_gusts_follow_the_spectrum() {
         }
     }
     // An unknown spectrum is refused at initialization, with the names.
-    let e = dp_plant::env::GustSpectrum::parse("karman").unwrap_err();
+    let e = dp_plant::weather::GustSpectrum::parse("karman").unwrap_err();
     assert!(e.contains("npd, davenport or harris"), "{e}");
 }
 

@@ -104,11 +104,11 @@ pub fn check_xml_depth(text: &str, max: usize) -> Result<(), String> {
 /// One scalar variable.
 #[derive(Clone, Debug)]
 pub struct ScalarVariable {
-    /// Name.
+    /// Variable name ("ship.north").
     pub name: String,
     /// Value reference.
     pub vr: u32,
-    /// Type.
+    /// Base type (the type element: Real, Integer, Boolean, String, Enumeration).
     pub ty: VarType,
     /// causality attribute (default local).
     pub causality: Causality,
@@ -154,17 +154,17 @@ pub struct ModelDescription {
     /// Other Co-Simulation capability flags that are true
     /// (needsExecutionTool, canInterpolateInputs, ...).
     pub capabilities: Vec<String>,
-    /// modelName.
+    /// modelName (also the name of its OspModelDescription file).
     pub model_name: String,
-    /// guid.
+    /// guid: fmi2Instantiate is called with it, so a binary of another build refuses.
     pub guid: String,
     /// CoSimulation/@modelIdentifier.
     pub model_identifier: String,
-    /// canGetAndSetFMUstate.
+    /// canGetAndSetFMUstate: the FMU can save and restore its state (rollback).
     pub can_get_and_set_fmu_state: bool,
-    /// canSerializeFMUstate.
+    /// canSerializeFMUstate: a saved state can be written as bytes.
     pub can_serialize_fmu_state: bool,
-    /// canHandleVariableCommunicationStepSize.
+    /// canHandleVariableCommunicationStepSize: steps of different length are allowed.
     pub can_handle_variable_step: bool,
     /// DefaultExperiment (start, stop, step) when given.
     pub default_start: Option<f64>,

@@ -21,7 +21,7 @@ pub enum LoadError {
     /// The archive or folder is unusable.
     #[error("{file}: {message}")]
     Archive {
-        /// File.
+        /// The FMU file or folder, as given.
         file: String,
         /// What is wrong.
         message: String,
@@ -598,9 +598,9 @@ pub struct LogSink {
 pub struct LogRecord {
     /// Status code given with it.
     pub status: i32,
-    /// Category.
+    /// The log category the FMU gave (logEvents, logStatusWarning, ...).
     pub category: String,
-    /// Text.
+    /// The message, formatted (the FMU's printf arguments applied).
     pub message: String,
 }
 

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 /// A Gaussian process realised as a sum of harmonics.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Harmonics {
-    /// Amplitudes.
+    /// Amplitude of each harmonic, in the unit of the process (m for waves, m/s for gusts).
     pub amp: Vec<f64>,
     /// Frequencies, rad/s.
     pub omega: Vec<f64>,
