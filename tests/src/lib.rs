@@ -198,3 +198,26 @@ pub fn sensor_inputs(o: &dp_plant::plant::Outputs) -> dp_controller::controller:
         reference: [0.0; 3],
     }
 }
+
+/// Assert that a failed FMI call logged a message holding every one of
+/// `parts` (the panic shows the call's error and all its messages).
+#[track_caller]
+pub fn assert_logged(e: &dp_master::fmi::CallError, parts: &[&str]) {
+    assert!(
+        e.messages
+            .iter()
+            .any(|m| parts.iter().all(|p| m.contains(p))),
+        "no message with all of {parts:?} in: {e}"
+    );
+}
+
+/// Assert that an instance's log has a record holding every one of `parts`.
+#[track_caller]
+pub fn assert_in_log(log: &[dp_master::fmi::LogRecord], parts: &[&str]) {
+    assert!(
+        log.iter()
+            .any(|r| parts.iter().all(|p| r.message.contains(p))),
+        "no log record with all of {parts:?} in: {:?}",
+        log.iter().map(|r| &r.message).collect::<Vec<_>>()
+    );
+}

@@ -65,7 +65,17 @@ fn impulse(num: &[f64], den: &[f64], n: usize) -> Vec<f64> {
 fn controller_alone(stop: f64, values: &str, events: &str, record: &[&str]) -> Series {
     let vars: Vec<String> = record.iter().map(|v| format!("\"c.{v}\"")).collect();
     run_toml(&format!(
-        "stop = {stop}\nbase_step = 0.5\n[[instance]]\nname = \"c\"\nfmu = \"{{controller}}\"\n[instance.values]\n{values}\n{events}\n[record]\nvariables = [{}]\n",
+        r#"stop = {stop}
+base_step = 0.5
+[[instance]]
+name = "c"
+fmu = "{{controller}}"
+[instance.values]
+{values}
+{events}
+[record]
+variables = [{}]
+"#,
         vars.join(", ")
     ))
 }
@@ -78,7 +88,9 @@ fn filter_and_pid_reproduce_the_z_transfer_functions() {
     let s = controller_alone(
         100.0,
         "\"ff.on\" = false\n\"zone.x_a\" = 1000.0\n\"zone.x_b\" = 2000.0\n\"sensor.pos_x\" = 0.001",
-        "[[event]]\ntime = 0.5\nset = { \"c.sensor.pos_x\" = 0.0 }",
+        r#"[[event]]
+time = 0.5
+set = { "c.sensor.pos_x" = 0.0 }"#,
         &["demand.fx"],
     );
     let d = ctrl_data();
@@ -134,8 +146,20 @@ fn zones_raise_the_gains_with_k_over_ti_constant_and_no_bump() {
     let s = controller_alone(
         300.0,
         "\"ff.on\" = false\n\"sensor.pos_x\" = -1.0",
-        "[[event]]\ntime = 100.0\nset = { \"c.sensor.pos_x\" = -3.0 }\n[[event]]\ntime = 200.0\nset = { \"c.sensor.pos_x\" = -8.0 }",
-        &["zone.x", "gain.x.k", "gain.x.ti", "gain.x.td", "demand.fx", "err.x_filt"],
+        r#"[[event]]
+time = 100.0
+set = { "c.sensor.pos_x" = -3.0 }
+[[event]]
+time = 200.0
+set = { "c.sensor.pos_x" = -8.0 }"#,
+        &[
+            "zone.x",
+            "gain.x.k",
+            "gain.x.ti",
+            "gain.x.td",
+            "demand.fx",
+            "err.x_filt",
+        ],
     );
     let at = |t: f64, c: &str| s.col(c)[(t / 0.5) as usize];
     assert_eq!(at(90.0, "c.zone.x"), 1.0);
@@ -185,7 +209,12 @@ fn zones_raise_the_gains_with_k_over_ti_constant_and_no_bump() {
         let r = controller_alone(
             300.0,
             &format!("\"ff.on\" = false\n\"sensor.pos_x\" = -1.0\n{stay}"),
-            "[[event]]\ntime = 100.0\nset = { \"c.sensor.pos_x\" = -3.0 }\n[[event]]\ntime = 200.0\nset = { \"c.sensor.pos_x\" = -8.0 }",
+            r#"[[event]]
+time = 100.0
+set = { "c.sensor.pos_x" = -3.0 }
+[[event]]
+time = 200.0
+set = { "c.sensor.pos_x" = -8.0 }"#,
             &["demand.fx"],
         );
         let v = r.col("c.demand.fx");
@@ -225,8 +254,27 @@ fn zones_raise_the_gains_with_k_over_ti_constant_and_no_bump() {
 /// Closed loop of dp_plant and dp_controller at 0.5 s.
 fn closed(stop: f64, values: &str, events: &str, record: &[&str]) -> Series {
     run_toml(&format!(
-        "stop = {stop}\nbase_step = 0.5\nconnect_by_name = true\n[[instance]]\nname = \"plant\"\nfmu = \"{{plant}}\"\n[[instance]]\nname = \"controller\"\nfmu = \"{{controller}}\"\n[values]\n{values}\n{events}\n[record]\ninterval = 0.5\nvariables = [{}]\n",
-        record.iter().map(|v| format!("\"{v}\"")).collect::<Vec<_>>().join(", ")
+        r#"stop = {stop}
+base_step = 0.5
+connect_by_name = true
+[[instance]]
+name = "plant"
+fmu = "{{plant}}"
+[[instance]]
+name = "controller"
+fmu = "{{controller}}"
+[values]
+{values}
+{events}
+[record]
+interval = 0.5
+variables = [{}]
+"#,
+        record
+            .iter()
+            .map(|v| format!("\"{v}\""))
+            .collect::<Vec<_>>()
+            .join(", ")
     ))
 }
 
@@ -290,7 +338,9 @@ fn step_response(err: &[f64], time: &[f64], t0: f64, size: f64, band: f64) -> (f
 
 #[test]
 fn new_references_are_reached_without_instability() {
-    let ev = "[[event]]\ntime = 2400.0\nset = { \"controller.ref.north\" = \"10 m\" }";
+    let ev = r#"[[event]]
+time = 2400.0
+set = { "controller.ref.north" = "10 m" }"#;
     let s = closed(
         6000.0,
         CALM,
@@ -310,7 +360,9 @@ fn new_references_are_reached_without_instability() {
     let n = north[k..].iter().sum::<f64>() / (north.len() - k) as f64;
     assert!((n - 10.0).abs() < 0.2, "reached the new position: {n}");
     assert!(over < 0.5 && settle < 2400.0);
-    let ev = "[[event]]\ntime = 2400.0\nset = { \"controller.ref.heading\" = \"10 deg\" }";
+    let ev = r#"[[event]]
+time = 2400.0
+set = { "controller.ref.heading" = "10 deg" }"#;
     let s = closed(
         6000.0,
         CALM,

@@ -27,12 +27,7 @@ fn illegal_call_sequences_give_error_and_a_log_line() {
     let mut i = f.instantiate("a", false).unwrap();
     let e = i.do_step(0.0, 0.1).unwrap_err();
     assert!(e.is(fmi2_sys::Status::Error), "{e}");
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("illegal call fmi2DoStep in state Instantiated")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["illegal call fmi2DoStep in state Instantiated"]);
     // The instance is now in the error state and refuses to step even after a legal sequence.
     assert!(i.enter_initialization_mode().is_err());
     // fmi2Reset brings it back.
@@ -46,59 +41,29 @@ fn illegal_call_sequences_give_error_and_a_log_line() {
     let mut j = f.instantiate("b", false).unwrap();
     let mut x = [0.0];
     let e = j.get_real(&[vr(&f, "x")], &mut x).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("illegal call fmi2Get* in state Instantiated")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["illegal call fmi2Get* in state Instantiated"]);
 
     // Setting an output, setting a fixed parameter after initialization.
     let mut k = ready(&f, "c");
     let e = k.set_real(&[vr(&f, "x")], &[1.0]).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("cannot set x") && m.contains("computed by the model")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["cannot set x", "computed by the model"]);
     let mut k = ready(&f, "d");
     let e = k.set_real(&[vr(&f, "k")], &[2.0]).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("cannot set k") && m.contains("fixed")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["cannot set k", "fixed"]);
     // A tunable parameter may be set between steps.
     let mut k = ready(&f, "e");
     k.set_real(&[vr(&f, "c")], &[0.5]).unwrap();
     // A wrong type and an unknown value reference.
     let e = k.get_real(&[vr(&f, "steps")], &mut x).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("is the Integer variable steps, not a Real")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["is the Integer variable steps, not a Real"]);
     let mut k = ready(&f, "g");
     let e = k.get_real(&[9999], &mut x).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("value reference 9999 does not exist")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["value reference 9999 does not exist"]);
     // Terminate twice.
     let mut k = ready(&f, "h");
     k.terminate().unwrap();
     let e = k.terminate().unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("illegal call fmi2Terminate in state Terminated")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["illegal call fmi2Terminate in state Terminated"]);
     // NULL component: fmi2Error, no crash.
     let r = unsafe { (k.api().do_step)(std::ptr::null_mut(), 0.0, 0.1, 0) };
     assert_eq!(r, 3);
@@ -111,30 +76,18 @@ fn time_is_checked_against_the_communication_points() {
     i.do_step(0.0, 0.1).unwrap();
     // A communication point that does not continue where the last step ended.
     let e = i.do_step(0.3, 0.1).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("currentCommunicationPoint = 0.3 but the last step ended at 0.1")),
-        "{e}"
+    dp_tests::assert_logged(
+        &e,
+        &["currentCommunicationPoint = 0.3 but the last step ended at 0.1"],
     );
     // Step size zero / negative.
     let mut i = ready(&f, "t2");
     let e = i.do_step(0.0, 0.0).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("communicationStepSize = 0")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["communicationStepSize = 0"]);
     // Past the stop time (100 s).
     let mut i = ready(&f, "t3");
     let e = i.do_step(0.0, 100.5).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("would pass the stop time 100")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["would pass the stop time 100"]);
     // Accumulated float error in the importer's time is tolerated, and
     // internal time stays start + n·h: after 10⁴ steps of 0.01 it is exact.
     let mut i = ready(&f, "t4");
@@ -162,12 +115,9 @@ fn a_panic_inside_the_model_becomes_fatal_and_the_host_survives() {
     i.do_step(0.1, 0.1).unwrap();
     let e = i.do_step(0.2, 0.1).unwrap_err();
     assert!(e.is(fmi2_sys::Status::Fatal), "{e}");
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("panic inside fmi2DoStep")
-                && m.contains("test.panic_time = 0.25 reached")),
-        "{e}"
+    dp_tests::assert_logged(
+        &e,
+        &["panic inside fmi2DoStep", "test.panic_time = 0.25 reached"],
     );
     // Every later call refuses with fatal; the process is still here.
     let e = i.do_step(0.3, 0.1).unwrap_err();
@@ -249,12 +199,7 @@ fn fmu_state_round_trips_bit_exactly() {
             .deserialize_state(&[1, 2, 3])
             .err()
             .expect("garbage must be refused");
-        assert!(
-            e.messages
-                .iter()
-                .any(|m| m.contains("not a serialized state")),
-            "{e}"
-        );
+        dp_tests::assert_logged(&e, &["not a serialized state"]);
     }
 }
 
@@ -309,32 +254,17 @@ fn bad_parameter_values_are_refused_with_name_value_and_range() {
     let f = Fmu::load(fmu("dp_plant")).unwrap();
     let mut i = f.instantiate("v", false).unwrap();
     let e = i.set_real(&[vr(&f, "env.hs")], &[-1.0]).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("env.hs = -1 is outside the allowed range [0, 25] m")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["env.hs = -1 is outside the allowed range [0, 25] m"]);
     let mut i = f.instantiate("v2", false).unwrap();
     let e = i
         .set_real(&[vr(&f, "env.wind_speed")], &[f64::NAN])
         .unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("env.wind_speed = NaN is not a finite number")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["env.wind_speed = NaN is not a finite number"]);
     let mut i = f.instantiate("v3", false).unwrap();
     let e = i
         .set_real(&[vr(&f, "env.current_speed")], &[f64::INFINITY])
         .unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("env.current_speed = inf is not a finite number")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["env.current_speed = inf is not a finite number"]);
     // Cross-checks at the end of initialization: a sensor period that is not a multiple of the step.
     let mut i = f.instantiate("v4", false).unwrap();
     i.setup_experiment(0.0, None).unwrap();
@@ -343,11 +273,9 @@ fn bad_parameter_values_are_refused_with_name_value_and_range() {
     i.set_real(&[vr(&f, "sim.dt")], &[0.1]).unwrap();
     i.enter_initialization_mode().unwrap();
     let e = i.exit_initialization_mode().unwrap_err();
-    assert!(
-        e.messages.iter().any(|m| m.contains(
-            "sensor.acoustic_period = 0.55 s must be a whole multiple of sim.dt = 0.1 s"
-        )),
-        "{e}"
+    dp_tests::assert_logged(
+        &e,
+        &["sensor.acoustic_period = 0.55 s must be a whole multiple of sim.dt = 0.1 s"],
     );
     // A missing data file names the file.
     let mut i = f.instantiate("v5", false).unwrap();
@@ -356,11 +284,9 @@ fn bad_parameter_values_are_refused_with_name_value_and_range() {
         .unwrap();
     i.enter_initialization_mode().unwrap();
     let e = i.exit_initialization_mode().unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("vessels/nosuch/vessel.toml: cannot read the vessel data set")),
-        "{e}"
+    dp_tests::assert_logged(
+        &e,
+        &["vessels/nosuch/vessel.toml: cannot read the vessel data set"],
     );
 }
 
@@ -399,21 +325,11 @@ fn debug_logging_honours_categories() {
     assert!(i.take_log().is_empty());
     // An undeclared category is an error that names the declared ones.
     let e = i.set_debug_logging(true, &["logNoSuch"]).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("unknown log category \"logNoSuch\"") && m.contains("logEvents")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["unknown log category \"logNoSuch\"", "logEvents"]);
     // Errors are logged even with logging off.
     let mut j = f.instantiate("m", false).unwrap();
     let e = j.do_step(0.0, 0.1).unwrap_err();
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("illegal call fmi2DoStep")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["illegal call fmi2DoStep"]);
 }
 
 #[test]
@@ -660,11 +576,6 @@ fn structurally_invalid_serialized_state_is_refused() {
         .deserialize_state(&bad)
         .err()
         .expect("a state with one value too few must be refused");
-    assert!(
-        e.messages
-            .iter()
-            .any(|m| m.contains("cannot be used") && m.contains("variables")),
-        "{e}"
-    );
+    dp_tests::assert_logged(&e, &["cannot be used", "variables"]);
     i.free_state(s).unwrap();
 }

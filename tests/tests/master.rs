@@ -49,9 +49,18 @@ fn toml_and_ssp_give_identical_results() {
         let (ok, _, err) = master(&["export-ssp", sc.to_str().unwrap(), &ssp], &d);
         assert!(ok, "{err}");
         // The same run settings, the system from the SSP file.
-        let sc2 = write(&d, &format!("loop_{ext}.toml"), &format!(
-            "stop = 120.0\nsystem = \"{ssp}\"\n[record]\ninterval = 0.5\nvariables = [\"plant.ship.north\", \"plant.ship.east\", \"plant.ship.heading\", \"controller.demand.fy\", \"controller.cmd.pd_bow_1\"]\n"
-        ));
+        let sc2 = write(
+            &d,
+            &format!("loop_{ext}.toml"),
+            &format!(
+                r#"stop = 120.0
+system = "{ssp}"
+[record]
+interval = 0.5
+variables = ["plant.ship.north", "plant.ship.east", "plant.ship.heading", "controller.demand.fy", "controller.cmd.pd_bow_1"]
+"#
+            ),
+        );
         let out = format!("b_{ext}");
         let (ok, _, err) = master(&["run", sc2.to_str().unwrap(), "--out", &out], &d);
         assert!(ok, "{err}");
@@ -76,10 +85,24 @@ fn toml_and_ssp_give_identical_results() {
 #[test]
 fn multi_rate_and_integer_time_for_a_day() {
     let d = scratch("day");
-    let sc = write(&d, "day.toml", &format!(
-        "stop = 86400.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"c\" = 0.5\n[record]\ninterval = 3600.0\nvariables = [\"o.steps\"]\n",
-        fmu("oscillator").display()
-    ));
+    let sc = write(
+        &d,
+        "day.toml",
+        &format!(
+            r#"stop = 86400.0
+base_step = 0.1
+[[instance]]
+name = "o"
+fmu = "{}"
+[instance.values]
+"c" = 0.5
+[record]
+interval = 3600.0
+variables = ["o.steps"]
+"#,
+            fmu("oscillator").display()
+        ),
+    );
     let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "out"], &d);
     assert!(ok, "{err}");
     let (_, rows) = read_csv(&d.join("out/results.csv"));
@@ -166,7 +189,21 @@ fn bad_input_gives_clear_errors_and_keeps_results() {
     );
     // Unknown variable in a scenario, with the closest names.
     let osc = fmu("oscillator");
-    let sc = write(&d, "unknown.toml", &format!("stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"masss\" = 2.0\n", osc.display()));
+    let sc = write(
+        &d,
+        "unknown.toml",
+        &format!(
+            r#"stop = 1.0
+base_step = 0.1
+[[instance]]
+name = "o"
+fmu = "{}"
+[instance.values]
+"masss" = 2.0
+"#,
+            osc.display()
+        ),
+    );
     let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "u"], &d);
     assert!(!ok);
     assert!(
@@ -174,7 +211,21 @@ fn bad_input_gives_clear_errors_and_keeps_results() {
         "{err}"
     );
     // A unit that does not fit.
-    let sc = write(&d, "unit.toml", &format!("stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"x0\" = \"3 kt\"\n", osc.display()));
+    let sc = write(
+        &d,
+        "unit.toml",
+        &format!(
+            r#"stop = 1.0
+base_step = 0.1
+[[instance]]
+name = "o"
+fmu = "{}"
+[instance.values]
+"x0" = "3 kt"
+"#,
+            osc.display()
+        ),
+    );
     let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "u"], &d);
     assert!(!ok);
     assert!(
@@ -182,7 +233,23 @@ fn bad_input_gives_clear_errors_and_keeps_results() {
         "{err}"
     );
     // An FMU that returns fmi2Error mid-run: message names instance, call and time; results kept.
-    let sc = write(&d, "err.toml", &format!("stop = 10.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\n\"test.error_time\" = 5.0\n[record]\nvariables = [\"o.x\"]\n", osc.display()));
+    let sc = write(
+        &d,
+        "err.toml",
+        &format!(
+            r#"stop = 10.0
+base_step = 0.1
+[[instance]]
+name = "o"
+fmu = "{}"
+[instance.values]
+"test.error_time" = 5.0
+[record]
+variables = ["o.x"]
+"#,
+            osc.display()
+        ),
+    );
     let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "e"], &d);
     assert!(!ok);
     assert!(
@@ -224,7 +291,20 @@ fn discarded_steps_are_retried_from_the_saved_state() {
     let d = scratch("discard");
     let osc = fmu("oscillator");
     let mk = |rollback: bool| {
-        format!("stop = 2.0\nbase_step = 0.2\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\nrollback = {rollback}\n[instance.values]\n\"test.discard_step\" = 0.06\n[record]\nvariables = [\"o.x\", \"o.steps\"]\n", osc.display())
+        format!(
+            r#"stop = 2.0
+base_step = 0.2
+[[instance]]
+name = "o"
+fmu = "{}"
+rollback = {rollback}
+[instance.values]
+"test.discard_step" = 0.06
+[record]
+variables = ["o.x", "o.steps"]
+"#,
+            osc.display()
+        )
     };
     let sc = write(&d, "d.toml", &mk(true));
     let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "r"], &d);
@@ -233,7 +313,22 @@ fn discarded_steps_are_retried_from_the_saved_state() {
     // Each 0.2 s step was split into halves twice (0.05 s steps): 4 FMU steps per master step.
     assert_eq!(rows.last().unwrap()[2], 40.0);
     // The result equals a run at 0.05 s without discards.
-    let sc = write(&d, "ref.toml", &format!("stop = 2.0\nbase_step = 0.05\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[record]\ninterval = 0.2\nvariables = [\"o.x\"]\n", osc.display()));
+    let sc = write(
+        &d,
+        "ref.toml",
+        &format!(
+            r#"stop = 2.0
+base_step = 0.05
+[[instance]]
+name = "o"
+fmu = "{}"
+[record]
+interval = 0.2
+variables = ["o.x"]
+"#,
+            osc.display()
+        ),
+    );
     let (ok, _, err) = master(&["run", sc.to_str().unwrap(), "--out", "ref"], &d);
     assert!(ok, "{err}");
     let (_, refr) = read_csv(&d.join("ref/results.csv"));
@@ -251,11 +346,37 @@ fn discarded_steps_are_retried_from_the_saved_state() {
 fn campaigns_run_in_parallel_resume_and_split_across_machines() {
     let d = scratch("campaign");
     let osc = fmu("oscillator");
-    write(&d, "base.toml", &format!(
-        "stop = 5.0\nbase_step = 0.01\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[record]\ninterval = 0.1\nvariables = [\"o.x\", \"o.energy\"]\n[[headline]]\nname = \"max x\"\nvariable = \"o.x\"\nstat = \"max\"\n[[headline]]\nname = \"final energy std\"\nvariable = \"o.energy\"\nstat = \"std\"\n",
-        osc.display()
-    ));
-    let camp = "scenario = \"base.toml\"\noutput = \"c\"\nseed = 7\n[grid]\n\"o.c\" = [0.1, 0.5]\n\"o.x0\" = [\"1 m\", \"2 m\", \"300 cm\"]\n";
+    write(
+        &d,
+        "base.toml",
+        &format!(
+            r#"stop = 5.0
+base_step = 0.01
+[[instance]]
+name = "o"
+fmu = "{}"
+[record]
+interval = 0.1
+variables = ["o.x", "o.energy"]
+[[headline]]
+name = "max x"
+variable = "o.x"
+stat = "max"
+[[headline]]
+name = "final energy std"
+variable = "o.energy"
+stat = "std"
+"#,
+            osc.display()
+        ),
+    );
+    let camp = r#"scenario = "base.toml"
+output = "c"
+seed = 7
+[grid]
+"o.c" = [0.1, 0.5]
+"o.x0" = ["1 m", "2 m", "300 cm"]
+"#;
     write(&d, "camp.toml", camp);
     let (ok, out, err) = master(&["campaign", "run", "camp.toml", "--jobs", "2"], &d);
     assert!(ok, "{out}{err}");
@@ -332,7 +453,15 @@ fn campaigns_run_in_parallel_resume_and_split_across_machines() {
         table
     );
     // A failing case is reported and does not stop the others.
-    write(&d, "camp_fail.toml", "scenario = \"base.toml\"\noutput = \"cf\"\n[grid]\n\"o.test.error_time\" = [-1.0, 2.0, -1.0]\n");
+    write(
+        &d,
+        "camp_fail.toml",
+        r#"scenario = "base.toml"
+output = "cf"
+[grid]
+"o.test.error_time" = [-1.0, 2.0, -1.0]
+"#,
+    );
     let (ok, out, err) = master(&["campaign", "run", "camp_fail.toml"], &d);
     assert!(!ok, "a failed case makes the exit code non-zero");
     // Its own code, 4: not 1 (an error) nor 2 (a usage error, clap's).
@@ -359,7 +488,15 @@ fn campaigns_run_in_parallel_resume_and_split_across_machines() {
     assert_eq!(t.lines().filter(|l| l.contains(",ok,")).count(), 2, "{t}");
     assert!(t.contains("test.error_time = 2 reached"), "{t}");
     // A case whose FMU crashes the process (abort) is reported; the others finish.
-    write(&d, "camp_crash.toml", "scenario = \"base.toml\"\noutput = \"cc\"\n[grid]\n\"o.test.abort_time\" = [-1.0, 1.0, -1.0]\n");
+    write(
+        &d,
+        "camp_crash.toml",
+        r#"scenario = "base.toml"
+output = "cc"
+[grid]
+"o.test.abort_time" = [-1.0, 1.0, -1.0]
+"#,
+    );
     let (ok, out, err) = master(&["campaign", "run", "camp_crash.toml"], &d);
     assert!(!ok);
     assert!(

@@ -94,7 +94,12 @@ fn export_osp_writes_a_file_the_master_runs_bit_identically() {
     let sc = dir.join("over-osp.toml");
     std::fs::write(
         &sc,
-        format!("stop = 600.0\nsystem = \"OspSystemStructure.xml\"\n{verdict}\n{tail}"),
+        format!(
+            r#"stop = 600.0
+system = "OspSystemStructure.xml"
+{verdict}
+{tail}"#
+        ),
     )
     .unwrap();
     for (s, out) in [(sc.as_path(), "a"), (storm().as_path(), "b")] {

@@ -24,7 +24,26 @@ fn for_instance_p(values: &str, record: &[&str]) -> (String, Vec<String>) {
 fn plant(stop: f64, base: f64, values: &str, record: &[&str], interval: f64) -> dp_tests::Series {
     let (values, vars) = for_instance_p(values, record);
     run_toml(&format!(
-        "stop = {stop}\nbase_step = {base}\n[[instance]]\nname = \"p\"\nfmu = \"{{plant}}\"\n[instance.values]\n\"env.hs\" = 0.0\n\"env.wind_speed\" = 0.0\n\"env.current_speed\" = 0.0\n\"env.wind_gusts\" = false\n\"sensor.acoustic_noise\" = 0.0\n\"sensor.gyro_noise\" = 0.0\n\"sensor.wind_speed_noise\" = 0.0\n\"sensor.wind_dir_noise\" = 0.0\n[values]\n{values}\n[record]\ninterval = {interval}\nvariables = [{}]\n",
+        r#"stop = {stop}
+base_step = {base}
+[[instance]]
+name = "p"
+fmu = "{{plant}}"
+[instance.values]
+"env.hs" = 0.0
+"env.wind_speed" = 0.0
+"env.current_speed" = 0.0
+"env.wind_gusts" = false
+"sensor.acoustic_noise" = 0.0
+"sensor.gyro_noise" = 0.0
+"sensor.wind_speed_noise" = 0.0
+"sensor.wind_dir_noise" = 0.0
+[values]
+{values}
+[record]
+interval = {interval}
+variables = [{}]
+"#,
         vars.join(", ")
     ))
 }
@@ -34,7 +53,25 @@ fn plant(stop: f64, base: f64, values: &str, record: &[&str], interval: f64) -> 
 fn held(stop: f64, values: &str, record: &[&str]) -> dp_tests::Series {
     let (values, vars) = for_instance_p(values, record);
     run_toml(&format!(
-        "stop = {stop}\nbase_step = 0.5\nconnect_by_name = true\n[[instance]]\nname = \"p\"\nfmu = \"{{plant}}\"\n[instance.values]\n\"env.wind_speed\" = 0.0\n\"env.current_speed\" = 0.0\n\"env.wind_gusts\" = false\n[[instance]]\nname = \"c\"\nfmu = \"{{controller}}\"\n[values]\n{values}\n[record]\ninterval = 0.5\nvariables = [{}]\n",
+        r#"stop = {stop}
+base_step = 0.5
+connect_by_name = true
+[[instance]]
+name = "p"
+fmu = "{{plant}}"
+[instance.values]
+"env.wind_speed" = 0.0
+"env.current_speed" = 0.0
+"env.wind_gusts" = false
+[[instance]]
+name = "c"
+fmu = "{{controller}}"
+[values]
+{values}
+[record]
+interval = 0.5
+variables = [{}]
+"#,
         vars.join(", ")
     ))
 }

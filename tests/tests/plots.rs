@@ -100,23 +100,45 @@ fn plot_kinds_are_checked_before_the_run() {
     let d = dp_tests::scratch("plots-checks");
     for (plot, want) in [
         (
-            "[[plot]]\nfile = \"f.svg\"\nkind = \"footprint\"\nchannels = [{ variable = \"plant.ship.north\" }]\n",
+            r#"[[plot]]
+file = "f.svg"
+kind = "footprint"
+channels = [{ variable = "plant.ship.north" }]
+"#,
             "channels come in pairs (north, east), 1 given",
         ),
         (
-            "[[plot]]\nfile = \"f.svg\"\nkind = \"footprint\"\nlimit = \"radial eror\"\nchannels = [{ variable = \"plant.ship.north\" }, { variable = \"plant.ship.east\" }]\n",
+            r#"[[plot]]
+file = "f.svg"
+kind = "footprint"
+limit = "radial eror"
+channels = [{ variable = "plant.ship.north" }, { variable = "plant.ship.east" }]
+"#,
             "limit \"radial eror\" is neither a verdict limit nor a value in a unit of plant.ship.east",
         ),
         (
-            "[[plot]]\nfile = \"f.svg\"\nkind = \"footprint\"\nlimit = \"6 s\"\nchannels = [{ variable = \"plant.ship.north\" }, { variable = \"plant.ship.east\" }]\n",
+            r#"[[plot]]
+file = "f.svg"
+kind = "footprint"
+limit = "6 s"
+channels = [{ variable = "plant.ship.north" }, { variable = "plant.ship.east" }]
+"#,
             "limit \"6 s\"",
         ),
         (
-            "[[plot]]\nfile = \"f.svg\"\nlimit = \"6 m\"\nchannels = [{ variable = \"plant.ship.north\" }]\n",
+            r#"[[plot]]
+file = "f.svg"
+limit = "6 m"
+channels = [{ variable = "plant.ship.north" }]
+"#,
             "`limit` is for footprint and polar plots",
         ),
         (
-            "[[plot]]\nfile = \"f.svg\"\nkind = \"scatter\"\nchannels = [{ variable = \"plant.ship.north\" }]\n",
+            r#"[[plot]]
+file = "f.svg"
+kind = "scatter"
+channels = [{ variable = "plant.ship.north" }]
+"#,
             "unknown variant `scatter`",
         ),
     ] {

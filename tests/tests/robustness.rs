@@ -57,7 +57,19 @@ fn run_set(dir: &Path, scenario: &str, out: &str, set: &str) -> (bool, String) {
 /// A one-oscillator scenario; `extra` is appended.
 fn osc_scenario(stop: &str, extra: &str) -> String {
     format!(
-        "stop = {stop}\nbase_step = 0.01\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[record]\ninterval = 0.1\nvariables = [\"o.x\", \"o.v\"]\n[[headline]]\nname = \"max x\"\nvariable = \"o.x\"\nstat = \"max\"\n{extra}",
+        r#"stop = {stop}
+base_step = 0.01
+[[instance]]
+name = "o"
+fmu = "{}"
+[record]
+interval = 0.1
+variables = ["o.x", "o.v"]
+[[headline]]
+name = "max x"
+variable = "o.x"
+stat = "max"
+{extra}"#,
         fmu("oscillator").display()
     )
 }
@@ -66,7 +78,18 @@ fn osc_scenario(stop: &str, extra: &str) -> String {
 fn pair(from: &str, to: &str) -> String {
     let f = fmu("oscillator");
     format!(
-        "stop = 1.0\nbase_step = 0.01\n[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n[[connection]]\nfrom = \"a.{from}\"\nto = \"b.{to}\"\n",
+        r#"stop = 1.0
+base_step = 0.01
+[[instance]]
+name = "a"
+fmu = "{0}"
+[[instance]]
+name = "b"
+fmu = "{0}"
+[[connection]]
+from = "a.{from}"
+to = "b.{to}"
+"#,
         f.display()
     )
 }
@@ -80,7 +103,13 @@ fn a_changed_campaign_never_reports_old_results() {
     write(
         &d,
         "camp.toml",
-        "scenario = \"base.toml\"\noutput = \"c\"\nseed = 7\nseeds = 1\n[grid]\n\"o.x0\" = [1.0, 2.0]\n",
+        r#"scenario = "base.toml"
+output = "c"
+seed = 7
+seeds = 1
+[grid]
+"o.x0" = [1.0, 2.0]
+"#,
     );
     let (ok, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "1"]);
     assert!(
@@ -103,7 +132,13 @@ fn a_changed_campaign_never_reports_old_results() {
     write(
         &d,
         "camp.toml",
-        "scenario = \"base.toml\"\noutput = \"c\"\nseed = 7\nseeds = 1\n[grid]\n\"o.x0\" = [3.0, 2.0]\n",
+        r#"scenario = "base.toml"
+output = "c"
+seed = 7
+seeds = 1
+[grid]
+"o.x0" = [3.0, 2.0]
+"#,
     );
     let (ok, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "1"]);
     assert!(!ok, "a resume over changed cases must refuse: {out}");
@@ -170,7 +205,13 @@ fn plot_files_are_confined_to_the_output_folder() {
         (".hidden.svg", "plain file name"),
         ("plot.pdf", "must end in .svg or .png"),
     ] {
-        let plot = format!("[[plot]]\nfile = \"{name}\"\n[[plot.channels]]\nvariable = \"o.x\"\n");
+        let plot = format!(
+            r#"[[plot]]
+file = "{name}"
+[[plot.channels]]
+variable = "o.x"
+"#
+        );
         write(&d, "s.toml", &osc_scenario("1.0", &plot));
         let (ok, out) = run(&d, &["run", "s.toml", "--out", "out/run"]);
         assert!(!ok, "plot file {name:?} must be refused: {out}");
@@ -184,7 +225,15 @@ fn plot_files_are_confined_to_the_output_folder() {
         !outside.exists() && !abs.exists(),
         "nothing written outside"
     );
-    let two = "[[plot]]\nfile = \"a.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n[[plot]]\nfile = \"a.svg\"\n[[plot.channels]]\nvariable = \"o.v\"\n";
+    let two = r#"[[plot]]
+file = "a.svg"
+[[plot.channels]]
+variable = "o.x"
+[[plot]]
+file = "a.svg"
+[[plot.channels]]
+variable = "o.v"
+"#;
     write(&d, "s.toml", &osc_scenario("1.0", two));
     let (ok, out) = run(&d, &["run", "s.toml", "--out", "out/run"]);
     assert!(!ok && out.contains("used by two plots"), "{out}");
@@ -251,7 +300,11 @@ fn integers_are_never_saturated_or_truncated() {
 #[test]
 fn a_rerun_never_leaves_old_results_beside_new_ones() {
     let d = scratch("robust_rerun");
-    let plot = "[[plot]]\nfile = \"fig.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n";
+    let plot = r#"[[plot]]
+file = "fig.svg"
+[[plot.channels]]
+variable = "o.x"
+"#;
     write(&d, "s.toml", &osc_scenario("2.0", plot));
     let (ok, out) = run(&d, &["run", "s.toml", "--out", "out"]);
     assert!(ok, "{out}");
@@ -280,26 +333,44 @@ fn bad_scenarios_fail_before_the_first_step() {
         (
             osc_scenario(
                 long,
-                "[[headline]]\nname = \"h\"\nvariable = \"o.x\"\nstat = \"maxx\"\n",
+                r#"[[headline]]
+name = "h"
+variable = "o.x"
+stat = "maxx"
+"#,
             ),
             "unknown variant `maxx`",
         ),
         (
             osc_scenario(
                 long,
-                "[[plot]]\nfile = \"../p.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n",
+                r#"[[plot]]
+file = "../p.svg"
+[[plot.channels]]
+variable = "o.x"
+"#,
             ),
             "plain file name",
         ),
         (
             osc_scenario(
                 long,
-                "[[headline]]\nname = \"h\"\nvariable = \"o.x\"\nstat = \"max\"\nunit = \"kt\"\n",
+                r#"[[headline]]
+name = "h"
+variable = "o.x"
+stat = "max"
+unit = "kt"
+"#,
             ),
             "unit kt does not fit",
         ),
         (
-            osc_scenario("1000000.05", "").replace("name = \"o\"\n", "name = \"o\"\nstep = 10\n"),
+            osc_scenario("1000000.05", "").replace(
+                "name = \"o\"\n",
+                r#"name = "o"
+step = 10
+"#,
+            ),
             "does not divide",
         ),
     ];
@@ -322,7 +393,12 @@ fn campaign_plan_checks_every_case() {
     write(
         &d,
         "camp.toml",
-        "scenario = \"base.toml\"\noutput = \"c\"\n[grid]\n\"o.x0\" = [\"1 m\", \"2 kt\", \"3 m\"]\n\"o.c\" = [0.1, -2.0]\n",
+        r#"scenario = "base.toml"
+output = "c"
+[grid]
+"o.x0" = ["1 m", "2 kt", "3 m"]
+"o.c" = [0.1, -2.0]
+"#,
     );
     let (ok, out) = run(&d, &["campaign", "plan", "camp.toml"]);
     assert!(!ok, "{out}");
@@ -334,7 +410,9 @@ fn campaign_plan_checks_every_case() {
         !out.contains("case-0000 (") && !out.contains("case-0002 ("),
         "{out}"
     );
-    let camp0 = "scenario = \"base.toml\"\nseeds = 0\n";
+    let camp0 = r#"scenario = "base.toml"
+seeds = 0
+"#;
     write(&d, "camp0.toml", camp0);
     let (ok, out) = run(&d, &["campaign", "plan", "camp0.toml"]);
     assert!(!ok && out.contains("seeds = 0"), "{out}");
@@ -375,15 +453,32 @@ fn silent_coercions_are_errors() {
     let f = fmu("oscillator");
     let cases: Vec<(String, &str)> = vec![
         (
-            osc_scenario("1.0", "").replace("name = \"o\"\n", "name = \"o\"\nstep = 0\n"),
+            osc_scenario("1.0", "").replace(
+                "name = \"o\"\n",
+                r#"name = "o"
+step = 0
+"#,
+            ),
             "step = 0",
         ),
         (
-            osc_scenario("1.0", "[[event]]\ntime = nan\nset = { \"o.force\" = 1.0 }\n"),
+            osc_scenario(
+                "1.0",
+                r#"[[event]]
+time = nan
+set = { "o.force" = 1.0 }
+"#,
+            ),
             "event at NaN s: the time must be a finite time",
         ),
         (
-            osc_scenario("1.0", "[[event]]\ntime = 5.0\nset = { \"o.force\" = 1.0 }\n"),
+            osc_scenario(
+                "1.0",
+                r#"[[event]]
+time = 5.0
+set = { "o.force" = 1.0 }
+"#,
+            ),
             "event at 5 s: the time must be",
         ),
         (
@@ -396,14 +491,36 @@ fn silent_coercions_are_errors() {
         ),
         (
             format!(
-                "stop = 1.0\nbase_step = 0.01\nmethod = \"gauss-seidel\"\norder = [\"a\", \"a\"]\n[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n",
+                r#"stop = 1.0
+base_step = 0.01
+method = "gauss-seidel"
+order = ["a", "a"]
+[[instance]]
+name = "a"
+fmu = "{0}"
+[[instance]]
+name = "b"
+fmu = "{0}"
+"#,
                 f.display()
             ),
             "names instance \"a\" twice",
         ),
         (
             format!(
-                "stop = 1.0\nbase_step = 0.1\nconnect_by_name = true\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n[[instance]]\nname = \"controller\"\nfmu = \"{}\"\n[[event]]\ntime = 0.5\nset = {{ \"controller.sensor.pos_y\" = 1.0 }}\n",
+                r#"stop = 1.0
+base_step = 0.1
+connect_by_name = true
+[[instance]]
+name = "plant"
+fmu = "{}"
+[[instance]]
+name = "controller"
+fmu = "{}"
+[[event]]
+time = 0.5
+set = {{ "controller.sensor.pos_y" = 1.0 }}
+"#,
                 fmu("dp_plant").display(),
                 fmu("dp_controller").display()
             ),
@@ -621,7 +738,12 @@ fn data_files_must_be_regular_files() {
         .unwrap()
         .success());
     let sc = format!(
-        "stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n",
+        r#"stop = 1.0
+base_step = 0.1
+[[instance]]
+name = "plant"
+fmu = "{}"
+"#,
         fmu("dp_plant").display()
     );
     write(&d, "s.toml", &sc);
@@ -771,7 +893,7 @@ fn abi_misuse_is_refused_on_both_sides() {
     let p = [bad.as_ptr() as *const std::os::raw::c_char];
     let r = unsafe { (i.api().set_string)(i.raw(), [vr("label")].as_ptr(), 1, p.as_ptr()) };
     assert_eq!(r, 3, "non-UTF-8 fmi2SetString is fmi2Error");
-    assert!(i.take_log().iter().any(|m| m.message.contains("not UTF-8")));
+    dp_tests::assert_in_log(&i.take_log(), &["not UTF-8"]);
     // NULL fmuGUID.
     let e = f
         .instantiate_with_guid("g", true, None)
@@ -818,7 +940,33 @@ fn memory_does_not_grow_with_simulated_time() {
     let d = scratch("robust_memory");
     let sc = |stop: &str| {
         format!(
-            "stop = {stop}\nbase_step = 1.0\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\nc = 0.0\nk = 0.01\n[record]\nvariables = [\"o.x\"]\n[[headline]]\nname = \"max v\"\nvariable = \"o.v\"\nstat = \"max\"\n[[headline]]\nname = \"std e\"\nvariable = \"o.energy\"\nstat = \"std\"\n[[plot]]\nfile = \"p.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n[[plot.channels]]\nvariable = \"o.v\"\n[[plot.channels]]\nvariable = \"o.energy\"\n",
+            r#"stop = {stop}
+base_step = 1.0
+[[instance]]
+name = "o"
+fmu = "{}"
+[instance.values]
+c = 0.0
+k = 0.01
+[record]
+variables = ["o.x"]
+[[headline]]
+name = "max v"
+variable = "o.v"
+stat = "max"
+[[headline]]
+name = "std e"
+variable = "o.energy"
+stat = "std"
+[[plot]]
+file = "p.svg"
+[[plot.channels]]
+variable = "o.x"
+[[plot.channels]]
+variable = "o.v"
+[[plot.channels]]
+variable = "o.energy"
+"#,
             fmu("oscillator").display()
         )
     };
@@ -873,7 +1021,11 @@ fn a_full_disk_is_reported_first_and_leaves_whole_rows() {
         }
     }
     let _guard = Unmount(mnt.clone());
-    let plot = "[[plot]]\nfile = \"fig.svg\"\n[[plot.channels]]\nvariable = \"o.x\"\n";
+    let plot = r#"[[plot]]
+file = "fig.svg"
+[[plot.channels]]
+variable = "o.x"
+"#;
     write(
         &d,
         "s.toml",
@@ -932,7 +1084,17 @@ fn fmu_messages_reach_the_user_at_the_chosen_level() {
     let d = scratch("robust_log_level");
     // The controller samples every 0.5 s; a 0.3 s step degrades its timing.
     let sc = format!(
-        "stop = 3.0\nbase_step = 0.1\nconnect_by_name = true\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n[[instance]]\nname = \"controller\"\nfmu = \"{}\"\nstep = 3\n",
+        r#"stop = 3.0
+base_step = 0.1
+connect_by_name = true
+[[instance]]
+name = "plant"
+fmu = "{}"
+[[instance]]
+name = "controller"
+fmu = "{}"
+step = 3
+"#,
         fmu("dp_plant").display(),
         fmu("dp_controller").display()
     );
@@ -975,7 +1137,20 @@ fn faulty_fmus_in_a_campaign_are_reported_and_the_rest_complete() {
     write(
         &d,
         "camp.toml",
-        "scenario = \"base.toml\"\noutput = \"c\"\ncase_timeout = 5.0\n[[case]]\n\"o.x0\" = 1.0\n[[case]]\n\"o.test.segv_time\" = 0.5\n[[case]]\n\"o.test.hang_time\" = 0.5\n[[case]]\n\"o.test.panic_time\" = 0.5\n[[case]]\n\"o.x0\" = 2.0\n",
+        r#"scenario = "base.toml"
+output = "c"
+case_timeout = 5.0
+[[case]]
+"o.x0" = 1.0
+[[case]]
+"o.test.segv_time" = 0.5
+[[case]]
+"o.test.hang_time" = 0.5
+[[case]]
+"o.test.panic_time" = 0.5
+[[case]]
+"o.x0" = 2.0
+"#,
     );
     let t0 = Instant::now();
     let (ok, out) = run(&d, &["campaign", "run", "camp.toml", "--jobs", "2"]);
@@ -1039,7 +1214,11 @@ fn campaigns_are_locked_and_children_die_with_their_parent() {
     write(
         &d,
         "camp.toml",
-        "scenario = \"base.toml\"\noutput = \"c\"\n[[case]]\n\"o.test.hang_time\" = 0.5\n",
+        r#"scenario = "base.toml"
+output = "c"
+[[case]]
+"o.test.hang_time" = 0.5
+"#,
     );
     let mut parent = Command::new(master_exe())
         .args(["campaign", "run", "camp.toml", "--jobs", "1"])
@@ -1297,7 +1476,15 @@ fn booleans_are_read_one_way_everywhere() {
 #[test]
 fn headlines_print_in_the_scenarios_order() {
     let d = scratch("headline-order");
-    let extra = "[[headline]]\nname = \"z first in the file\"\nvariable = \"o.x\"\nstat = \"min\"\n[[headline]]\nname = \"a second in the file\"\nvariable = \"o.v\"\nstat = \"max\"\n";
+    let extra = r#"[[headline]]
+name = "z first in the file"
+variable = "o.x"
+stat = "min"
+[[headline]]
+name = "a second in the file"
+variable = "o.v"
+stat = "max"
+"#;
     let sc = write(&d, "osc.toml", &osc_scenario("0.5", extra));
     let (ok, out) = run(
         &d,
@@ -1366,7 +1553,18 @@ fn export_ssp_keeps_different_fmus_with_the_same_file_name() {
     let sc = write(
         &d,
         "two.toml",
-        "stop = 1.0\nbase_step = 0.5\n[[instance]]\nname = \"o\"\nfmu = \"x/model.fmu\"\n[[instance]]\nname = \"c\"\nfmu = \"y/model.fmu\"\n[record]\ninterval = 0.5\nvariables = [\"o.x\", \"c.cmd.pd_bow_1\"]\n",
+        r#"stop = 1.0
+base_step = 0.5
+[[instance]]
+name = "o"
+fmu = "x/model.fmu"
+[[instance]]
+name = "c"
+fmu = "y/model.fmu"
+[record]
+interval = 0.5
+variables = ["o.x", "c.cmd.pd_bow_1"]
+"#,
     );
     let (ok, out) = run(&d, &["export-ssp", sc.to_str().unwrap(), "two.ssp"]);
     assert!(ok, "{out}");
@@ -1403,7 +1601,15 @@ fn an_unpacked_fmu_in_a_relative_folder_runs() {
     let sc = write(
         &d,
         "p.toml",
-        "stop = 1.0\nbase_step = 0.1\n[[instance]]\nname = \"p\"\nfmu = \"unz\"\n[record]\ninterval = 0.5\nvariables = [\"p.ship.radial_error\"]\n",
+        r#"stop = 1.0
+base_step = 0.1
+[[instance]]
+name = "p"
+fmu = "unz"
+[record]
+interval = 0.5
+variables = ["p.ship.radial_error"]
+"#,
     );
     let (ok, out) = run(
         &d,
@@ -1426,7 +1632,12 @@ fn the_summary_carries_provenance() {
     let sc = write(
         &d,
         "osc.toml",
-        &osc_scenario("0.5", "[instance.values]\n\"c\" = 0.3\n"),
+        &osc_scenario(
+            "0.5",
+            r#"[instance.values]
+"c" = 0.3
+"#,
+        ),
     );
     let (ok, out) = run_set(
         &d,

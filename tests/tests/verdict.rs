@@ -8,7 +8,22 @@ use std::path::Path;
 fn scenario(dir: &Path, name: &str, extra: &str) -> String {
     // Undamped oscillator: x = cos(0.1 t) with x0 = 1 m, k = 0.01 N/m.
     let text = format!(
-        "stop = 100.0\nbase_step = 0.1\n{extra}\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[instance.values]\nc = 0.0\nk = 0.01\n[record]\nvariables = [\"o.x\"]\n[[headline]]\nname = \"max x\"\nvariable = \"o.x\"\nstat = \"max\"\n",
+        r#"stop = 100.0
+base_step = 0.1
+{extra}
+[[instance]]
+name = "o"
+fmu = "{}"
+[instance.values]
+c = 0.0
+k = 0.01
+[record]
+variables = ["o.x"]
+[[headline]]
+name = "max x"
+variable = "o.x"
+stat = "max"
+"#,
         fmu("oscillator").display()
     );
     std::fs::write(dir.join(name), &text).unwrap();
@@ -26,7 +41,14 @@ fn pass_fail_lost_and_incomplete() {
     let d = scratch("verdict");
     let limit = |max: &str, lost: &str| {
         format!(
-            "[verdict]\n[[verdict.limit]]\nname = \"excursion\"\nvariable = \"o.x\"\nabsolute = true\nmax = {max}\n{lost}of = \"o.x0\"\n"
+            r#"[verdict]
+[[verdict.limit]]
+name = "excursion"
+variable = "o.x"
+absolute = true
+max = {max}
+{lost}of = "o.x0"
+"#
         )
     };
     // |x| ≤ 1 m: within 1.5 m (150 % of x0) passes.
@@ -67,7 +89,12 @@ fn pass_fail_lost_and_incomplete() {
     let s = scenario(
         &d,
         "bad.toml",
-        "[verdict]\n[[verdict.limit]]\nname = \"e\"\nvariable = \"o.x\"\nmax = \"6 %\"\n",
+        r#"[verdict]
+[[verdict.limit]]
+name = "e"
+variable = "o.x"
+max = "6 %"
+"#,
     );
     let (ok, _, err) = master(&["run", &s, "--out", "b"], &d);
     assert!(!ok && err.contains("is a percentage; give `of`"), "{err}");
@@ -107,11 +134,20 @@ fn a_campaign_table_shows_each_cases_verdict() {
     scenario(
         &d,
         "base.toml",
-        "[verdict]\n[[verdict.limit]]\nname = \"x\"\nvariable = \"o.x\"\nmax = \"1.5 m\"\n",
+        r#"[verdict]
+[[verdict.limit]]
+name = "x"
+variable = "o.x"
+max = "1.5 m"
+"#,
     );
     std::fs::write(
         d.join("camp.toml"),
-        "scenario = \"base.toml\"\noutput = \"c\"\n[grid]\n\"o.x0\" = [1.0, 2.0]\n",
+        r#"scenario = "base.toml"
+output = "c"
+[grid]
+"o.x0" = [1.0, 2.0]
+"#,
     )
     .unwrap();
     let (ok, out, err) = master(&["campaign", "run", "camp.toml"], &d);
