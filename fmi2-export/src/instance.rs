@@ -741,3 +741,171 @@ impl<M: Model> Instance<M> {
         self.last_status
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The state machine on its own, with a one-line model (y = gain · u):
+    //! no C ABI, no packaged FMU.
+    use super::*;
+    use crate::{
+        variables, Context, DefaultExperiment, ModelError, ModelInfo, Var, STANDARD_UNITS,
+    };
+
+    variables! {
+        /// Variables of the test model.
+        pub enum V in VARS {
+            Gain = Var::real("gain", "Gain").param(2.0).range(0.0, 10.0),
+            Bias = Var::real("bias", "Bias").param(0.0).range(-1.0, 1.0).tunable(),
+            U = Var::real("u", "Input").input(0.0),
+            Y = Var::real("y", "Output").output(),
+        }
+    }
+
+    static INFO: ModelInfo = ModelInfo {
+        model_name: "doubler",
+        model_identifier: "doubler",
+        description: "y = gain u + bias",
+        author: "tests",
+        version: "0",
+        variables: VARS,
+        units: STANDARD_UNITS,
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+        },
+        direct_feedthrough: false,
+    };
+
+    struct Doubler;
+
+    impl Model for Doubler {
+        type State = u64;
+        fn info() -> &'static ModelInfo {
+            &INFO
+        }
+        fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
+            Ok(Doubler)
+        }
+        fn initialize(
+            &mut self,
+            v: &mut Values,
+            _t0: f64,
+            _c: &Context,
+        ) -> Result<u64, ModelError> {
+            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
+            Ok(0)
+        }
+        fn step(
+            &self,
+            n: &mut u64,
+            v: &mut Values,
+            _t: f64,
+            _h: f64,
+            _c: &Context,
+        ) -> Result<(), ModelError> {
+            *n += 1;
+            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
+            Ok(())
+        }
+    }
+
+    fn inst() -> Instance<Doubler> {
+        Instance::new(Logger::silent("t"), None).unwrap()
+    }
+
+    fn y(i: &mut Instance<Doubler>) -> f64 {
+        let mut out = [0.0];
+        i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();
+        out[0]
+    }
+
+    #[test]
+    fn the_legal_sequence_walks_the_modes() {
+        let mut i = inst();
+        assert_eq!(i.mode(), Mode::Instantiated);
+        i.setup_experiment(0.0, Some(1.0)).unwrap();
+        i.set_num(VarType::Real, &[V::U as u32], &[3.0]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        assert_eq!(i.mode(), Mode::InitializationMode);
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.mode(), Mode::StepComplete);
+        assert_eq!(y(&mut i), 6.0);
+        i.do_step(0.0, 0.5).unwrap();
+        i.set_num(VarType::Real, &[V::Bias as u32], &[0.5]).unwrap(); // tunable
+        i.do_step(0.5, 0.5).unwrap();
+        assert_eq!(y(&mut i), 6.5);
+        assert_eq!(i.time(), 1.0);
+        i.terminate().unwrap();
+        assert_eq!(i.mode(), Mode::Terminated);
+        i.reset().unwrap();
+        assert_eq!(i.mode(), Mode::Instantiated);
+    }
+
+    #[test]
+    fn illegal_calls_are_refused_and_leave_the_error_state_to_reset() {
+        let mut i = inst();
+        assert_eq!(
+            i.do_step(0.0, 0.1),
+            Err(Status::Error),
+            "a step before initialization"
+        );
+        assert_eq!(i.mode(), Mode::Error);
+        assert!(
+            i.enter_initialization_mode().is_err(),
+            "only reset leaves the error state"
+        );
+        i.reset().unwrap();
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        // A fixed parameter after initialization, an output, a time gap.
+        assert!(i.set_num(VarType::Real, &[V::Gain as u32], &[3.0]).is_err());
+        i.reset().unwrap();
+        i.setup_experiment(0.0, Some(1.0)).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert!(i.set_num(VarType::Real, &[V::Y as u32], &[1.0]).is_err());
+        i.reset().unwrap();
+        i.setup_experiment(0.0, Some(1.0)).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i.do_step(0.0, 0.1).unwrap();
+        assert!(
+            i.do_step(0.3, 0.1).is_err(),
+            "the step must start where the last ended"
+        );
+        i.reset().unwrap();
+        i.setup_experiment(0.0, Some(1.0)).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert!(i.do_step(0.0, 2.0).is_err(), "past the stop time");
+        // Values outside the declared range are refused before initialization too.
+        let mut j = inst();
+        assert!(j
+            .set_num(VarType::Real, &[V::Gain as u32], &[11.0])
+            .is_err());
+    }
+
+    #[test]
+    fn a_saved_state_restores_time_and_values() {
+        let mut i = inst();
+        i.setup_experiment(0.0, None).unwrap();
+        i.set_num(VarType::Real, &[V::U as u32], &[1.0]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i.do_step(0.0, 0.1).unwrap();
+        let snap = i.get_state().unwrap();
+        i.set_num(VarType::Real, &[V::U as u32], &[5.0]).unwrap();
+        i.do_step(0.1, 0.1).unwrap();
+        assert_eq!(y(&mut i), 10.0);
+        i.set_state(&snap).unwrap();
+        assert_eq!(i.time(), 0.1);
+        assert_eq!(y(&mut i), 2.0);
+        assert_eq!(i.state(), Some(&1));
+        let bytes = i.serialize_state(&snap).unwrap();
+        let back = i.deserialize_state(&bytes).unwrap();
+        i.set_state(&back).unwrap();
+        assert_eq!((i.time(), y(&mut i)), (0.1, 2.0));
+    }
+}

@@ -134,3 +134,76 @@ impl FilterState {
         self.y = vec![dc * x; n];
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A second-order notch at ω₀ (zeros on the unit circle at e^{±iω₀T},
+    /// poles at radius 0.9 on the same angle), normalised to unit DC gain.
+    fn notch(w0: f64, t: f64) -> ZFilter {
+        let (c, s) = ((w0 * t).cos(), (w0 * t).sin());
+        let raw = ZFilter::new(
+            1.0,
+            &[[c, s], [c, -s]],
+            &[[0.9 * c, 0.9 * s], [0.9 * c, -0.9 * s]],
+        )
+        .unwrap();
+        let dc = raw.b.iter().sum::<f64>() / raw.a.iter().sum::<f64>();
+        ZFilter::new(
+            1.0 / dc,
+            &[[c, s], [c, -s]],
+            &[[0.9 * c, 0.9 * s], [0.9 * c, -0.9 * s]],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn the_difference_equation_is_the_transfer_function() {
+        // A sinusoid through the filter settles to |H(e^{iωT})| and its
+        // phase: the difference equations and `response` agree.
+        let t = 0.5;
+        let f = notch(0.6, t);
+        for w in [0.05, 0.3, 0.6, 1.2] {
+            let (re, im) = f.response(w, t);
+            let (gain, phase) = (re.hypot(im), im.atan2(re));
+            let mut st = FilterState::default();
+            let n = 4000;
+            let mut worst: f64 = 0.0;
+            for k in 0..n {
+                let y = st.step(&f, (w * t * k as f64).sin());
+                if k > n / 2 {
+                    let want = gain * (w * t * k as f64 + phase).sin();
+                    worst = worst.max((y - want).abs());
+                }
+            }
+            // Transients of poles at radius 0.9 die as 0.9^k: gone by k = 2000.
+            assert!(worst < 1e-9, "ω = {w}: {worst:e}");
+        }
+        // The notch removes its own frequency and passes DC.
+        let (re, im) = f.response(0.6, t);
+        assert!(re.hypot(im) < 1e-12);
+        let (re, im) = f.response(0.0, t);
+        assert!((re - 1.0).abs() < 1e-12 && im.abs() < 1e-12);
+    }
+
+    #[test]
+    fn settle_starts_at_the_steady_state() {
+        let f = notch(0.6, 0.5);
+        let mut st = FilterState::default();
+        st.settle(&f, 3.0);
+        for _ in 0..50 {
+            assert!((st.step(&f, 3.0) - 3.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn unstable_or_non_causal_filters_are_refused() {
+        let e = ZFilter::new(1.0, &[], &[[1.0, 0.0]]).unwrap_err();
+        assert!(e.contains("not inside the unit circle"), "{e}");
+        let e = ZFilter::new(1.0, &[[0.5, 0.0], [0.2, 0.0]], &[[0.1, 0.0]]).unwrap_err();
+        assert!(e.contains("not be causal"), "{e}");
+        let e = ZFilter::new(f64::NAN, &[], &[]).unwrap_err();
+        assert!(e.contains("finite"), "{e}");
+    }
+}

@@ -81,3 +81,72 @@ impl Pid {
         self.u = i;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const G: Gains = Gains {
+        k: 2.0,
+        ti: 10.0,
+        td: 4.0,
+    };
+
+    /// With constant gains the difference equations are the paper's
+    /// H_pid(z): the response to a unit step is K (1 + τ_d/T) at the first
+    /// sample, then K [1 + (T/2τ_i)(2k + 1)] (the trapezoidal integral).
+    #[test]
+    fn the_step_response_is_the_papers_z_transfer_function() {
+        let t = 0.5;
+        let mut p = Pid::default();
+        let u0 = p.step(G, t, 1.0, 0.0);
+        assert!(
+            (u0 - G.k * (1.0 + G.td / t + t / (2.0 * G.ti))).abs() < 1e-12,
+            "{u0}"
+        );
+        for k in 1..100 {
+            let u = p.step(G, t, 1.0, 0.0);
+            let want = G.k * (1.0 + t / (2.0 * G.ti) * (2 * k + 1) as f64);
+            assert!((u - want).abs() < 1e-9, "k = {k}: {u} vs {want}");
+        }
+    }
+
+    /// A zone change does not bump the demand: the P + D jump goes into the
+    /// transfer term, which then decays with the transfer time.
+    #[test]
+    fn a_gain_change_is_bumpless() {
+        let t = 0.5;
+        let mut p = Pid::default();
+        for _ in 0..10 {
+            p.step(G, t, 0.8, 20.0);
+        }
+        let before = p.output();
+        let g2 = Gains { k: 4.0, ..G };
+        let after = p.step(g2, t, 0.8, 20.0);
+        // Only the integral's own increment moves it.
+        let inc = g2.k * t / (2.0 * g2.ti) * 1.6;
+        assert!((after - before - inc).abs() < 1e-9, "{before} -> {after}");
+        for _ in 0..400 {
+            p.step(g2, t, 0.8, 20.0);
+        }
+        // 200 s later (10 transfer times) the new gains act in full.
+        let settled = g2.k * 0.8 + p.integral();
+        assert!((p.output() - settled).abs() < 1e-4 * settled.abs());
+    }
+
+    /// Clamping anti-windup: a saturated sample takes back its own
+    /// integration when it pushed further into saturation, and only then.
+    #[test]
+    fn saturation_stops_the_integral() {
+        let t = 0.5;
+        let mut p = Pid::default();
+        p.step(G, t, 1.0, 0.0);
+        let i = p.integral();
+        p.step(G, t, 1.0, 0.0);
+        p.saturated(5.0); // demand above what was achieved, integral rising
+        assert!((p.integral() - i).abs() < 1e-15, "{} vs {i}", p.integral());
+        p.step(G, t, 1.0, 0.0);
+        p.saturated(-5.0); // the other way: the integral may keep rising
+        assert!(p.integral() > i);
+    }
+}

@@ -1459,3 +1459,98 @@ impl Plant {
         o
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The plain-Rust model without FMI: the equations of motion's
+    //! structure and symmetries (the physics against independent figures
+    //! is tests/tests/plant.rs, through the packaged FMU).
+    use super::*;
+
+    fn vessel() -> Vessel {
+        Vessel::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("resources/vessels/pelican/vessel.toml"),
+        )
+        .unwrap()
+    }
+
+    fn calm() -> Params {
+        Params {
+            hs: 0.0,
+            wind_speed: 0.0,
+            current_speed: 0.0,
+            wind_gusts: false,
+            ..Params::default()
+        }
+    }
+
+    #[test]
+    fn the_mass_matrix_is_rigid_body_plus_added_mass_and_symmetric() {
+        let v = vessel();
+        let m = mass_matrix(&v);
+        assert_eq!(m[0][0], v.ship.mass + v.added_mass.a11);
+        assert_eq!(m[1][1], v.ship.mass + v.added_mass.a22);
+        for (i, row) in m.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                assert_eq!(*x, m[j][i], "M[{i}][{j}]");
+            }
+        }
+        // Positive definite: the leading minors are positive.
+        let d2 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        let d3 = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        assert!(m[0][0] > 0.0 && d2 > 0.0 && d3 > 0.0);
+    }
+
+    /// In calm water with the propulsors at zero pitch nothing acts: the
+    /// ship stays exactly where it is.
+    #[test]
+    fn a_ship_at_rest_in_calm_water_stays_at_rest() {
+        let p = calm();
+        let plant = Plant::new(vessel(), p.clone()).unwrap();
+        let mut s = plant.init(0.0);
+        let zero: Commands = [0.0; UNITS];
+        for k in 1..=100 {
+            plant.step(&mut s, &p, &zero, k as f64);
+        }
+        let o = plant.outputs(&s, &p);
+        assert_eq!(o.pos_lf[0], 0.0);
+        assert_eq!(o.pos_lf[1], 0.0);
+        assert!(o.pos_lf[2].abs() < 1e-15, "heading {}", o.pos_lf[2]);
+        assert_eq!(plant.force_at_rest(&s, &p, 0.0, &zero, [0.0; 3]), [0.0; 3]);
+    }
+
+    /// The hull is symmetric about its centre plane: a current from
+    /// starboard gives the mirror image of one from port (surge force the
+    /// same, sway force and yaw moment opposite).
+    #[test]
+    fn current_loads_mirror_about_the_centre_plane() {
+        let zero: Commands = [0.0; UNITS];
+        let f = |dir_deg: f64| {
+            let p = Params {
+                current_speed: 1.0,
+                current_dir: dir_deg.to_radians(),
+                current_var: 0.0,
+                ..calm()
+            };
+            let plant = Plant::new(vessel(), p.clone()).unwrap();
+            let s = plant.init(0.0);
+            plant.force_at_rest(&s, &p, 0.0, &zero, [0.0; 3])
+        };
+        for a in [30.0, 60.0, 90.0, 135.0] {
+            let (l, r) = (f(a), f(-a));
+            let tol = 1e-9 * l[0].abs().max(l[1].abs()).max(1.0);
+            assert!((l[0] - r[0]).abs() < tol, "{a}: surge {} vs {}", l[0], r[0]);
+            assert!((l[1] + r[1]).abs() < tol, "{a}: sway {} vs {}", l[1], r[1]);
+            assert!(
+                (l[2] + r[2]).abs() < 1e3 * tol,
+                "{a}: yaw {} vs {}",
+                l[2],
+                r[2]
+            );
+            assert!(l[1].abs() > 1e3, "{a}: the current acts ({} N)", l[1]);
+        }
+    }
+}
