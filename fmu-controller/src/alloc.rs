@@ -3,13 +3,14 @@
 //! and yaw so that a lateral demand makes no moment and a moment demand no
 //! lateral force; failed units' shares go to the rest of their group.
 
+use crate::data::UNITS;
 use crate::data::{Group, Unit};
 
 /// Result of an allocation.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Allocation {
     /// Thrust per unit, N.
-    pub thrust: [f64; 7],
+    pub thrust: [f64; UNITS],
     /// Achieved force and moment (X, Y, N) with these thrusts.
     pub achieved: [f64; 3],
     /// A group saturated: propellers, bow, stern.
@@ -18,8 +19,8 @@ pub struct Allocation {
     pub heading_priority: bool,
 }
 
-fn group_stats(units: &[Unit], avail: &[bool; 7], g: Group) -> (Vec<usize>, f64, f64, f64) {
-    let idx: Vec<usize> = (0..7)
+fn group_stats(units: &[Unit], avail: &[bool; UNITS], g: Group) -> (Vec<usize>, f64, f64, f64) {
+    let idx: Vec<usize> = (0..UNITS)
         .filter(|i| units[*i].group == g && avail[*i])
         .collect();
     if idx.is_empty() {
@@ -42,7 +43,7 @@ fn group_stats(units: &[Unit], avail: &[bool; 7], g: Group) -> (Vec<usize>, f64,
 /// Allocate (X, Y, N) demands to the seven units.
 pub fn allocate(
     units: &[Unit],
-    avail: &[bool; 7],
+    avail: &[bool; UNITS],
     demand: [f64; 3],
     heading_priority: bool,
 ) -> Allocation {
@@ -158,7 +159,7 @@ mod tests {
     #[test]
     fn both_tunnel_groups_give_force_and_moment_exactly() {
         let u = units();
-        let a = allocate(&u, &[true; 7], [1e5, 2e5, 3e6], true);
+        let a = allocate(&u, &[true; UNITS], [1e5, 2e5, 3e6], true);
         for (got, want) in a.achieved.iter().zip([1e5, 2e5, 3e6]) {
             assert!((got - want).abs() < 1e-6 * want, "{got} vs {want}");
         }
@@ -168,7 +169,7 @@ mod tests {
     #[test]
     fn with_the_stern_group_lost_heading_priority_keeps_the_moment() {
         let u = units();
-        let mut avail = [true; 7];
+        let mut avail = [true; UNITS];
         for (i, un) in u.iter().enumerate() {
             if un.group == Group::Stern {
                 avail[i] = false;

@@ -3,6 +3,7 @@
 //! allocation with heading priority, pitch commands. Plain Rust: no FMI.
 
 use crate::alloc::{allocate, pitch_for, Allocation};
+use crate::data::UNITS;
 use crate::data::{interp, ControllerData};
 use crate::filter::{FilterState, ZFilter};
 use crate::pid::{Gains, Pid};
@@ -115,7 +116,7 @@ pub struct Params {
     /// Transponder relative to the well-head (north, east), m.
     pub transponder: [f64; 2],
     /// Unit availability.
-    pub avail: [bool; 7],
+    pub avail: [bool; UNITS],
 }
 
 /// Inputs at a sample.
@@ -137,7 +138,7 @@ pub struct Inputs {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Outputs {
     /// Pitch commands.
-    pub pitch: [f64; 7],
+    pub pitch: [f64; UNITS],
     /// Total demand (X, Y, N), PID plus feed-forward, before allocation.
     pub demand: [f64; 3],
     /// Feed-forward part.
@@ -155,7 +156,7 @@ pub struct Outputs {
     /// Saturated: propellers, bow, stern.
     pub saturated: [bool; 3],
     /// Thrust per unit requested, N.
-    pub thrust: [f64; 7],
+    pub thrust: [f64; UNITS],
     /// Achieved (X, Y, N) after limits.
     pub achieved: [f64; 3],
 }
@@ -312,7 +313,7 @@ impl Controller {
             }
         }
         let tp = &self.data.thrust_pitch;
-        let mut pitch = [0.0; 7];
+        let mut pitch = [0.0; UNITS];
         for (k, un) in units.iter().enumerate() {
             pitch[k] = if p.avail[k] {
                 pitch_for(un, &tp.pd, &tp.thrust_fraction, a.thrust[k])

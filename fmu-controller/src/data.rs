@@ -95,6 +95,12 @@ pub const UNIT_NAMES: [&str; 7] = [
     "prop_1", "prop_2", "bow_1", "bow_2", "bow_3", "stern_1", "stern_2",
 ];
 
+/// The number of propulsors: the interface (the FMU's variables, fixed in
+/// its model description) has one command, thrust and availability per
+/// name in [`UNIT_NAMES`]; a data set with another layout is refused when
+/// it is read.
+pub const UNITS: usize = UNIT_NAMES.len();
+
 impl ControllerData {
     /// Read and check.
     pub fn load(path: &Path) -> Result<ControllerData, String> {

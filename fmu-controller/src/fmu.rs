@@ -4,6 +4,7 @@
 
 use crate::controller::{self, Controller, Inputs, Params, ZonedGains};
 use crate::data::ControllerData;
+use crate::data::UNITS;
 use crate::pid::Gains;
 use fmi2_export::{
     variables, Context, DefaultExperiment, Model, ModelError, ModelInfo, Values, Var,
@@ -135,7 +136,7 @@ pub fn model_info() -> &'static ModelInfo {
     &INFO
 }
 
-const AVAIL: [V; 7] = [
+const AVAIL: [V; UNITS] = [
     V::Avail_prop_1,
     V::Avail_prop_2,
     V::Avail_bow_1,
@@ -144,7 +145,7 @@ const AVAIL: [V; 7] = [
     V::Avail_stern_1,
     V::Avail_stern_2,
 ];
-const CMD: [V; 7] = [
+const CMD: [V; UNITS] = [
     V::Cmd_prop_1,
     V::Cmd_prop_2,
     V::Cmd_bow_1,
@@ -153,7 +154,7 @@ const CMD: [V; 7] = [
     V::Cmd_stern_1,
     V::Cmd_stern_2,
 ];
-const THR: [V; 7] = [
+const THR: [V; UNITS] = [
     V::ThrustReq_prop_1,
     V::ThrustReq_prop_2,
     V::ThrustReq_bow_1,
@@ -217,7 +218,7 @@ fn inputs(v: &Values) -> Inputs {
 
 fn write_outputs(s: &State, v: &mut Values) {
     let o = &s.ctrl.out;
-    for k in 0..7 {
+    for k in 0..UNITS {
         v.set(CMD[k], o.pitch[k]);
         v.set(THR[k], o.thrust[k]);
     }

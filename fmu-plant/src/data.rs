@@ -386,6 +386,22 @@ impl Vessel {
         if names != UNIT_NAMES {
             return Err(format!("{f}: [[propulsor]] names are {names:?}; expected exactly {UNIT_NAMES:?} in that order"));
         }
+        // The layout the interface and the interaction terms assume: main
+        // propellers, tunnels forward of the CoG (bow) and aft of it (stern).
+        for p in &self.propulsor {
+            let ok = match p.name.split('_').next() {
+                Some("prop") => p.kind == Kind::Main,
+                Some("bow") => p.kind == Kind::Tunnel && p.x > 0.0,
+                Some("stern") => p.kind == Kind::Tunnel && p.x < 0.0,
+                _ => false,
+            };
+            if !ok {
+                return Err(format!(
+                    "{f}: propulsor {}: kind {:?} at x = {} m; expected prop_* to be main propellers, bow_* tunnels forward of the CoG (x > 0) and stern_* tunnels aft of it (x < 0)",
+                    p.name, p.kind, p.x
+                ));
+            }
+        }
         for p in &self.propulsor {
             let pre = format!("propulsor {}", p.name);
             for (n, x) in [

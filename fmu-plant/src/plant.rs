@@ -226,6 +226,55 @@ struct GridPhasors {
 /// command's side (hysteresis, so that it does not chatter at the switch).
 const VALVE_HYSTERESIS: f64 = 0.25;
 
+/// The tunnel servo's stroke rate falls linearly with blade load, to this
+/// share less at full pitch when moving further from zero (a hydraulic
+/// on/off valve drives the blades against their hydrodynamic load; the
+/// paper's servo, section 3.4, runs slower loaded than unloaded). A
+/// modelling assumption with no measured source; no test isolates it.
+const TUNNEL_STROKE_LOAD_SLOWDOWN: f64 = 0.3;
+
+/// The propellers' axial-flow thrust factor 1 − loss·u_r/U_ref is a linear
+/// law fitted for inflow from ahead; for flow from astern (u_r < 0) it rises
+/// above 1, and is not extrapolated beyond a 50 % gain.
+const MAX_AXIAL_THRUST_FACTOR: f64 = 1.5;
+
+/// Harmonics per gust component (longitudinal, lateral) over
+/// [`GUST_BAND`]: bins 2π·1.0/150 ≈ 0.042 rad/s wide, each harmonic at a
+/// random frequency inside its bin, so the record does not repeat.
+const GUST_HARMONICS: usize = 150;
+
+/// Harmonics of the slow current variation (speed and direction each),
+/// over [`CURRENT_BAND`] × 1/τ: the first-order spectrum's corner 1/τ sits
+/// mid-band, two decades wide (0.1/τ to 10/τ).
+const CURRENT_HARMONICS: usize = 30;
+/// The current variation's band in units of 1/τ (τ = `env.current_tau`).
+const CURRENT_BAND: (f64, f64) = (0.1, 10.0);
+
+/// Random streams and noise channels, one per process, so that no two draw
+/// the same numbers from one seed (ChaCha8 streams of the seed; the wind's
+/// own seed is the plant seed mixed with [`WIND_SEED_MIX`]).
+mod stream {
+    /// The longitudinal gust phases and frequencies (of the wind seed).
+    pub const GUST_U: u64 = 1;
+    /// The lateral gust phases and frequencies (of the wind seed).
+    pub const GUST_V: u64 = 2;
+    /// The slow current variation (of the plant seed).
+    pub const CURRENT: u64 = 3;
+    /// Acoustic position noise (x at index 2k, y at 2k + 1).
+    pub const ACOUSTIC: u64 = 10;
+    /// Gyro noise.
+    pub const GYRO: u64 = 11;
+    /// Wind-speed sensor noise.
+    pub const WIND_SPEED: u64 = 12;
+    /// Wind-direction sensor noise.
+    pub const WIND_DIR: u64 = 13;
+}
+
+/// The wind's seed from the plant seed: a multiplicative hash (the golden
+/// ratio's 64-bit constant) plus an offset, so that the wind's phases are
+/// not the waves' (which come from the plant seed itself).
+const WIND_SEED_MIX: (u64, u64) = (0x9e37_79b9_7f4a_7c15, 17);
+
 /// The dynamic state of the plant.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct State {
@@ -278,6 +327,11 @@ pub struct Plant {
     cur: CurrentTables,
     wind_tab: [Vec<f64>; 4],
     thrust_tab: (Vec<f64>, Vec<f64>),
+    /// Indices of the main propellers and of the stern tunnels, from the
+    /// data set's layout (checked when it is read): the paper's
+    /// propeller–stern-thruster interaction X_prop(…, T_s).
+    props: Vec<usize>,
+    stern: Vec<usize>,
 }
 
 struct CurrentTables {
@@ -426,7 +480,14 @@ impl Plant {
             vessel.propulsion.thrust_fraction.clone(),
         );
         let mu_grid = vessel.motion_rao.mu_deg.clone();
+        let group = |prefix: &str| -> Vec<usize> {
+            (0..vessel.propulsor.len())
+                .filter(|&i| vessel.propulsor[i].name.starts_with(prefix))
+                .collect()
+        };
         Ok(Plant {
+            props: group("prop_"),
+            stern: group("stern_"),
             acoustic_every: ratio.round() as u64,
             minv,
             mu_grid,
@@ -547,13 +608,27 @@ impl Plant {
         let u0 = p.wind_speed.max(0.1);
         let z = p.wind_height;
         let mut r1 = ChaCha8Rng::seed_from_u64(w.seed);
-        r1.set_stream(1);
+        r1.set_stream(stream::GUST_U);
         let (lo, hi) = GUST_BAND;
         let spec = p.gust_spectrum;
-        w.u = Harmonics::from_spectrum(|x| spec.density(x, u0, z), lo, hi, 150, true, &mut r1);
+        w.u = Harmonics::from_spectrum(
+            |x| spec.density(x, u0, z),
+            lo,
+            hi,
+            GUST_HARMONICS,
+            true,
+            &mut r1,
+        );
         let mut r2 = ChaCha8Rng::seed_from_u64(w.seed);
-        r2.set_stream(2);
-        let v = Harmonics::from_spectrum(|x| spec.density(x, u0, z), lo, hi, 150, true, &mut r2);
+        r2.set_stream(stream::GUST_V);
+        let v = Harmonics::from_spectrum(
+            |x| spec.density(x, u0, z),
+            lo,
+            hi,
+            GUST_HARMONICS,
+            true,
+            &mut r2,
+        );
         let sigma_v = p.wind_speed * p.wind_dir_var.tan() / 3.0;
         let var = v.variance();
         w.v = v.scaled(if var > 0.0 { sigma_v / var.sqrt() } else { 0.0 });
@@ -567,16 +642,21 @@ impl Plant {
         let sea = self.build_sea(p, &mut rng);
         let wind = self.build_wind(
             p,
-            p.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(17),
+            p.seed
+                .wrapping_mul(WIND_SEED_MIX.0)
+                .wrapping_add(WIND_SEED_MIX.1),
         );
         let mut r3 = ChaCha8Rng::seed_from_u64(p.seed);
-        r3.set_stream(3);
-        let (lo, hi) = (0.1 / p.current_tau, 10.0 / p.current_tau);
+        r3.set_stream(stream::CURRENT);
+        let (lo, hi) = (
+            CURRENT_BAND.0 / p.current_tau,
+            CURRENT_BAND.1 / p.current_tau,
+        );
         let cs = Harmonics::from_spectrum(
             |w| first_order_density(w, 1.0, p.current_tau),
             lo,
             hi,
-            30,
+            CURRENT_HARMONICS,
             true,
             &mut r3,
         );
@@ -584,7 +664,7 @@ impl Plant {
             |w| first_order_density(w, 1.0, p.current_tau),
             lo,
             hi,
-            30,
+            CURRENT_HARMONICS,
             true,
             &mut r3,
         );
@@ -977,16 +1057,21 @@ impl Plant {
             let t_nom = un.max_thrust * f * if pd < 0.0 { -un.reverse_ratio } else { 1.0 };
             nominal[i] = if p.avail[i] { t_nom } else { 0.0 };
         }
-        let prop_mean =
-            (nominal[0].abs() + nominal[1].abs()) / (units[0].max_thrust + units[1].max_thrust);
-        let stern_mean =
-            (nominal[5].abs() + nominal[6].abs()) / (units[5].max_thrust + units[6].max_thrust);
+        // Mean load of a group: |nominal thrust| over rated thrust, summed.
+        let mean_load = |g: &[usize]| {
+            g.iter().map(|&i| nominal[i].abs()).sum::<f64>()
+                / g.iter().map(|&i| units[i].max_thrust).sum::<f64>()
+        };
+        let prop_mean = mean_load(&self.props);
+        let stern_mean = mean_load(&self.stern);
         for (i, un) in units.iter().enumerate() {
             let lim = p.limit[i] * un.max_thrust;
             let (fx, fy);
             match un.kind {
                 Kind::Main => {
-                    let mut t = nominal[i] * (1.0 - pr.prop_axial_loss * ur / uref).clamp(0.0, 1.5);
+                    let mut t = nominal[i]
+                        * (1.0 - pr.prop_axial_loss * ur / uref)
+                            .clamp(0.0, MAX_AXIAL_THRUST_FACTOR);
                     t *= 1.0 - pr.prop_stern_interaction * stern_mean;
                     let t = t.clamp(-lim, lim);
                     let kp = pr.prop_lateral_low_pitch
@@ -1037,7 +1122,7 @@ impl Plant {
                     let valve = s.valve[i] as f64;
                     // Load correction: the stroke slows as the blades load up.
                     let load = if valve * pd > 0.0 {
-                        1.0 - 0.3 * (pd.abs() / un.pd_max)
+                        1.0 - TUNNEL_STROKE_LOAD_SLOWDOWN * (pd.abs() / un.pd_max)
                     } else {
                         1.0
                     };
@@ -1188,8 +1273,8 @@ impl Plant {
         let (sp, cp) = psi.sin_cos();
         let idx = (s.k / self.acoustic_every) * 2;
         s.held_pos = [
-            cp * n + sp * e + p.acoustic_noise * noise(p.seed, 10, idx),
-            -sp * n + cp * e + p.acoustic_noise * noise(p.seed, 10, idx + 1),
+            cp * n + sp * e + p.acoustic_noise * noise(p.seed, stream::ACOUSTIC, idx),
+            -sp * n + cp * e + p.acoustic_noise * noise(p.seed, stream::ACOUSTIC, idx + 1),
         ];
         s.last_fix = t;
     }
@@ -1453,9 +1538,11 @@ impl Plant {
         }
         o.power_total = o.power.iter().sum();
         let k = s.k;
-        o.sensor_heading = wrap(heading + p.gyro_noise * noise(p.seed, 11, k));
-        o.sensor_wind_speed = (ld.wind_rel[0] + p.wind_speed_noise * noise(p.seed, 12, k)).max(0.0);
-        o.sensor_wind_dir = wrap(ld.wind_rel[1] + p.wind_dir_noise * noise(p.seed, 13, k));
+        o.sensor_heading = wrap(heading + p.gyro_noise * noise(p.seed, stream::GYRO, k));
+        o.sensor_wind_speed =
+            (ld.wind_rel[0] + p.wind_speed_noise * noise(p.seed, stream::WIND_SPEED, k)).max(0.0);
+        o.sensor_wind_dir =
+            wrap(ld.wind_rel[1] + p.wind_dir_noise * noise(p.seed, stream::WIND_DIR, k));
         o
     }
 }
@@ -1552,5 +1639,32 @@ mod tests {
             );
             assert!(l[1].abs() > 1e3, "{a}: the current acts ({} N)", l[1]);
         }
+    }
+
+    /// The layout comes from the data set, and a data set with another one
+    /// (a stern tunnel forward of the CoG, a propeller as a tunnel) is
+    /// refused by name, not run with the wrong interaction terms.
+    #[test]
+    fn a_data_set_with_another_layout_is_refused() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("resources/vessels/pelican/vessel.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        Vessel::parse(&text, "pelican").unwrap();
+        let moved = text.replacen(
+            "name = \"stern_1\"\nkind = \"tunnel\"\nx = -50.0",
+            "name = \"stern_1\"\nkind = \"tunnel\"\nx = 50.0",
+            1,
+        );
+        assert_ne!(moved, text);
+        let e = Vessel::parse(&moved, "moved.toml").unwrap_err();
+        assert!(
+            e.contains("moved.toml: propulsor stern_1") && e.contains("aft of it (x < 0)"),
+            "{e}"
+        );
+        let plant = Plant::new(vessel(), calm()).unwrap();
+        assert_eq!(
+            (plant.props.clone(), plant.stern.clone()),
+            (vec![0, 1], vec![5, 6])
+        );
     }
 }
