@@ -183,6 +183,12 @@ struct Wind {
 /// harmonics is evaluated once per time. A pure cache: the numbers are the
 /// same as recomputed ones, and it is not part of the saved FMU state.
 #[derive(Clone, Debug, Default)]
+/// Entries of the environment cache: an RK4 step evaluates the environment
+/// at three times (t, t + h/2, t + h) and the outputs at the step's end
+/// reuse the last; four hold a step and the next one's start without
+/// recomputing.
+const ENV_CACHE_ENTRIES: usize = 4;
+
 struct EnvCache {
     entries: Vec<(u64, Vec<[f64; 2]>, [f64; 2])>,
     next: usize,
@@ -710,14 +716,14 @@ impl Plant {
         if let Some(i) = c.entries.iter().position(|e| e.0 == key) {
             return i;
         }
-        // Four entries, reused in turn (their buffers too: no allocation
-        // per time once they exist).
-        let i = if c.entries.len() < 4 {
+        // ENV_CACHE_ENTRIES entries, reused in turn (their buffers too: no
+        // allocation per time once they exist).
+        let i = if c.entries.len() < ENV_CACHE_ENTRIES {
             c.entries.push((key, Vec::new(), [0.0; 2]));
             c.entries.len() - 1
         } else {
             let i = c.next;
-            c.next = (i + 1) % 4;
+            c.next = (i + 1) % ENV_CACHE_ENTRIES;
             i
         };
         let mut buf = std::mem::take(&mut c.entries[i].1);
