@@ -178,17 +178,17 @@ struct Wind {
     seed: u64,
 }
 
-/// Wave phasors and gust values at recently used times: the RK4 stage at
-/// t + h is the next step's start and the output time, so each set of
-/// harmonics is evaluated once per time. A pure cache: the numbers are the
-/// same as recomputed ones, and it is not part of the saved FMU state.
-#[derive(Clone, Debug, Default)]
 /// Entries of the environment cache: an RK4 step evaluates the environment
 /// at three times (t, t + h/2, t + h) and the outputs at the step's end
 /// reuse the last; four hold a step and the next one's start without
 /// recomputing.
 const ENV_CACHE_ENTRIES: usize = 4;
 
+/// Wave phasors and gust values at recently used times: the RK4 stage at
+/// t + h is the next step's start and the output time, so each set of
+/// harmonics is evaluated once per time. A pure cache: the numbers are the
+/// same as recomputed ones, and it is not part of the saved FMU state.
+#[derive(Clone, Debug, Default)]
 struct EnvCache {
     entries: Vec<(u64, Vec<[f64; 2]>, [f64; 2])>,
     next: usize,
