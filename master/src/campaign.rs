@@ -220,7 +220,11 @@ fn text(v: &toml::Value) -> String {
 
 impl Campaign {
     /// Read a campaign file; `out` overrides its output folder.
-    pub fn load(path: &Path, out: Option<&Path>) -> Result<Campaign, String> {
+    pub fn load(path: &Path, out: Option<&Path>) -> Result<Campaign, crate::Error> {
+        Self::load_text(path, out).map_err(crate::Error::Input)
+    }
+
+    fn load_text(path: &Path, out: Option<&Path>) -> Result<Campaign, String> {
         let f = path.display().to_string();
         let t: CampaignToml = toml::from_str(
             &std::fs::read_to_string(path).map_err(|e| format!("{f}: cannot read: {e}"))?,
@@ -447,7 +451,7 @@ impl Campaign {
         let summary = match r {
             Ok(o) => o.summary,
             Err(e) => {
-                let s = Summary::failed(&self.scenario.file.display().to_string(), e);
+                let s = Summary::failed(&self.scenario.file.display().to_string(), e.to_string());
                 std::fs::write(
                     tmp.join("summary.json"),
                     serde_json::to_string_pretty(&s).unwrap(),
@@ -649,7 +653,11 @@ impl Campaign {
     }
 
     /// Aggregate all case summaries into `summary.csv` (one row per case).
-    pub fn collect(&self) -> Result<Collected, String> {
+    pub fn collect(&self) -> Result<Collected, crate::Error> {
+        self.collect_text().map_err(crate::Error::Input)
+    }
+
+    fn collect_text(&self) -> Result<Collected, String> {
         let mut heads: Vec<String> = Vec::new();
         let mut rows = Vec::new();
         let (mut missing, mut stale) = (vec![], vec![]);

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 /// Write the system of a scenario file as SSP: an `.ssd` (FMU sources
 /// relative to it) or an `.ssp` archive with the FMUs inside.
-pub fn ssp(scenario: &Path, output: &Path) -> Result<(), String> {
+pub fn ssp(scenario: &Path, output: &Path) -> Result<(), crate::Error> {
     let sc = Scenario::load(scenario)?;
     let b = build(&sc, &[])?;
     let is_ssp = output.extension().and_then(|e| e.to_str()) == Some("ssp");
@@ -90,7 +90,7 @@ pub fn ssp(scenario: &Path, output: &Path) -> Result<(), String> {
 /// Write the system of a scenario file as an OspSystemStructure.xml (FMU
 /// sources relative to it; start values in SI; every connection explicit).
 /// A connection that converts units is refused: OSP has no conversion.
-pub fn osp(scenario: &Path, output: &Path) -> Result<(), String> {
+pub fn osp(scenario: &Path, output: &Path) -> Result<(), crate::Error> {
     let sc = Scenario::load(scenario)?;
     let b = build(&sc, &[])?;
     let dir = output
@@ -100,7 +100,7 @@ pub fn osp(scenario: &Path, output: &Path) -> Result<(), String> {
     let mut connections = Vec::new();
     for k in &b.system.connections {
         if let Some((a, c)) = k.convert {
-            return Err(format!(
+            return Err(crate::Error::Input(format!(
                 "{}: connection {}.{} -> {}.{} converts units ({} -> {}: ×{a} + {c}); an OspSystemStructure has no unit conversion: connect variables of the same unit",
                 scenario.display(),
                 b.names[k.from],
@@ -109,7 +109,7 @@ pub fn osp(scenario: &Path, output: &Path) -> Result<(), String> {
                 k.to_var.name,
                 k.from_var.unit.as_deref().unwrap_or("-"),
                 k.to_var.unit.as_deref().unwrap_or("-"),
-            ));
+            )));
         }
         connections.push((
             b.names[k.from].clone(),
@@ -140,5 +140,6 @@ pub fn osp(scenario: &Path, output: &Path) -> Result<(), String> {
         })
         .collect();
     let xml = crate::osp::write(&instances, &connections, &b.stepping);
-    std::fs::write(output, xml).map_err(|e| format!("{}: {e}", output.display()))
+    std::fs::write(output, xml)
+        .map_err(|e| crate::Error::Input(format!("{}: {e}", output.display())))
 }

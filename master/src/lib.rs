@@ -5,6 +5,7 @@
 
 pub mod algorithm;
 pub mod campaign;
+pub mod error;
 pub mod export;
 pub mod fmi;
 pub mod osp;
@@ -20,3 +21,5 @@ pub mod ssp;
 pub mod units;
 pub mod util;
 pub mod verdict;
+
+pub use error::Error;

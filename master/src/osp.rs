@@ -176,7 +176,11 @@ struct Model {
 }
 
 /// Read an OspSystemStructure.xml.
-pub fn read(path: &Path) -> Result<SystemSpec, String> {
+pub fn read(path: &Path) -> Result<SystemSpec, crate::Error> {
+    read_text(path).map_err(crate::Error::Input)
+}
+
+fn read_text(path: &Path) -> Result<SystemSpec, String> {
     let f = path.display().to_string();
     let text = crate::fmi::read_description(path).map_err(|e| format!("{f}: {e}"))?;
     crate::fmi::check_xml_depth(&text, crate::fmi::MAX_XML_DEPTH)

@@ -577,6 +577,14 @@ pub fn run_scenario(
     sc: &Scenario,
     overrides: &[(String, ValueSpec)],
     out: &Path,
+) -> Result<RunOutput, crate::Error> {
+    run_scenario_text(sc, overrides, out).map_err(crate::Error::Input)
+}
+
+fn run_scenario_text(
+    sc: &Scenario,
+    overrides: &[(String, ValueSpec)],
+    out: &Path,
 ) -> Result<RunOutput, String> {
     let t0 = std::time::Instant::now();
     let mut b = build(sc, overrides)?;

@@ -332,15 +332,19 @@ fn values_of(
 /// A system file: SSP (`.ssd`, `.ssp`) or an OspSystemStructure (`.xml`).
 fn read_system(path: &Path) -> Result<SystemSpec, String> {
     match path.extension().and_then(|e| e.to_str()) {
-        Some("xml") => crate::osp::read(path),
-        _ => crate::ssp::read(path),
+        Some("xml") => Ok(crate::osp::read(path)?),
+        _ => Ok(crate::ssp::read(path)?),
     }
 }
 
 impl Scenario {
     /// Read a scenario file (TOML), or a system file as a bare system: SSP
     /// (`.ssd`, `.ssp`) or OspSystemStructure (`.xml`).
-    pub fn load(path: &Path) -> Result<Scenario, String> {
+    pub fn load(path: &Path) -> Result<Scenario, crate::Error> {
+        Self::load_text(path).map_err(crate::Error::Input)
+    }
+
+    fn load_text(path: &Path) -> Result<Scenario, String> {
         let f = path.display().to_string();
         let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
         if ext == "ssd" || ext == "ssp" || ext == "xml" {
@@ -364,11 +368,15 @@ impl Scenario {
             });
         }
         let text = std::fs::read_to_string(path).map_err(|e| format!("{f}: cannot read: {e}"))?;
-        Scenario::parse(&text, path)
+        Scenario::parse_text(&text, path)
     }
 
     /// Parse TOML text; `path` resolves relative FMU paths and names errors.
-    pub fn parse(text: &str, path: &Path) -> Result<Scenario, String> {
+    pub fn parse(text: &str, path: &Path) -> Result<Scenario, crate::Error> {
+        Self::parse_text(text, path).map_err(crate::Error::Input)
+    }
+
+    fn parse_text(text: &str, path: &Path) -> Result<Scenario, String> {
         let f = path.display().to_string();
         let t: ScenarioToml = toml::from_str(text).map_err(|e| format!("{f}: {e}"))?;
         let mut system = if let Some(s) = &t.system {
@@ -621,7 +629,7 @@ fn to_value_unchecked(
 }
 
 /// Step 1 of [`build`]: load each instance's FMU (each file once).
-pub fn load_fmus(sc: &Scenario) -> Result<Vec<Arc<Fmu>>, String> {
+pub fn load_fmus(sc: &Scenario) -> Result<Vec<Arc<Fmu>>, crate::Error> {
     let f = sc.file.display().to_string();
     let mut cache: BTreeMap<PathBuf, Arc<Fmu>> = BTreeMap::new();
     let mut fmus = Vec::new();
@@ -629,9 +637,11 @@ pub fn load_fmus(sc: &Scenario) -> Result<Vec<Arc<Fmu>>, String> {
         let fmu = match cache.get(&i.fmu) {
             Some(x) => x.clone(),
             None => {
-                let x = Arc::new(
-                    Fmu::load(&i.fmu).map_err(|e| format!("{f}: instance {}: {e}", i.name))?,
-                );
+                let x = Arc::new(Fmu::load(&i.fmu).map_err(|source| crate::Error::Fmu {
+                    file: f.clone(),
+                    instance: i.name.clone(),
+                    source,
+                })?);
                 cache.insert(i.fmu.clone(), x.clone());
                 x
             }
@@ -1039,10 +1049,10 @@ fn resolve_signals(
 }
 
 /// Load the FMUs, check everything ([`resolve`]), then instantiate.
-pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, String> {
+pub fn build(sc: &Scenario, overrides: &[(String, ValueSpec)]) -> Result<Built, crate::Error> {
     let fmus = load_fmus(sc)?;
     let r = resolve(sc, overrides, &fmus)?;
-    instantiate(sc, r, fmus)
+    Ok(instantiate(sc, r, fmus)?)
 }
 
 /// Step 3 of [`build`]: one slave per instance.

@@ -24,7 +24,11 @@ pub(crate) fn children<'a>(
 }
 
 /// Read an `.ssd` file or an `.ssp` archive.
-pub fn read(path: &Path) -> Result<SystemSpec, String> {
+pub fn read(path: &Path) -> Result<SystemSpec, crate::Error> {
+    read_text(path).map_err(crate::Error::Input)
+}
+
+fn read_text(path: &Path) -> Result<SystemSpec, String> {
     let f = path.display().to_string();
     let (ssd, unpacked) = if path.extension().and_then(|e| e.to_str()) == Some("ssp") {
         // Removed when the last copy of the system is dropped (the FMUs

@@ -511,3 +511,32 @@ output = "cc"
     );
     let _ = root();
 }
+
+/// Typed errors at the library's entry points (issue 13 item 6): a caller
+/// can tell an FMU that does not load (which instance, and why) from a
+/// scenario that does not make sense; both messages name the file.
+#[test]
+fn library_errors_say_what_kind_of_thing_went_wrong() {
+    let path = dp_tests::root().join("tests/inline.toml");
+    let sc = dp_master::scenario::Scenario::parse(
+        r#"stop = 1.0
+base_step = 0.1
+[[instance]]
+name = "ghost"
+fmu = "no/such.fmu"
+"#,
+        &path,
+    )
+    .unwrap();
+    match dp_master::scenario::build(&sc, &[]) {
+        Err(dp_master::Error::Fmu { instance, file, .. }) => {
+            assert_eq!(instance, "ghost");
+            assert!(file.ends_with("inline.toml"), "{file}");
+        }
+        other => panic!("expected Error::Fmu, got {:?}", other.err()),
+    }
+    match dp_master::scenario::Scenario::parse("stop = \"soon\"\n", &path) {
+        Err(dp_master::Error::Input(m)) => assert!(m.contains("inline.toml"), "{m}"),
+        other => panic!("expected Error::Input, got {:?}", other.err()),
+    }
+}

@@ -266,7 +266,7 @@ fn osp_input_the_master_cannot_run_gets_a_message_naming_it() {
         ),
     ] {
         let p = osp_file(name, body);
-        let e = osp::read(&p).unwrap_err();
+        let e = osp::read(&p).unwrap_err().to_string();
         assert!(e.contains(want), "{name}: {e}");
         assert!(
             e.contains(&p.display().to_string()),
@@ -279,7 +279,7 @@ fn osp_input_the_master_cannot_run_gets_a_message_naming_it() {
         .unwrap()
         .replace(r#"stepSize="0.5""#, r#"stepSize="0.25""#);
     std::fs::write(&p, text).unwrap();
-    let e = osp::read(&p).unwrap_err();
+    let e = osp::read(&p).unwrap_err().to_string();
     assert!(
         e.contains("stepSize 0.25 is not a whole multiple of BaseStepSize 0.1"),
         "{e}"

@@ -135,7 +135,7 @@ proptest! {
         let r = std::panic::catch_unwind(|| Scenario::parse(&text, &path));
         let r = r.map_err(|_| "panicked").unwrap();
         if let Err(err) = r {
-            prop_assert!(err.contains("mutated.toml"), "{err}");
+            prop_assert!(err.to_string().contains("mutated.toml"), "{err}");
         }
     }
 
@@ -150,7 +150,7 @@ proptest! {
         let r = std::panic::catch_unwind(|| dp_master::ssp::read(&path));
         let r = r.map_err(|_| "panicked").unwrap();
         if let Err(err) = r {
-            prop_assert!(err.contains("mutated.ssd"), "{err}");
+            prop_assert!(err.to_string().contains("mutated.ssd"), "{err}");
         }
     }
 }
