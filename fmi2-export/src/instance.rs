@@ -157,6 +157,9 @@ pub struct Instance<M: Model> {
     clock: Clock,
     setup: Setup,
     init_dirty: bool,
+    /// A step ended and the model's lazy outputs were not written yet
+    /// ([`Model::write_outputs`]).
+    outputs_stale: bool,
     resources: Option<PathBuf>,
     last_status: i32,
     terminated: bool,
@@ -188,6 +191,7 @@ impl<M: Model> Instance<M> {
                 stop: None,
             },
             init_dirty: true,
+            outputs_stale: false,
             resources,
             last_status: 0,
             terminated: false,
@@ -215,7 +219,9 @@ impl<M: Model> Instance<M> {
     pub fn state(&self) -> Option<&M::State> {
         self.state.as_ref()
     }
-    /// Direct read access to all values.
+    /// Direct read access to all values (for a model that defers its
+    /// outputs, those of the last step once something read them: fmi2Get*
+    /// writes them first).
     pub fn values(&self) -> &Values {
         &self.values
     }
@@ -390,6 +396,7 @@ impl<M: Model> Instance<M> {
         };
         self.clock = Clock::new(0.0);
         self.init_dirty = true;
+        self.outputs_stale = false;
         self.mode = Mode::Instantiated;
         self.last_status = 0;
         self.terminated = false;
@@ -417,7 +424,35 @@ impl<M: Model> Instance<M> {
         if self.mode == Mode::InitializationMode && self.init_dirty {
             self.initialize()?;
         }
+        self.refresh_outputs();
         Ok(())
+    }
+
+    /// Write the outputs of the last step if the model defers them.
+    fn refresh_outputs(&mut self) {
+        if !self.outputs_stale {
+            return;
+        }
+        self.outputs_stale = false;
+        if let Some(state) = self.state.as_ref() {
+            let ctx = Context {
+                resources: self.resources.as_deref(),
+                log: &self.log,
+            };
+            self.model.write_outputs(state, &mut self.values, &ctx);
+        }
+    }
+
+    /// Before a set: the outputs of the last step are written first when
+    /// the new value could change them (a parameter, or any variable of a
+    /// model with direct feedthrough).
+    fn before_set(&mut self, i: usize) {
+        if self.outputs_stale
+            && (self.info.direct_feedthrough
+                || self.info.variables[i].causality != crate::Causality::Input)
+        {
+            self.refresh_outputs();
+        }
     }
 
     /// fmi2GetReal / Integer / Boolean (numeric values as f64).
@@ -479,6 +514,7 @@ impl<M: Model> Instance<M> {
         for (k, &vr) in vrs.iter().enumerate() {
             let i = self.lookup(vr, ty, "fmi2Set")?;
             self.check_settable(i)?;
+            self.before_set(i);
             if let Err(e) = self.info.variables[i].check_value(vals[k]) {
                 return Err(self.fail(&format!("{}: {e}", self.info.model_identifier)));
             }
@@ -498,6 +534,7 @@ impl<M: Model> Instance<M> {
         for (k, &vr) in vrs.iter().enumerate() {
             let i = self.lookup(vr, VarType::String, "fmi2SetString")?;
             self.check_settable(i)?;
+            self.before_set(i);
             self.values.strings[i] = vals[k].clone();
         }
         if self.mode != Mode::StepComplete {
@@ -544,8 +581,12 @@ impl<M: Model> Instance<M> {
         let Some(state) = self.state.as_mut() else {
             return Err(self.fail("fmi2DoStep: the model was not initialized"));
         };
+        // The outputs of the previous step, if nobody read them, are not
+        // needed any more: the step writes (or defers) its own.
+        self.outputs_stale = false;
         match self.model.step(state, &mut self.values, now, h, &ctx) {
             Ok(()) => {
+                self.outputs_stale = true;
                 clock.n += 1;
                 self.clock = clock;
                 self.last_status = 0;
@@ -584,6 +625,7 @@ impl<M: Model> Instance<M> {
     /// fmi2GetFMUstate.
     pub fn get_state(&mut self) -> CallResult<Snapshot<M>> {
         self.check(Call::GetState)?;
+        self.refresh_outputs();
         Ok(Snapshot {
             mode: self.mode,
             values: self.values.clone(),
@@ -641,6 +683,7 @@ impl<M: Model> Instance<M> {
         self.clock = s.clock;
         self.setup = s.setup;
         self.init_dirty = s.init_dirty;
+        self.outputs_stale = false;
         self.last_status = s.last_status;
         Ok(())
     }

@@ -224,7 +224,8 @@ pub trait Model: Sized + Send + 'static {
     ) -> Result<Self::State, ModelError>;
 
     /// Advance from `t` to `t + h`: read inputs from `values`, update the
-    /// state, write the outputs. `t` is on the importer's step grid.
+    /// state, and write the outputs, unless the model writes them in
+    /// [`Model::write_outputs`]. `t` is on the importer's step grid.
     fn step(
         &self,
         state: &mut Self::State,
@@ -233,6 +234,16 @@ pub trait Model: Sized + Send + 'static {
         h: f64,
         ctx: &Context,
     ) -> Result<(), ModelError>;
+
+    /// Write the outputs of `state` into `values`: called by the layer when
+    /// the importer first reads a value after a step (fmi2Get*, getting
+    /// the FMU state), or sets a parameter, so that a step whose outputs
+    /// nobody reads costs nothing for them (a master reading a plant every
+    /// fifth step, say). Only for models without direct feedthrough
+    /// ([`ModelInfo::direct_feedthrough`] false): setting an input cannot
+    /// change the outputs. The outputs must depend on the state and the
+    /// parameters only. Default: nothing (`step` writes them).
+    fn write_outputs(&self, _state: &Self::State, _values: &mut Values, _ctx: &Context) {}
 
     /// Check a state about to be restored against the model as it is now
     /// initialized (after its parameters were applied): the sizes of its

@@ -416,8 +416,19 @@ impl Model for PlantFmu {
             )));
         }
         plant.step(s, &p, &cmd, t + h);
-        write_outputs(&plant.outputs(s, &p), v);
+        // The outputs (a second evaluation of the loads among them) are
+        // written when the importer reads them: `write_outputs` below.
         Ok(())
+    }
+
+    fn write_outputs(&self, s: &plant::State, v: &mut Values, _ctx: &Context) {
+        if let Some(plant) = self.plant.as_ref() {
+            // The tunables in force: nothing was set since the step (a set
+            // of a parameter writes the outputs first).
+            let mut p = plant.params.clone();
+            read_tunables(&mut p, v);
+            write_outputs(&plant.outputs(s, &p), v);
+        }
     }
 }
 

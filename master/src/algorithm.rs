@@ -267,19 +267,74 @@ pub enum RunError {
 struct Cache {
     /// Per connection, the latest published value.
     values: Vec<Value>,
+    /// Per slave, its outgoing connections (indices).
+    out: Vec<Vec<usize>>,
+    /// Scratch for one slave's Real outputs.
+    vrs: Vec<u32>,
+    reals: Vec<f64>,
+    picked: Vec<usize>,
 }
 
-fn publish(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), CallError> {
-    for (k, c) in sys.connections.iter().enumerate() {
-        if c.from == slave {
-            let v = sys.slaves[slave].get_value(&c.from_var)?;
-            cache.values[k] = match (c.convert, v) {
-                (Some((a, b)), Value::Real(x)) => Value::Real(a * x + b),
-                (_, v) => v,
-            };
+impl Cache {
+    fn new(sys: &System) -> Cache {
+        let mut out = vec![Vec::new(); sys.slaves.len()];
+        for (k, c) in sys.connections.iter().enumerate() {
+            out[c.from].push(k);
+        }
+        Cache {
+            values: vec![Value::Real(0.0); sys.connections.len()],
+            out,
+            vrs: Vec::new(),
+            reals: Vec::new(),
+            picked: Vec::new(),
+        }
+    }
+}
+
+/// Publish the outputs of `slave` on its connections that `wanted` picks:
+/// the Real ones with one fmi2GetReal, the others one by one.
+fn publish_if(
+    sys: &mut System,
+    cache: &mut Cache,
+    slave: usize,
+    wanted: impl Fn(&Connection) -> bool,
+) -> Result<(), CallError> {
+    cache.picked.clear();
+    cache.vrs.clear();
+    for &k in &cache.out[slave] {
+        let c = &sys.connections[k];
+        if !wanted(c) {
+            continue;
+        }
+        if c.from_var.ty == crate::fmi::VarType::Real {
+            cache.picked.push(k);
+            cache.vrs.push(c.from_var.vr);
+        } else {
+            cache.values[k] = sys.slaves[slave].get_value(&c.from_var)?;
+        }
+    }
+    if !cache.vrs.is_empty() {
+        cache.reals.resize(cache.vrs.len(), 0.0);
+        sys.slaves[slave].get_real(&cache.vrs, &mut cache.reals)?;
+        for (&k, &x) in cache.picked.iter().zip(&cache.reals) {
+            cache.values[k] = Value::Real(match sys.connections[k].convert {
+                Some((a, b)) => a * x + b,
+                None => x,
+            });
         }
     }
     Ok(())
+}
+
+fn publish(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), CallError> {
+    publish_if(sys, cache, slave, |_| true)
+}
+
+/// Whether a value published at tick `m` by a slave stepping every
+/// `r_from` ticks is read before its next publication: its consumer,
+/// stepping every `r_to`, is due at some tick in [m, m + r_from).
+fn read_before_next(m: u64, r_from: u64, r_to: u64) -> bool {
+    m.div_ceil(r_to) * r_to < m + r_from
 }
 
 fn feed(sys: &mut System, cache: &Cache, slave: usize) -> Result<(), CallError> {
@@ -346,9 +401,7 @@ fn run_inner(
         inp.apply(0, st.start, sys)?;
     }
     // Initial exchange: outputs to inputs, repeated so that chains settle.
-    let mut cache = Cache {
-        values: vec![Value::Real(0.0); sys.connections.len()],
-    };
+    let mut cache = Cache::new(sys);
     for _ in 0..n.max(1) {
         for i in 0..n {
             publish(sys, &mut cache, i)?;
@@ -374,9 +427,13 @@ fn run_inner(
     for m in 0..=st.ticks {
         let t = st.time(m);
         if m > 0 && matches!(st.method, Method::Jacobi) {
+            // Only what a consumer reads before the next publication: a
+            // plant stepping every tick is read by a controller stepping
+            // every fifth at that fifth tick only.
             for i in 0..n {
                 if m % st.ratios[i] == 0 {
-                    publish(sys, &mut cache, i)?;
+                    let r = &st.ratios;
+                    publish_if(sys, &mut cache, i, |c| read_before_next(m, r[i], r[c.to]))?;
                 }
             }
         }
@@ -830,5 +887,24 @@ mod tests {
         );
         let na: Vec<f64> = rec.0.iter().map(|r| r.2[1]).collect();
         assert_eq!(na, (0..=10).map(|k| k as f64).collect::<Vec<_>>());
+    }
+
+    /// The publication rule against brute force: a value published at m is
+    /// read before the next publication iff the consumer is due at some
+    /// tick of [m, m + r_from).
+    #[test]
+    fn a_value_is_published_when_a_consumer_reads_it_before_the_next() {
+        for r_from in 1..8u64 {
+            for r_to in 1..8u64 {
+                for m in (0..60u64).filter(|m| m % r_from == 0) {
+                    let brute = (m..m + r_from).any(|j| j % r_to == 0);
+                    assert_eq!(
+                        read_before_next(m, r_from, r_to),
+                        brute,
+                        "{m} {r_from} {r_to}"
+                    );
+                }
+            }
+        }
     }
 }

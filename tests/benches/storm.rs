@@ -75,8 +75,8 @@ fn child_run(root: &Path, hours: f64, reps: usize) -> f64 {
 }
 
 /// The storm in-process: the same models and the same work per step as
-/// through the FMUs (the plant's outputs once per plant step, the
-/// controller every fifth with the latest of them).
+/// through the FMUs (the plant's outputs when they are read: every fifth
+/// plant step, for the controller, whose samples also serve the recording).
 fn in_process(hours: f64, p: Params) -> f64 {
     let (plant, ctrl, cp) = dp_tests::models(p.clone());
     timed(3, || {
@@ -89,8 +89,11 @@ fn in_process(hours: f64, p: Params) -> f64 {
             let cmd = cs.out.pitch;
             for j in 1..=5 {
                 plant.step(&mut s, &p, &cmd, (k * 5 + j) as f64 * 0.1);
-                o = plant.outputs(&s, &p);
             }
+            // The outputs where the FMU path computes them: when they are
+            // read (the controller's sample every 0.5 s; the recording
+            // every 1 s falls on the same steps).
+            o = plant.outputs(&s, &p);
         }
         std::hint::black_box(&o);
     })
