@@ -951,4 +951,90 @@ mod tests {
         i.set_state(&back).unwrap();
         assert_eq!((i.time(), y(&mut i)), (0.1, 2.0));
     }
+
+    /// A model that defers its outputs: y = state + bias, written only
+    /// when read; counts how often it writes them.
+    struct Lazy(std::cell::Cell<usize>);
+
+    impl Model for Lazy {
+        type State = f64;
+        fn info() -> &'static ModelInfo {
+            &INFO
+        }
+        fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
+            Ok(Lazy(std::cell::Cell::new(0)))
+        }
+        fn initialize(
+            &mut self,
+            v: &mut Values,
+            _t0: f64,
+            _c: &Context,
+        ) -> Result<f64, ModelError> {
+            v.set(V::Y, v.get(V::Bias));
+            Ok(0.0)
+        }
+        fn step(
+            &self,
+            s: &mut f64,
+            v: &mut Values,
+            _t: f64,
+            _h: f64,
+            _c: &Context,
+        ) -> Result<(), ModelError> {
+            *s += v.get(V::U);
+            Ok(())
+        }
+        fn write_outputs(&self, s: &f64, v: &mut Values, _c: &Context) {
+            self.0.set(self.0.get() + 1);
+            v.set(V::Y, *s + v.get(V::Bias));
+        }
+    }
+
+    /// Lazy outputs read as eager ones would: written only when read,
+    /// once per step, before a parameter changes, and into a saved state.
+    #[test]
+    fn deferred_outputs_are_written_when_read_and_read_as_eager_ones() {
+        let mut i: Instance<Lazy> = Instance::new(Logger::silent("t"), None).unwrap();
+        let get = |i: &mut Instance<Lazy>| {
+            let mut out = [0.0];
+            i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();
+            out[0]
+        };
+        i.setup_experiment(0.0, None).unwrap();
+        i.set_num(VarType::Real, &[V::U as u32], &[1.0]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        for k in 0..10 {
+            i.do_step(k as f64 * 0.1, 0.1).unwrap();
+        }
+        assert_eq!(
+            i.model().0.get(),
+            0,
+            "ten steps nobody read: no outputs written"
+        );
+        assert_eq!(get(&mut i), 10.0);
+        assert_eq!(get(&mut i), 10.0);
+        assert_eq!(i.model().0.get(), 1, "once per step, however often read");
+        // A new input does not change this step's outputs (no feedthrough).
+        i.do_step(1.0, 0.1).unwrap();
+        i.set_num(VarType::Real, &[V::U as u32], &[5.0]).unwrap();
+        assert_eq!(i.model().0.get(), 1, "an input set does not write them");
+        // A parameter set after the step: the step's outputs keep the old
+        // bias (written before the set), as an eager model's would.
+        i.set_num(VarType::Real, &[V::Bias as u32], &[0.5]).unwrap();
+        assert_eq!(i.model().0.get(), 2);
+        assert_eq!(get(&mut i), 11.0);
+        i.do_step(1.1, 0.1).unwrap();
+        assert_eq!(
+            get(&mut i),
+            16.5,
+            "the next step sees the new input and bias"
+        );
+        // A saved state holds the outputs of its step even if unread.
+        i.do_step(1.2, 0.1).unwrap();
+        let snap = i.get_state().unwrap();
+        i.do_step(1.3, 0.1).unwrap();
+        i.set_state(&snap).unwrap();
+        assert_eq!(get(&mut i), 21.5);
+    }
 }
