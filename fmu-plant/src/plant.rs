@@ -15,7 +15,34 @@ use std::f64::consts::PI;
 
 /// Number of propulsors.
 pub const UNITS: usize = 7;
-const NX: usize = 6 + 2 * UNITS;
+/// The state vector's layout: the low-frequency position and heading
+/// (earth axes), the velocities (ship axes), then per propulsor its pitch
+/// and the pitch's rate of change (the servo's second state).
+mod ix {
+    /// North of the well-head, m.
+    pub const NORTH: usize = 0;
+    /// East of the well-head, m.
+    pub const EAST: usize = 1;
+    /// Heading ψ, rad.
+    pub const PSI: usize = 2;
+    /// Surge velocity u over ground, m/s.
+    pub const U: usize = 3;
+    /// Sway velocity v over ground, m/s.
+    pub const V: usize = 4;
+    /// Yaw rate r, rad/s.
+    pub const R: usize = 5;
+    /// The first propulsor state.
+    pub const PITCH0: usize = 6;
+    /// Pitch-diameter ratio of propulsor `i`.
+    pub const fn pitch(i: usize) -> usize {
+        PITCH0 + 2 * i
+    }
+    /// Its rate of change, 1/s.
+    pub const fn pitch_rate(i: usize) -> usize {
+        PITCH0 + 2 * i + 1
+    }
+}
+const NX: usize = ix::pitch(UNITS);
 
 /// Parameters of a run. Defaults are the paper's storm (section 4.4).
 #[derive(Clone, Debug, PartialEq)]
@@ -370,7 +397,7 @@ pub fn noise(seed: u64, channel: u64, index: u64) -> f64 {
 impl State {
     /// Pitch ratio of unit `i` (the servo's position).
     pub fn pitch(&self, i: usize) -> f64 {
-        self.x[6 + 2 * i]
+        self.x[ix::pitch(i)]
     }
 
     /// Check that the vectors of a restored state fit together (a state
@@ -675,9 +702,9 @@ impl Plant {
             &mut r3,
         );
         let mut x = [0.0; NX];
-        x[..6].copy_from_slice(&p.init);
+        x[..ix::PITCH0].copy_from_slice(&p.init);
         for i in 0..UNITS {
-            x[6 + 2 * i] = p.init_pd[i];
+            x[ix::pitch(i)] = p.init_pd[i];
         }
         let mut s = State {
             k: 0,
@@ -694,7 +721,7 @@ impl Plant {
             grid: Default::default(),
             cache: Default::default(),
         };
-        s.drift_step = self.drift(&s, t0, s.x[2], p);
+        s.drift_step = self.drift(&s, t0, s.x[ix::PSI], p);
         self.acoustic_fix(&mut s, p);
         s
     }
@@ -983,7 +1010,7 @@ impl Plant {
         let sh = &v.ship;
         let am = &v.added_mass;
         let pr = &v.propulsion;
-        let (psi, u, vv, r) = (x[2], x[3], x[4], x[5]);
+        let (psi, u, vv, r) = (x[ix::PSI], x[ix::U], x[ix::V], x[ix::R]);
         let (sp, cp) = psi.sin_cos();
         let (vc, dc) = self.current_at(s, p, t);
         let uc = vc * (dc - psi).cos();
@@ -1058,7 +1085,7 @@ impl Plant {
         let uref = pr.current_ref_speed;
         let mut nominal = [0.0; UNITS];
         for (i, un) in units.iter().enumerate() {
-            let pd = x[6 + 2 * i];
+            let pd = x[ix::pitch(i)];
             let f = self.thrust_fraction(pd.abs() / un.pd_max);
             let t_nom = un.max_thrust * f * if pd < 0.0 { -un.reverse_ratio } else { 1.0 };
             nominal[i] = if p.avail[i] { t_nom } else { 0.0 };
@@ -1082,7 +1109,7 @@ impl Plant {
                     let t = t.clamp(-lim, lim);
                     let kp = pr.prop_lateral_low_pitch
                         + (pr.prop_lateral_high_pitch - pr.prop_lateral_low_pitch)
-                            * (x[6 + 2 * i].abs() / un.pd_max).min(1.0);
+                            * (x[ix::pitch(i)].abs() / un.pd_max).min(1.0);
                     let vloc = vr + un.x * r;
                     fx = t;
                     fy = -kp * t.abs() * vloc / uref;
@@ -1111,7 +1138,7 @@ impl Plant {
 
             // Pitch servo: second order with a rate limit; tunnels on-off
             // with a dead zone (the valve state is set between steps).
-            let (pd, q) = (x[6 + 2 * i], x[7 + 2 * i]);
+            let (pd, q) = (x[ix::pitch(i)], x[ix::pitch_rate(i)]);
             let c = if p.avail[i] {
                 cmd[i].clamp(-un.pd_max, un.pd_max)
             } else {
@@ -1120,8 +1147,8 @@ impl Plant {
             let rate = un.rate_limit;
             match un.kind {
                 Kind::Main => {
-                    dx[6 + 2 * i] = q.clamp(-rate, rate);
-                    dx[7 + 2 * i] = un.servo_wn * un.servo_wn * (c - pd)
+                    dx[ix::pitch(i)] = q.clamp(-rate, rate);
+                    dx[ix::pitch_rate(i)] = un.servo_wn * un.servo_wn * (c - pd)
                         - 2.0 * un.servo_zeta * un.servo_wn * q;
                 }
                 Kind::Tunnel => {
@@ -1133,8 +1160,8 @@ impl Plant {
                         1.0
                     };
                     let target = valve * rate * load;
-                    dx[6 + 2 * i] = q;
-                    dx[7 + 2 * i] = 2.0 * un.servo_zeta * un.servo_wn * (target - q);
+                    dx[ix::pitch(i)] = q;
+                    dx[ix::pitch_rate(i)] = 2.0 * un.servo_zeta * un.servo_wn * (target - q);
                 }
             }
         }
@@ -1167,12 +1194,12 @@ impl Plant {
             tau[2] - crb[2] - ca[2] + ma_nuc[2],
         ];
         for i in 0..3 {
-            dx[3 + i] =
+            dx[ix::U + i] =
                 self.minv[i][0] * rhs[0] + self.minv[i][1] * rhs[1] + self.minv[i][2] * rhs[2];
         }
-        dx[0] = u * cp - vv * sp;
-        dx[1] = u * sp + vv * cp;
-        dx[2] = r;
+        dx[ix::NORTH] = u * cp - vv * sp;
+        dx[ix::EAST] = u * sp + vv * cp;
+        dx[ix::PSI] = r;
         (dx, ld)
     }
 
@@ -1181,7 +1208,7 @@ impl Plant {
             if un.kind != Kind::Tunnel {
                 continue;
             }
-            let pd = s.x[6 + 2 * i];
+            let pd = s.x[ix::pitch(i)];
             let c = if p.avail[i] {
                 cmd[i].clamp(-un.pd_max, un.pd_max)
             } else {
@@ -1195,7 +1222,7 @@ impl Plant {
             // command, so the pitch comes to rest inside the dead zone (an
             // on-off servo that settles, as the paper's does) instead of
             // overshooting it and hunting.
-            let coast = s.x[7 + 2 * i].abs() / (2.0 * un.servo_zeta * un.servo_wn);
+            let coast = s.x[ix::pitch_rate(i)].abs() / (2.0 * un.servo_zeta * un.servo_wn);
             s.valve[i] = if v == 0 {
                 if e.abs() > un.dead_zone {
                     e.signum() as i8
@@ -1258,24 +1285,24 @@ impl Plant {
         // blades stop at ±pd_max (the hub's mechanical stop): there the
         // stroke rate outwards is zero.
         for (i, un) in self.vessel.propulsor.iter().enumerate() {
-            let q = s.x[7 + 2 * i].clamp(-un.rate_limit, un.rate_limit);
-            let pd = s.x[6 + 2 * i];
+            let q = s.x[ix::pitch_rate(i)].clamp(-un.rate_limit, un.rate_limit);
+            let pd = s.x[ix::pitch(i)];
             if pd.abs() >= un.pd_max {
-                s.x[6 + 2 * i] = pd.clamp(-un.pd_max, un.pd_max);
-                s.x[7 + 2 * i] = if q * pd > 0.0 { 0.0 } else { q };
+                s.x[ix::pitch(i)] = pd.clamp(-un.pd_max, un.pd_max);
+                s.x[ix::pitch_rate(i)] = if q * pd > 0.0 { 0.0 } else { q };
             } else {
-                s.x[7 + 2 * i] = q;
+                s.x[ix::pitch_rate(i)] = q;
             }
         }
     }
 
     fn acoustic_fix(&self, s: &mut State, p: &Params) {
         let t = s.t;
-        let (wf, _) = self.wave_frequency(s, p, t, s.x[2]);
-        let psi = s.x[2] + wf[2];
-        let (sp, cp) = s.x[2].sin_cos();
-        let n = s.x[0] + cp * wf[0] - sp * wf[1] - p.transponder[0];
-        let e = s.x[1] + sp * wf[0] + cp * wf[1] - p.transponder[1];
+        let (wf, _) = self.wave_frequency(s, p, t, s.x[ix::PSI]);
+        let psi = s.x[ix::PSI] + wf[2];
+        let (sp, cp) = s.x[ix::PSI].sin_cos();
+        let n = s.x[ix::NORTH] + cp * wf[0] - sp * wf[1] - p.transponder[0];
+        let e = s.x[ix::EAST] + sp * wf[0] + cp * wf[1] - p.transponder[1];
         let (sp, cp) = psi.sin_cos();
         let idx = (s.k / self.acoustic_every) * 2;
         s.held_pos = [
@@ -1352,13 +1379,13 @@ impl Plant {
     /// servos standing at `pitch`.
     fn at_rest(s: &State, psi: f64, pitch: &Commands) -> [f64; NX] {
         let mut x = s.x;
-        x[2] = psi;
-        x[3] = 0.0;
-        x[4] = 0.0;
-        x[5] = 0.0;
+        x[ix::PSI] = psi;
+        x[ix::U] = 0.0;
+        x[ix::V] = 0.0;
+        x[ix::R] = 0.0;
         for (i, pd) in pitch.iter().enumerate() {
-            x[6 + 2 * i] = *pd;
-            x[7 + 2 * i] = 0.0;
+            x[ix::pitch(i)] = *pd;
+            x[ix::pitch_rate(i)] = 0.0;
         }
         x
     }
@@ -1401,7 +1428,7 @@ impl Plant {
         let m = self.mass_matrix();
         let mut f = [0.0; 3];
         for (fi, row) in f.iter_mut().zip(m.iter()) {
-            *fi = row[0] * dx[3] + row[1] * dx[4] + row[2] * dx[5];
+            *fi = row[0] * dx[ix::U] + row[1] * dx[ix::V] + row[2] * dx[ix::R];
         }
         f
     }
@@ -1427,13 +1454,13 @@ impl Plant {
         let mut d = [[0.0; 3]; 3];
         for (j, h) in steps.iter().enumerate() {
             let (mut xp, mut xm) = (s.x, s.x);
-            xp[3 + j] += h;
-            xm[3 + j] -= h;
+            xp[ix::U + j] += h;
+            xm[ix::U + j] -= h;
             let (fp, _) = self.deriv(s, p, s.t, &xp, cmd, env);
             let (fm, _) = self.deriv(s, p, s.t, &xm, cmd, env);
             for (i, row) in m.iter().enumerate() {
                 let dnu: f64 = (0..3)
-                    .map(|k| row[k] * (fp[3 + k] - fm[3 + k]) / (2.0 * h))
+                    .map(|k| row[k] * (fp[ix::U + k] - fm[ix::U + k]) / (2.0 * h))
                     .sum();
                 d[i][j] = -dnu;
             }
@@ -1501,18 +1528,18 @@ impl Plant {
         // The drift force of the step that ended here (what moved the ship).
         let (drift, wind_e) = (s.drift_step, self.wind_at(s, p, t));
         let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], (drift, wind_e));
-        let (wf, zeta) = self.wave_frequency(s, p, t, x[2]);
-        let (sp, cp) = x[2].sin_cos();
-        let north = x[0] + cp * wf[0] - sp * wf[1];
-        let east = x[1] + sp * wf[0] + cp * wf[1];
-        let heading = wrap(x[2] + wf[2]);
+        let (wf, zeta) = self.wave_frequency(s, p, t, x[ix::PSI]);
+        let (sp, cp) = x[ix::PSI].sin_cos();
+        let north = x[ix::NORTH] + cp * wf[0] - sp * wf[1];
+        let east = x[ix::EAST] + sp * wf[0] + cp * wf[1];
+        let heading = wrap(x[ix::PSI] + wf[2]);
         let pr = &self.vessel.propulsion;
         let mut o = Outputs {
             sensor_pos: s.held_pos,
             pos: [north, east, heading],
-            pos_lf: [x[0], x[1], wrap(x[2])],
+            pos_lf: [x[ix::NORTH], x[ix::EAST], wrap(x[ix::PSI])],
             wf,
-            vel: [x[3], x[4], x[5]],
+            vel: [x[ix::U], x[ix::V], x[ix::R]],
             radial_error: (north * north + east * east).sqrt(),
             load_thrust: ld.thrust,
             load_wind: ld.wind,
@@ -1531,7 +1558,7 @@ impl Plant {
             ..Default::default()
         };
         for (i, un) in self.vessel.propulsor.iter().enumerate() {
-            let pd = x[6 + 2 * i];
+            let pd = x[ix::pitch(i)];
             o.pitch[i] = pd;
             o.power[i] = if p.avail[i] {
                 un.max_power
