@@ -21,8 +21,10 @@
 use crate::algorithm::Stepping;
 use crate::fmi::{Fmu, ModelDescription};
 use crate::slave::Value;
-use crate::spec::{InstanceSpec, SystemSpec, ValueSpec};
-use crate::ssp::{attr, child, children, esc, num, resolve_source};
+use crate::spec::{InstanceSpec, SystemSpec};
+use crate::ssp::{
+    attr, child, children, esc, num, parse_doc, resolve_source, step_multiple, typed_value,
+};
 use std::collections::HashMap;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -61,17 +63,8 @@ pub fn is_osp(path: &Path) -> bool {
 pub fn read_model_groups(path: &Path) -> Result<Vec<Group>, String> {
     let f = path.display().to_string();
     let text = crate::fmi::read_description(path).map_err(|e| format!("{f}: {e}"))?;
-    crate::fmi::check_xml_depth(&text, crate::fmi::MAX_XML_DEPTH)
-        .map_err(|e| format!("{f}: {e}"))?;
-    let doc =
-        roxmltree::Document::parse(&text).map_err(|e| format!("{f}: not well-formed XML: {e}"))?;
+    let doc = parse_doc(&text, &f, "OspModelDescription", "OspModelDescription")?;
     let root = doc.root_element();
-    if root.tag_name().name() != "OspModelDescription" {
-        return Err(format!(
-            "{f}: root element is <{}>, expected <OspModelDescription>",
-            root.tag_name().name()
-        ));
-    }
     let Some(groups) = child(root, "VariableGroups") else {
         return Ok(vec![]);
     };
@@ -183,17 +176,8 @@ pub fn read(path: &Path) -> Result<SystemSpec, crate::Error> {
 fn read_text(path: &Path) -> Result<SystemSpec, String> {
     let f = path.display().to_string();
     let text = crate::fmi::read_description(path).map_err(|e| format!("{f}: {e}"))?;
-    crate::fmi::check_xml_depth(&text, crate::fmi::MAX_XML_DEPTH)
-        .map_err(|e| format!("{f}: {e}"))?;
-    let doc =
-        roxmltree::Document::parse(&text).map_err(|e| format!("{f}: not well-formed XML: {e}"))?;
+    let doc = parse_doc(&text, &f, "OspSystemStructure", "OspSystemStructure")?;
     let root = doc.root_element();
-    if root.tag_name().name() != "OspSystemStructure" {
-        return Err(format!(
-            "{f}: root element is <{}>, expected <OspSystemStructure>",
-            root.tag_name().name()
-        ));
-    }
     if let Some(v) = root.attribute("version") {
         if v != "0.1" {
             return Err(format!(
@@ -254,13 +238,7 @@ fn read_text(path: &Path) -> Result<SystemSpec, String> {
             None => 1,
             Some(t) => {
                 let h = num(t, &f, &format!("{name} stepSize"))?;
-                let r = h / base;
-                if !(h.is_finite() && r >= 0.5 && (r - r.round()).abs() <= 1e-6) {
-                    return Err(format!(
-                        "{f}: simulator {name}: stepSize {h} is not a whole multiple of BaseStepSize {base}"
-                    ));
-                }
-                r.round() as u64
+                step_multiple(h, base, &f, &format!("simulator {name}: stepSize"))?
             }
         };
         let mut values = Vec::new();
@@ -270,19 +248,7 @@ fn read_text(path: &Path) -> Result<SystemSpec, String> {
                 let el = v.children().find(|n| n.is_element()).ok_or_else(|| {
                     format!("{f}: initial value of {name}.{var} has no Real/Integer/Boolean/String element")
                 })?;
-                let val = attr(el, "value", &f)?;
-                let spec = match el.tag_name().name() {
-                    "Real" | "Integer" => ValueSpec::Num(num(val, &f, &format!("{name}.{var}"))?, None),
-                    "Boolean" => ValueSpec::Bool(crate::spec::parse_bool(val).ok_or_else(|| {
-                        format!("{f}: initial value of {name}.{var}: Boolean value {val:?}; expected true, false, 1 or 0")
-                    })?),
-                    "String" => ValueSpec::Text(val.to_string()),
-                    t => {
-                        return Err(format!(
-                            "{f}: initial value of {name}.{var}: <{t}>; expected Real, Integer, Boolean or String"
-                        ))
-                    }
-                };
+                let spec = typed_value(el, &f, &format!("initial value of {name}.{var}"))?;
                 values.push((var, spec));
             }
         }

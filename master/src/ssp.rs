@@ -10,6 +10,55 @@ use crate::spec::{InstanceSpec, SystemSpec, ValueSpec};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+/// Parse a system file's XML: nesting depth checked first, then the root
+/// element must be `root` (`shown` is how messages name it).
+pub(crate) fn parse_doc<'a>(
+    text: &'a str,
+    f: &str,
+    root: &str,
+    shown: &str,
+) -> Result<roxmltree::Document<'a>, String> {
+    crate::fmi::check_xml_depth(text, crate::fmi::MAX_XML_DEPTH)
+        .map_err(|e| format!("{f}: {e}"))?;
+    let doc =
+        roxmltree::Document::parse(text).map_err(|e| format!("{f}: not well-formed XML: {e}"))?;
+    let name = doc.root_element().tag_name().name();
+    if name != root {
+        return Err(format!("{f}: root element is <{name}>, expected <{shown}>"));
+    }
+    Ok(doc)
+}
+
+/// A value element (`<Real value=…/>`, Integer, Boolean, String) of a
+/// parameter or initial value; `what` names it in messages ("parameter k
+/// of plant").
+pub(crate) fn typed_value(el: roxmltree::Node, f: &str, what: &str) -> Result<ValueSpec, String> {
+    let val = attr(el, "value", f)?;
+    Ok(match el.tag_name().name() {
+        "Real" | "Integer" => ValueSpec::Num(num(val, f, what)?, None),
+        "Boolean" => ValueSpec::Bool(crate::spec::parse_bool(val).ok_or_else(|| {
+            format!("{f}: {what}: Boolean value {val:?}; expected true, false, 1 or 0")
+        })?),
+        "String" => ValueSpec::Text(val.to_string()),
+        t => {
+            return Err(format!(
+                "{f}: {what}: <{t}>; expected Real, Integer, Boolean or String"
+            ))
+        }
+    })
+}
+
+/// A step size as a whole multiple of the base step (`what` names it).
+pub(crate) fn step_multiple(h: f64, base: f64, f: &str, what: &str) -> Result<u64, String> {
+    let r = h / base;
+    if !(h.is_finite() && r >= 0.5 && (r - r.round()).abs() <= 1e-6) {
+        return Err(format!(
+            "{f}: {what} {h} is not a whole multiple of the base step {base}"
+        ));
+    }
+    Ok(r.round() as u64)
+}
+
 pub(crate) fn child<'a>(n: roxmltree::Node<'a, 'a>, name: &str) -> Option<roxmltree::Node<'a, 'a>> {
     n.children()
         .find(|c| c.is_element() && c.tag_name().name() == name)
@@ -110,17 +159,13 @@ pub(crate) fn num(s: &str, f: &str, what: &str) -> Result<f64, String> {
 }
 
 fn parse(text: &str, ssd: &Path, f: &str, in_archive: bool) -> Result<SystemSpec, String> {
-    crate::fmi::check_xml_depth(text, crate::fmi::MAX_XML_DEPTH)
-        .map_err(|e| format!("{f}: {e}"))?;
-    let doc =
-        roxmltree::Document::parse(text).map_err(|e| format!("{f}: not well-formed XML: {e}"))?;
+    let doc = parse_doc(
+        text,
+        f,
+        "SystemStructureDescription",
+        "ssd:SystemStructureDescription",
+    )?;
     let root = doc.root_element();
-    if root.tag_name().name() != "SystemStructureDescription" {
-        return Err(format!(
-            "{f}: root element is <{}>, expected <ssd:SystemStructureDescription>",
-            root.tag_name().name()
-        ));
-    }
     let system = child(root, "System").ok_or_else(|| format!("{f}: no <ssd:System>"))?;
     let (mut start, mut stop, mut base) = (0.0, None, None);
     if let Some(de) = child(root, "DefaultExperiment") {
@@ -166,21 +211,7 @@ fn parse(text: &str, ssd: &Path, f: &str, in_archive: bool) -> Result<SystemSpec
                 .children()
                 .find(|n| n.is_element())
                 .ok_or_else(|| format!("{f}: parameter {pname} of {name} has no value element"))?;
-            let val = attr(v, "value", f)?;
-            let spec = match v.tag_name().name() {
-                "Real" | "Integer" => ValueSpec::Num(num(val, f, &pname)?, None),
-                "Boolean" => ValueSpec::Bool(crate::spec::parse_bool(val).ok_or_else(|| {
-                    format!(
-                        "{f}: parameter {pname} of {name}: Boolean value {val:?}; expected true, false, 1 or 0"
-                    )
-                })?),
-                "String" => ValueSpec::Text(val.to_string()),
-                t => {
-                    return Err(format!(
-                        "{f}: parameter {pname} of {name}: type {t} is not supported"
-                    ))
-                }
-            };
+            let spec = typed_value(v, f, &format!("parameter {pname} of {name}"))?;
             values.push((pname, spec));
         }
         let mut step = 1u64;
@@ -189,11 +220,7 @@ fn parse(text: &str, ssd: &Path, f: &str, in_archive: bool) -> Result<SystemSpec
             .filter(|n| n.tag_name().name() == "StepSizeHint")
         {
             let s = num(attr(h, "value", f)?, f, "StepSizeHint")?;
-            let r = s / base;
-            if !(s.is_finite() && r >= 0.5 && (r - r.round()).abs() <= 1e-6) {
-                return Err(format!("{f}: component {name}: StepSizeHint {s} is not a whole multiple of the base step {base}"));
-            }
-            step = r.round() as u64;
+            step = step_multiple(s, base, f, &format!("component {name}: StepSizeHint"))?;
         }
         instances.push(InstanceSpec {
             name,

@@ -281,7 +281,7 @@ fn osp_input_the_master_cannot_run_gets_a_message_naming_it() {
     std::fs::write(&p, text).unwrap();
     let e = osp::read(&p).unwrap_err().to_string();
     assert!(
-        e.contains("stepSize 0.25 is not a whole multiple of BaseStepSize 0.1"),
+        e.contains("stepSize 0.25 is not a whole multiple of the base step 0.1"),
         "{e}"
     );
 }
