@@ -1,0 +1,581 @@
+//! The plant model of the paper (sections 2.3, 2.4, 3): low-frequency
+//! surge–sway–yaw equations in velocities relative to the water, first-order
+//! wave motions superposed, waves, wave drift, wind, current, seven
+//! controllable-pitch propulsors with their servos and interactions, and the
+//! sensors. Plain Rust: no FMI here.
+//!
+//! Parts: [`params`] (parameters, commands, outputs), `sea` (wave
+//! components, encounter tables, phasors, wave-frequency motions, drift),
+//! `wind` (the gust field), `current` (tables and slow variation),
+//! `propulsors` (thrust against pitch, the tunnel valves), `motion` (the
+//! equations of motion, RK4, the acoustic fixes, the linearised and static
+//! views); this file holds the plant, its state, the step and the outputs.
+
+use crate::data::{column, interp, Kind, Vessel};
+use crate::weather::*;
+use dp_math::{cmul, wrap};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+mod current;
+mod motion;
+pub mod params;
+mod propulsors;
+mod sea;
+mod wind;
+
+use current::*;
+pub use params::{Commands, Outputs, Params};
+use propulsors::*;
+use sea::*;
+use wind::*;
+
+/// Number of propulsors.
+pub const UNITS: usize = 7;
+/// The state vector's layout: the low-frequency position and heading
+/// (earth axes), the velocities (ship axes), then per propulsor its pitch
+/// and the pitch's rate of change (the servo's second state).
+mod ix {
+    /// North of the well-head, m.
+    pub const NORTH: usize = 0;
+    /// East of the well-head, m.
+    pub const EAST: usize = 1;
+    /// Heading ψ, rad.
+    pub const PSI: usize = 2;
+    /// Surge velocity u over ground, m/s.
+    pub const U: usize = 3;
+    /// Sway velocity v over ground, m/s.
+    pub const V: usize = 4;
+    /// Yaw rate r, rad/s.
+    pub const R: usize = 5;
+    /// The first propulsor state.
+    pub const PITCH0: usize = 6;
+    /// Pitch-diameter ratio of propulsor `i`.
+    pub const fn pitch(i: usize) -> usize {
+        PITCH0 + 2 * i
+    }
+    /// Its rate of change, 1/s.
+    pub const fn pitch_rate(i: usize) -> usize {
+        PITCH0 + 2 * i + 1
+    }
+}
+const NX: usize = ix::pitch(UNITS);
+
+// `Params::default()` is the variable table's start values: it is
+// implemented in `fmu.rs`, next to the table (one source of truth).
+
+/// Random streams and noise channels, one per process, so that no two draw
+/// the same numbers from one seed (ChaCha8 streams of the seed; the wind's
+/// own seed is the plant seed mixed with [`WIND_SEED_MIX`]).
+mod stream {
+    /// The longitudinal gust phases and frequencies (of the wind seed).
+    pub const GUST_U: u64 = 1;
+    /// The lateral gust phases and frequencies (of the wind seed).
+    pub const GUST_V: u64 = 2;
+    /// The slow current variation (of the plant seed).
+    pub const CURRENT: u64 = 3;
+    /// Acoustic position noise (x at index 2k, y at 2k + 1).
+    pub const ACOUSTIC: u64 = 10;
+    /// Gyro noise.
+    pub const GYRO: u64 = 11;
+    /// Wind-speed sensor noise.
+    pub const WIND_SPEED: u64 = 12;
+    /// Wind-direction sensor noise.
+    pub const WIND_DIR: u64 = 13;
+}
+
+/// The dynamic state of the plant.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct State {
+    /// Internal steps taken: the last grid point passed is t0 + k·dt.
+    pub k: u64,
+    /// Start time.
+    pub t0: f64,
+    /// Current time.
+    pub t: f64,
+    x: [f64; NX],
+    valve: [i8; UNITS],
+    sea: Sea,
+    wind: Wind,
+    current_var: [Harmonics; 2],
+    held_pos: [f64; 2],
+    /// Time of the last acoustic update.
+    pub last_fix: f64,
+    /// The drift force of the last step (at its midpoint), N, N·m.
+    drift_step: [f64; 3],
+    grid: std::cell::RefCell<GridPhasors>,
+    #[serde(skip)]
+    cache: std::cell::RefCell<EnvCache>,
+}
+
+/// The plant: vessel data plus the fixed parameters.
+pub struct Plant {
+    /// The vessel data set.
+    pub vessel: Vessel,
+    /// Fixed parameters (tunable ones are passed to each step).
+    pub params: Params,
+    minv: [[f64; 3]; 3],
+    mu_grid: Vec<f64>,
+    acoustic_every: u64,
+    cur: CurrentTables,
+    wind_tab: [Vec<f64>; 4],
+    thrust_tab: (Vec<f64>, Vec<f64>),
+    /// Indices of the main propellers and of the stern tunnels, from the
+    /// data set's layout (checked when it is read): the paper's
+    /// propeller–stern-thruster interaction X_prop(…, T_s).
+    props: Vec<usize>,
+    stern: Vec<usize>,
+}
+
+/// M = M_RB + M_A of a vessel (surge, sway, yaw).
+fn mass_matrix(v: &Vessel) -> [[f64; 3]; 3] {
+    let s = &v.ship;
+    let a = &v.added_mass;
+    [
+        [s.mass + a.a11, 0.0, 0.0],
+        [0.0, s.mass + a.a22, a.a26],
+        [0.0, a.a62, s.iz + a.a66],
+    ]
+}
+
+/// A standard normal number that depends only on (seed, channel, index):
+/// counter-based, so noise does not depend on the step pattern.
+pub fn noise(seed: u64, channel: u64, index: u64) -> f64 {
+    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(channel);
+    r.set_word_pos(index as u128 * 64);
+    r.sample(StandardNormal)
+}
+
+impl State {
+    /// Pitch ratio of unit `i` (the servo's position).
+    pub fn pitch(&self, i: usize) -> f64 {
+        self.x[ix::pitch(i)]
+    }
+
+    /// Check that the vectors of a restored state fit together (a state
+    /// read from bytes may be truncated or from another build).
+    pub fn check_shape(&self) -> Result<(), String> {
+        let h = |name: &str, x: &Harmonics| -> Result<(), String> {
+            if x.amp.len() != x.omega.len() || x.amp.len() != x.phase.len() {
+                return Err(format!(
+                    "{name}: {} amplitudes, {} frequencies, {} phases",
+                    x.amp.len(),
+                    x.omega.len(),
+                    x.phase.len()
+                ));
+            }
+            Ok(())
+        };
+        h("gust (longitudinal)", &self.wind.u)?;
+        h("gust (transverse)", &self.wind.v)?;
+        h("current variation (speed)", &self.current_var[0])?;
+        h("current variation (direction)", &self.current_var[1])?;
+        let g = self.grid.borrow();
+        if g.valid {
+            let n = self.sea.comps.len();
+            let m = self.wind.u.amp.len() + self.wind.v.amp.len();
+            if g.wave.len() != n
+                || g.wave_rot.len() != n
+                || g.gust.len() != m
+                || g.gust_rot.len() != m
+            {
+                return Err(format!(
+                    "phasors: {} wave and {} gust phasors for {n} wave components and {m} gust harmonics",
+                    g.wave.len(),
+                    g.gust.len()
+                ));
+            }
+        }
+        if self.x.iter().any(|v| !v.is_finite()) {
+            return Err("the state vector holds a value that is not finite".into());
+        }
+        Ok(())
+    }
+}
+
+impl Plant {
+    /// Check a restored state against this plant: its shape, and the
+    /// direction grid of every wave component's RAO and drift tables.
+    pub fn check_state(&self, s: &State) -> Result<(), String> {
+        s.check_shape()?;
+        let n = self.mu_grid.len();
+        if let Some((i, _)) = s
+            .sea
+            .comps
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.rao.len() != n || c.drift_amp.len() != n)
+        {
+            return Err(format!(
+                "wave component {i} has tables for {} directions; the vessel data set has {n}",
+                s.sea.comps[i].rao.len()
+            ));
+        }
+        if s.sea.drift_mean.len() != n {
+            return Err(format!(
+                "the sea's drift sums cover {} directions; the vessel data set has {n}",
+                s.sea.drift_mean.len()
+            ));
+        }
+        Ok(())
+    }
+
+    /// Build the plant; checks the parameters that depend on each other.
+    pub fn new(vessel: Vessel, params: Params) -> Result<Plant, String> {
+        let p = &params;
+        let ratio = p.acoustic_period / p.dt;
+        if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
+            return Err(format!(
+                "sensor.acoustic_period = {} s must be a whole multiple of sim.dt = {} s",
+                p.acoustic_period, p.dt
+            ));
+        }
+        if p.wave_omega_min >= p.wave_omega_max {
+            return Err(format!(
+                "env.wave_omega_min = {} must be below env.wave_omega_max = {}",
+                p.wave_omega_min, p.wave_omega_max
+            ));
+        }
+        let m = mass_matrix(&vessel);
+        let det = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+        if det <= 0.0 {
+            return Err("vessel data: the sway-yaw mass matrix is not positive definite".into());
+        }
+        let minv = [
+            [1.0 / m[0][0], 0.0, 0.0],
+            [0.0, m[2][2] / det, -m[1][2] / det],
+            [0.0, -m[2][1] / det, m[1][1] / det],
+        ];
+        let c = &vessel.current_loads;
+        let cur = CurrentTables {
+            beta: c.beta_deg.clone(),
+            cx: c.cx.clone(),
+            cy: c.cy.clone(),
+            cn: c.cn.clone(),
+        };
+        let w = &vessel.wind_loads;
+        let wind_tab = [
+            w.gamma_deg.clone(),
+            w.cx.clone(),
+            w.cy.clone(),
+            w.cn.clone(),
+        ];
+        let thrust_tab = (
+            vessel.propulsion.pd.clone(),
+            vessel.propulsion.thrust_fraction.clone(),
+        );
+        let mu_grid = vessel.motion_rao.mu_deg.clone();
+        let group = |prefix: &str| -> Vec<usize> {
+            (0..vessel.propulsor.len())
+                .filter(|&i| vessel.propulsor[i].name.starts_with(prefix))
+                .collect()
+        };
+        Ok(Plant {
+            props: group("prop_"),
+            stern: group("stern_"),
+            acoustic_every: ratio.round() as u64,
+            minv,
+            mu_grid,
+            cur,
+            wind_tab,
+            thrust_tab,
+            vessel,
+            params,
+        })
+    }
+
+    /// The initial state.
+    pub fn init(&self, t0: f64) -> State {
+        let p = &self.params;
+        let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+        let sea = self.build_sea(p, &mut rng);
+        let wind = self.build_wind(
+            p,
+            p.seed
+                .wrapping_mul(WIND_SEED_MIX.0)
+                .wrapping_add(WIND_SEED_MIX.1),
+        );
+        let mut r3 = ChaCha8Rng::seed_from_u64(p.seed);
+        r3.set_stream(stream::CURRENT);
+        let (lo, hi) = (
+            CURRENT_BAND.0 / p.current_tau,
+            CURRENT_BAND.1 / p.current_tau,
+        );
+        let cs = Harmonics::from_spectrum(
+            |w| first_order_density(w, 1.0, p.current_tau),
+            lo,
+            hi,
+            CURRENT_HARMONICS,
+            true,
+            &mut r3,
+        );
+        let cd = Harmonics::from_spectrum(
+            |w| first_order_density(w, 1.0, p.current_tau),
+            lo,
+            hi,
+            CURRENT_HARMONICS,
+            true,
+            &mut r3,
+        );
+        let mut x = [0.0; NX];
+        x[..ix::PITCH0].copy_from_slice(&p.init);
+        for i in 0..UNITS {
+            x[ix::pitch(i)] = p.init_pd[i];
+        }
+        let mut s = State {
+            k: 0,
+            t0,
+            t: t0,
+            x,
+            valve: [0; UNITS],
+            sea,
+            wind,
+            current_var: [cs, cd],
+            held_pos: [0.0; 2],
+            last_fix: t0,
+            drift_step: [0.0; 3],
+            grid: Default::default(),
+            cache: Default::default(),
+        };
+        s.drift_step = self.drift(&s, t0, s.x[ix::PSI], p);
+        self.acoustic_fix(&mut s, p);
+        s
+    }
+
+    /// Advance from `s.t` to `t_end` with commands held: whole internal
+    /// steps on the grid t0 + k·dt, a shorter step where `t_end` is off it.
+    pub fn step(&self, s: &mut State, p: &Params, cmd: &Commands, t_end: f64) {
+        // Tunable environment: rebuild what depends on it.
+        if s.sea.key != (p.current_speed, p.current_dir) {
+            let mut sea = std::mem::replace(
+                &mut s.sea,
+                Sea {
+                    comps: vec![],
+                    drift_mean: vec![],
+                    key: (0.0, 0.0),
+                },
+            );
+            self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
+            s.sea = sea;
+            s.cache.borrow_mut().entries.clear();
+            s.cache.borrow_mut().slice = None;
+            s.grid.borrow_mut().valid = false;
+        }
+        if s.wind.key != p.wind_speed {
+            let mut w = s.wind.clone();
+            self.scale_wind(&mut w, p);
+            s.wind = w;
+            s.cache.borrow_mut().entries.clear();
+            s.grid.borrow_mut().valid = false;
+        }
+        let dt = p.dt;
+        let eps = 1e-9 * dt;
+        loop {
+            let next = s.t0 + (s.k + 1) as f64 * dt;
+            if next <= t_end + eps {
+                if s.k == 0 && (s.t - s.t0).abs() <= eps {
+                    self.update_valves(s, p, cmd);
+                }
+                self.rk4(s, p, cmd, next - s.t);
+                s.k += 1;
+                s.t = next;
+                if s.k.is_multiple_of(self.acoustic_every) {
+                    self.acoustic_fix(s, p);
+                }
+                // The on-off valves switch at grid points only, whatever the
+                // communication steps are.
+                self.update_valves(s, p, cmd);
+            } else {
+                if t_end - s.t > eps {
+                    self.rk4(s, p, cmd, t_end - s.t);
+                    s.t = t_end;
+                }
+                break;
+            }
+        }
+    }
+
+    /// The outputs at the current time.
+    pub fn outputs(&self, s: &State, p: &Params) -> Outputs {
+        let t = s.t;
+        let x = &s.x;
+        // The drift force of the step that ended here (what moved the ship).
+        let (drift, wind_e) = (s.drift_step, self.wind_at(s, p, t));
+        let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], (drift, wind_e));
+        let (wf, zeta) = self.wave_frequency(s, p, t, x[ix::PSI]);
+        let (sp, cp) = x[ix::PSI].sin_cos();
+        let north = x[ix::NORTH] + cp * wf[0] - sp * wf[1];
+        let east = x[ix::EAST] + sp * wf[0] + cp * wf[1];
+        let heading = wrap(x[ix::PSI] + wf[2]);
+        let pr = &self.vessel.propulsion;
+        let mut o = Outputs {
+            sensor_pos: s.held_pos,
+            pos: [north, east, heading],
+            pos_lf: [x[ix::NORTH], x[ix::EAST], wrap(x[ix::PSI])],
+            wf,
+            vel: [x[ix::U], x[ix::V], x[ix::R]],
+            radial_error: (north * north + east * east).sqrt(),
+            load_thrust: ld.thrust,
+            load_wind: ld.wind,
+            load_current: [
+                ld.current[0] + ld.ideal[0],
+                ld.current[1] + ld.ideal[1],
+                ld.current[2] + ld.ideal[2],
+            ],
+            load_drift: ld.drift,
+            wave_elevation: zeta,
+            wind: [
+                (ld.wind_true[0].powi(2) + ld.wind_true[1].powi(2)).sqrt(),
+                ld.wind_true[1].atan2(ld.wind_true[0]),
+            ],
+            thrust: ld.unit_thrust,
+            ..Default::default()
+        };
+        for (i, un) in self.vessel.propulsor.iter().enumerate() {
+            let pd = x[ix::pitch(i)];
+            o.pitch[i] = pd;
+            o.power[i] = if p.avail[i] {
+                un.max_power
+                    * (pr.zero_pitch_power
+                        + (1.0 - pr.zero_pitch_power)
+                            * (pd.abs() / un.pd_max).powf(pr.power_exponent))
+            } else {
+                0.0
+            };
+        }
+        o.power_total = o.power.iter().sum();
+        let k = s.k;
+        o.sensor_heading = wrap(heading + p.gyro_noise * noise(p.seed, stream::GYRO, k));
+        o.sensor_wind_speed =
+            (ld.wind_rel[0] + p.wind_speed_noise * noise(p.seed, stream::WIND_SPEED, k)).max(0.0);
+        o.sensor_wind_dir =
+            wrap(ld.wind_rel[1] + p.wind_dir_noise * noise(p.seed, stream::WIND_DIR, k));
+        o
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The plain-Rust model without FMI: the equations of motion's
+    //! structure and symmetries (the physics against independent figures
+    //! is tests/tests/plant.rs, through the packaged FMU).
+    use super::*;
+
+    fn vessel() -> Vessel {
+        Vessel::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("resources/vessels/pelican/vessel.toml"),
+        )
+        .unwrap()
+    }
+
+    fn calm() -> Params {
+        Params {
+            hs: 0.0,
+            wind_speed: 0.0,
+            current_speed: 0.0,
+            wind_gusts: false,
+            ..Params::default()
+        }
+    }
+
+    #[test]
+    fn the_mass_matrix_is_rigid_body_plus_added_mass_and_symmetric() {
+        let v = vessel();
+        let m = mass_matrix(&v);
+        assert_eq!(m[0][0], v.ship.mass + v.added_mass.a11);
+        assert_eq!(m[1][1], v.ship.mass + v.added_mass.a22);
+        for (i, row) in m.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                assert_eq!(*x, m[j][i], "M[{i}][{j}]");
+            }
+        }
+        // Positive definite: the leading minors are positive.
+        let d2 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        let d3 = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        assert!(m[0][0] > 0.0 && d2 > 0.0 && d3 > 0.0);
+    }
+
+    /// In calm water with the propulsors at zero pitch nothing acts: the
+    /// ship stays exactly where it is.
+    #[test]
+    fn a_ship_at_rest_in_calm_water_stays_at_rest() {
+        let p = calm();
+        let plant = Plant::new(vessel(), p.clone()).unwrap();
+        let mut s = plant.init(0.0);
+        let zero: Commands = [0.0; UNITS];
+        for k in 1..=100 {
+            plant.step(&mut s, &p, &zero, k as f64);
+        }
+        let o = plant.outputs(&s, &p);
+        assert_eq!(o.pos_lf[0], 0.0);
+        assert_eq!(o.pos_lf[1], 0.0);
+        assert!(o.pos_lf[2].abs() < 1e-15, "heading {}", o.pos_lf[2]);
+        assert_eq!(plant.force_at_rest(&s, &p, 0.0, &zero, [0.0; 3]), [0.0; 3]);
+    }
+
+    /// The hull is symmetric about its centre plane: a current from
+    /// starboard gives the mirror image of one from port (surge force the
+    /// same, sway force and yaw moment opposite).
+    #[test]
+    fn current_loads_mirror_about_the_centre_plane() {
+        let zero: Commands = [0.0; UNITS];
+        let f = |dir_deg: f64| {
+            let p = Params {
+                current_speed: 1.0,
+                current_dir: dir_deg.to_radians(),
+                current_var: 0.0,
+                ..calm()
+            };
+            let plant = Plant::new(vessel(), p.clone()).unwrap();
+            let s = plant.init(0.0);
+            plant.force_at_rest(&s, &p, 0.0, &zero, [0.0; 3])
+        };
+        for a in [30.0, 60.0, 90.0, 135.0] {
+            let (l, r) = (f(a), f(-a));
+            let tol = 1e-9 * l[0].abs().max(l[1].abs()).max(1.0);
+            assert!((l[0] - r[0]).abs() < tol, "{a}: surge {} vs {}", l[0], r[0]);
+            assert!((l[1] + r[1]).abs() < tol, "{a}: sway {} vs {}", l[1], r[1]);
+            assert!(
+                (l[2] + r[2]).abs() < 1e3 * tol,
+                "{a}: yaw {} vs {}",
+                l[2],
+                r[2]
+            );
+            assert!(l[1].abs() > 1e3, "{a}: the current acts ({} N)", l[1]);
+        }
+    }
+
+    /// The layout comes from the data set, and a data set with another one
+    /// (a stern tunnel forward of the CoG, a propeller as a tunnel) is
+    /// refused by name, not run with the wrong interaction terms.
+    #[test]
+    fn a_data_set_with_another_layout_is_refused() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("resources/vessels/pelican/vessel.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        Vessel::parse(&text, "pelican").unwrap();
+        let moved = text.replacen(
+            "name = \"stern_1\"\nkind = \"tunnel\"\nx = -50.0",
+            "name = \"stern_1\"\nkind = \"tunnel\"\nx = 50.0",
+            1,
+        );
+        assert_ne!(moved, text);
+        let e = Vessel::parse(&moved, "moved.toml").unwrap_err();
+        assert!(
+            e.contains("moved.toml: propulsor stern_1") && e.contains("aft of it (x < 0)"),
+            "{e}"
+        );
+        let plant = Plant::new(vessel(), calm()).unwrap();
+        assert_eq!(
+            (plant.props.clone(), plant.stern.clone()),
+            (vec![0, 1], vec![5, 6])
+        );
+    }
+}

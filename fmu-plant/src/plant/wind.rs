@@ -1,0 +1,79 @@
+//! The wind: the gust field (harmonics of the gust spectrum, scaled to the
+//! mean speed) and the true wind at the ship.
+
+use super::*;
+
+/// The gust field.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub(super) struct Wind {
+    /// Unit-amplitude-scaled longitudinal and transverse harmonics.
+    pub(super) u: Harmonics,
+    pub(super) v: Harmonics,
+    /// Mean speed the amplitudes were built for.
+    pub(super) key: f64,
+    pub(super) seed: u64,
+}
+
+/// Harmonics per gust component (longitudinal, lateral) over
+/// [`GUST_BAND`]: bins 2π·1.0/150 ≈ 0.042 rad/s wide, each harmonic at a
+/// random frequency inside its bin, so the record does not repeat.
+pub(super) const GUST_HARMONICS: usize = 150;
+
+/// The wind's seed from the plant seed: a multiplicative hash (the golden
+/// ratio's 64-bit constant) plus an offset, so that the wind's phases are
+/// not the waves' (which come from the plant seed itself).
+pub(super) const WIND_SEED_MIX: (u64, u64) = (0x9e37_79b9_7f4a_7c15, 17);
+
+impl Plant {
+    pub(super) fn build_wind(&self, p: &Params, seed: u64) -> Wind {
+        let mut w = Wind {
+            u: Harmonics::default(),
+            v: Harmonics::default(),
+            key: f64::NAN,
+            seed,
+        };
+        self.scale_wind(&mut w, p);
+        w
+    }
+
+    /// (Re)build gust amplitudes for the mean speed; frequencies and phases
+    /// come from the seed, so a speed change keeps the same realisation.
+    pub(super) fn scale_wind(&self, w: &mut Wind, p: &Params) {
+        let u0 = p.wind_speed.max(0.1);
+        let z = p.wind_height;
+        let mut r1 = ChaCha8Rng::seed_from_u64(w.seed);
+        r1.set_stream(stream::GUST_U);
+        let (lo, hi) = GUST_BAND;
+        let spec = p.gust_spectrum;
+        w.u = Harmonics::from_spectrum(
+            |x| spec.density(x, u0, z),
+            lo,
+            hi,
+            GUST_HARMONICS,
+            true,
+            &mut r1,
+        );
+        let mut r2 = ChaCha8Rng::seed_from_u64(w.seed);
+        r2.set_stream(stream::GUST_V);
+        let v = Harmonics::from_spectrum(
+            |x| spec.density(x, u0, z),
+            lo,
+            hi,
+            GUST_HARMONICS,
+            true,
+            &mut r2,
+        );
+        let sigma_v = p.wind_speed * p.wind_dir_var.tan() / 3.0;
+        let var = v.variance();
+        w.v = v.scaled(if var > 0.0 { sigma_v / var.sqrt() } else { 0.0 });
+        w.key = p.wind_speed;
+    }
+
+    pub(super) fn wind_at(&self, s: &State, p: &Params, t: f64) -> [f64; 2] {
+        let k = self.env_entry(s, p, t);
+        let [du, dv] = s.cache.borrow().entries[k].2;
+        let along = p.wind_speed + du;
+        let (sn, cs) = p.wind_dir.sin_cos();
+        [along * cs - dv * sn, along * sn + dv * cs]
+    }
+}
