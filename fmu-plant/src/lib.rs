@@ -2,7 +2,7 @@
 //!
 //! The drilling vessel Pelican of "Automatic position and heading control
 //! of a drilling vessel" as an FMI 2.0 Co-Simulation FMU. The model
-//! ([`plant`], [`env`](mod@env), [`data`]) is plain Rust; [`fmu`] adapts it to FMI
+//! ([`plant`], [`weather`], [`data`]) is plain Rust; [`fmu`] adapts it to FMI
 //! through the shared `fmi2-export` layer.
 
 pub mod data;
