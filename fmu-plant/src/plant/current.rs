@@ -28,3 +28,51 @@ impl Plant {
         }
     }
 }
+
+impl Plant {
+    /// The hydrodynamic loads of the flow relative to the hull (surge,
+    /// sway force, yaw moment; ship axes): the current tables X(U, β),
+    /// Y(U, β), N(U, β) at the relative speed and angle, the yaw-rate part
+    /// by cross-flow strips, and the linear low-speed damping faded out with
+    /// speed. The paper's X_vr·v_r and X(U, β) terms (motion.rs's table).
+    pub(super) fn current_loads(&self, ur: f64, vr: f64, r: f64) -> [f64; 3] {
+        let v = &self.vessel;
+        let sh = &v.ship;
+        let mut f = [0.0; 3];
+        let (l, tt, rho) = (sh.length, sh.draft, sh.rho_water);
+        let uu2 = ur * ur + vr * vr;
+        if uu2 > 0.0 {
+            let beta = vr.atan2(ur).to_degrees();
+            let sg = beta.signum();
+            let b = beta.abs();
+            let q = 0.5 * rho * uu2;
+            f[0] += q * l * tt * interp(&self.cur.beta, &self.cur.cx, b);
+            f[1] += q * l * tt * sg * interp(&self.cur.beta, &self.cur.cy, b);
+            f[2] += q * l * l * tt * sg * interp(&self.cur.beta, &self.cur.cn, b);
+        }
+        if r != 0.0 {
+            let n = v.current_loads.strips;
+            let dx = l / n as f64;
+            let k = -0.5 * rho * tt * v.current_loads.cross_flow_cd * dx;
+            let base = vr.abs() * vr;
+            let (mut y, mut nn) = (0.0, 0.0);
+            for i in 0..n {
+                let xs = -l / 2.0 + (i as f64 + 0.5) * dx;
+                let w = vr + xs * r;
+                let dq = w.abs() * w - base;
+                y += k * dq;
+                nn += k * xs * dq;
+            }
+            f[1] += y;
+            f[2] += nn;
+        }
+        let dm = &v.damping.linear;
+        let fade = 1.0 / (1.0 + uu2 / (v.damping.fade_speed * v.damping.fade_speed));
+        let nr = [ur, vr, r];
+        for (c, row) in f.iter_mut().zip(dm.iter()) {
+            *c -= fade * (row[0] * nr[0] + row[1] * nr[1] + row[2] * nr[2]);
+        }
+
+        f
+    }
+}

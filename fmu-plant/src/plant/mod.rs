@@ -29,7 +29,6 @@ mod wind;
 
 use current::*;
 pub use params::{Commands, Outputs, Params};
-use propulsors::*;
 use sea::*;
 use wind::*;
 

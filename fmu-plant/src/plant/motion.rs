@@ -39,12 +39,12 @@ impl Plant {
     /// | m, I_zz; −X_u̇, −Y_v̇, −Y_ṙ, −N_v̇, −N_ṙ | `mass_matrix`: ship.mass, ship.iz; added_mass.a11, a22, a26 = a62, a66 (the left side) |
     /// | m r v, m r u | `crb`: the rigid-body Coriolis terms |
     /// | X_vr v r | `ca[0]` = −(a22 v_r + a26 r) r: the added-mass (Munk) coupling, with the relative sway velocity |
-    /// | X(U, β), Y(U, β, r), N(U, β, r) | `ld.current`: the current tables at the drift angle β of the relative flow (cx, cy, cn), the cross-flow strips for the yaw rate, the faded linear damping; plus `ca` (the ideal-fluid Munk moment of the relative flow) |
-    /// | X_wind(V_wr, ψ_wr) | `ld.wind`: the wind tables at the relative wind angle γ |
-    /// | X_prop((P/D)_p, n_p, U, β, T_s) | the `Kind::Main` units: nominal thrust of the pitch, less the axial inflow loss (U cos β) and the stern thrusters' interaction (`stern_mean` is the paper's T_s as a share of rated thrust); the side force k_p·T·v/U_ref |
-    /// | X_thr_s((P/D)_s, n_s, U, β, T_p) | the stern `Kind::Tunnel` units: crossflow loss, the propellers' wash (`prop_mean` is the paper's T_p as a share), the longitudinal force in axial flow |
-    /// | X_thr_b((P/D)_b, n_b, U, β) | the bow tunnels: crossflow loss and longitudinal force |
-    /// | X_waves(ψ_wa − ψ, S_ζζ) | `drift`: the slowly varying drift by Newman's approximation, F = sign(Σa²D)·|Σ a√|D| e^{iθ}|², held over the step |
+    /// | X(U, β), Y(U, β, r), N(U, β, r) | `current_loads` (current.rs): the current tables at the drift angle β of the relative flow (cx, cy, cn), the cross-flow strips for the yaw rate, the faded linear damping; plus `ca` (the ideal-fluid Munk moment of the relative flow) |
+    /// | X_wind(V_wr, ψ_wr) | `wind_loads` (wind.rs): the wind tables at the relative wind angle γ |
+    /// | X_prop((P/D)_p, n_p, U, β, T_s) | `thrust_loads` (propulsors.rs), the `Kind::Main` units: nominal thrust of the pitch, less the axial inflow loss (U cos β) and the stern thrusters' interaction (`stern_mean` is the paper's T_s as a share of rated thrust); the side force k_p·T·v/U_ref |
+    /// | X_thr_s((P/D)_s, n_s, U, β, T_p) | `thrust_loads`, the stern `Kind::Tunnel` units: crossflow loss, the propellers' wash (`prop_mean` is the paper's T_p as a share), the longitudinal force in axial flow |
+    /// | X_thr_b((P/D)_b, n_b, U, β) | `thrust_loads`, the bow tunnels: crossflow loss and longitudinal force |
+    /// | X_waves(ψ_wa − ψ, S_ζζ) | `drift` (sea.rs): the slowly varying drift by Newman's approximation, F = sign(Σa²D)·|Σ a√|D| e^{iθ}|², held over the step |
     ///
     /// The first-order (wave-frequency) motions are not in these equations:
     /// the paper adds them afterwards (its figure 10), as `wave_frequency`
@@ -61,7 +61,6 @@ impl Plant {
         let v = &self.vessel;
         let sh = &v.ship;
         let am = &v.added_mass;
-        let pr = &v.propulsion;
         let (psi, u, vv, r) = (x[ix::PSI], x[ix::U], x[ix::V], x[ix::R]);
         let (sp, cp) = psi.sin_cos();
         let (vc, dc) = self.current_at(s, p, t);
@@ -73,150 +72,20 @@ impl Plant {
             ..Default::default()
         };
 
-        // Hydrodynamic current loads from the tables, plus the yaw-rate part
-        // by cross-flow strips and the linear low-speed damping.
-        let (l, tt, rho) = (sh.length, sh.draft, sh.rho_water);
-        let uu2 = ur * ur + vr * vr;
-        if uu2 > 0.0 {
-            let beta = vr.atan2(ur).to_degrees();
-            let sg = beta.signum();
-            let b = beta.abs();
-            let q = 0.5 * rho * uu2;
-            ld.current[0] += q * l * tt * interp(&self.cur.beta, &self.cur.cx, b);
-            ld.current[1] += q * l * tt * sg * interp(&self.cur.beta, &self.cur.cy, b);
-            ld.current[2] += q * l * l * tt * sg * interp(&self.cur.beta, &self.cur.cn, b);
-        }
-        if r != 0.0 {
-            let n = v.current_loads.strips;
-            let dx = l / n as f64;
-            let k = -0.5 * rho * tt * v.current_loads.cross_flow_cd * dx;
-            let base = vr.abs() * vr;
-            let (mut y, mut nn) = (0.0, 0.0);
-            for i in 0..n {
-                let xs = -l / 2.0 + (i as f64 + 0.5) * dx;
-                let w = vr + xs * r;
-                let dq = w.abs() * w - base;
-                y += k * dq;
-                nn += k * xs * dq;
-            }
-            ld.current[1] += y;
-            ld.current[2] += nn;
-        }
-        let dm = &v.damping.linear;
-        let fade = 1.0 / (1.0 + uu2 / (v.damping.fade_speed * v.damping.fade_speed));
-        let nr = [ur, vr, r];
-        for (c, row) in ld.current.iter_mut().zip(dm.iter()) {
-            *c -= fade * (row[0] * nr[0] + row[1] * nr[1] + row[2] * nr[2]);
-        }
+        // Hydrodynamic current loads (current.rs).
+        ld.current = self.current_loads(ur, vr, r);
 
-        // Wind loads on the relative wind.
-        let uw = cp * wind_e[0] + sp * wind_e[1];
-        let vw = -sp * wind_e[0] + cp * wind_e[1];
-        let (urw, vrw) = (u - uw, vv - vw);
-        let vr2 = urw * urw + vrw * vrw;
+        // Wind loads on the relative wind (wind.rs).
+        let (wind, wind_rel) = self.wind_loads(u, vv, (sp, cp), wind_e);
         ld.wind_true = wind_e;
-        ld.wind_rel = [vr2.sqrt(), (-vrw).atan2(-urw)];
-        if vr2 > 0.0 {
-            let wl = &v.wind_loads;
-            let gamma = -(vrw.atan2(urw)).to_degrees();
-            let sg = gamma.signum();
-            let g = gamma.abs();
-            let q = 0.5 * sh.rho_air * vr2;
-            ld.wind[0] = q * wl.frontal_area * interp(&self.wind_tab[0], &self.wind_tab[1], g);
-            ld.wind[1] = q * wl.lateral_area * sg * interp(&self.wind_tab[0], &self.wind_tab[2], g);
-            ld.wind[2] = q
-                * wl.lateral_area
-                * wl.length
-                * sg
-                * interp(&self.wind_tab[0], &self.wind_tab[3], g);
-        }
+        ld.wind_rel = wind_rel;
+        ld.wind = wind;
 
-        // Propulsors.
+        // Propulsors: thrust with its losses and side forces, and the pitch
+        // servos (propulsors.rs).
         let mut dx = [0.0; NX];
-        let units = &v.propulsor;
-        let uref = pr.current_ref_speed;
-        let mut nominal = [0.0; UNITS];
-        for (i, un) in units.iter().enumerate() {
-            let pd = x[ix::pitch(i)];
-            let f = self.thrust_fraction(pd.abs() / un.pd_max);
-            let t_nom = un.max_thrust * f * if pd < 0.0 { -un.reverse_ratio } else { 1.0 };
-            nominal[i] = if p.avail[i] { t_nom } else { 0.0 };
-        }
-        // Mean load of a group: |nominal thrust| over rated thrust, summed.
-        let mean_load = |g: &[usize]| {
-            g.iter().map(|&i| nominal[i].abs()).sum::<f64>()
-                / g.iter().map(|&i| units[i].max_thrust).sum::<f64>()
-        };
-        let prop_mean = mean_load(&self.props);
-        let stern_mean = mean_load(&self.stern);
-        for (i, un) in units.iter().enumerate() {
-            let lim = p.limit[i] * un.max_thrust;
-            let (fx, fy);
-            match un.kind {
-                Kind::Main => {
-                    let mut t = nominal[i]
-                        * (1.0 - pr.prop_axial_loss * ur / uref)
-                            .clamp(0.0, MAX_AXIAL_THRUST_FACTOR);
-                    t *= 1.0 - pr.prop_stern_interaction * stern_mean;
-                    let t = t.clamp(-lim, lim);
-                    let kp = pr.prop_lateral_low_pitch
-                        + (pr.prop_lateral_high_pitch - pr.prop_lateral_low_pitch)
-                            * (x[ix::pitch(i)].abs() / un.pd_max).min(1.0);
-                    let vloc = vr + un.x * r;
-                    fx = t;
-                    fy = -kp * t.abs() * vloc / uref;
-                    ld.unit_thrust[i] = t;
-                }
-                Kind::Tunnel => {
-                    let mut t =
-                        nominal[i] * (1.0 - pr.tunnel_crossflow_loss * (ur.abs() / uref).min(1.0));
-                    let long = if un.name.starts_with("bow") {
-                        pr.bow_longitudinal
-                    } else {
-                        pr.stern_longitudinal
-                    };
-                    if un.name.starts_with("stern") {
-                        t *= 1.0 - pr.stern_prop_interaction * prop_mean;
-                    }
-                    let t = t.clamp(-lim, lim);
-                    fy = t;
-                    fx = -long * t.abs() * ur / uref;
-                    ld.unit_thrust[i] = t;
-                }
-            }
-            ld.thrust[0] += fx;
-            ld.thrust[1] += fy;
-            ld.thrust[2] += un.x * fy - un.y * fx;
-
-            // Pitch servo: second order with a rate limit; tunnels on-off
-            // with a dead zone (the valve state is set between steps).
-            let (pd, q) = (x[ix::pitch(i)], x[ix::pitch_rate(i)]);
-            let c = if p.avail[i] {
-                cmd[i].clamp(-un.pd_max, un.pd_max)
-            } else {
-                pd
-            };
-            let rate = un.rate_limit;
-            match un.kind {
-                Kind::Main => {
-                    dx[ix::pitch(i)] = q.clamp(-rate, rate);
-                    dx[ix::pitch_rate(i)] = un.servo_wn * un.servo_wn * (c - pd)
-                        - 2.0 * un.servo_zeta * un.servo_wn * q;
-                }
-                Kind::Tunnel => {
-                    let valve = s.valve[i] as f64;
-                    // Load correction: the stroke slows as the blades load up.
-                    let load = if valve * pd > 0.0 {
-                        1.0 - TUNNEL_STROKE_LOAD_SLOWDOWN * (pd.abs() / un.pd_max)
-                    } else {
-                        1.0
-                    };
-                    let target = valve * rate * load;
-                    dx[ix::pitch(i)] = q;
-                    dx[ix::pitch_rate(i)] = 2.0 * un.servo_zeta * un.servo_wn * (target - q);
-                }
-            }
-        }
+        (ld.thrust, ld.unit_thrust) = self.thrust_loads(p, x, ur, vr, r);
+        self.servo_rates(s, p, x, cmd, &mut dx);
 
         // Equations of motion (Fossen's form in relative velocities; with a
         // constant earth-fixed current ν̇_c = (r v_c, −r u_c, 0)). The

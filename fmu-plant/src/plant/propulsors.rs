@@ -76,3 +76,124 @@ impl Plant {
             .unit_thrust
     }
 }
+
+impl Plant {
+    /// The propulsors' loads (surge, sway force, yaw moment; ship axes) and
+    /// each unit's thrust along its axis at the pitch of `x`: the thrust
+    /// against pitch with the losses the data set gives (axial inflow on the
+    /// propellers, cross flow on the tunnels), the paper's propeller–stern
+    /// thruster interaction X_prop(…, T_s) both ways, the limits, and the
+    /// side forces of the propellers and tunnels in the relative flow.
+    pub(super) fn thrust_loads(
+        &self,
+        p: &Params,
+        x: &[f64; NX],
+        ur: f64,
+        vr: f64,
+        r: f64,
+    ) -> ([f64; 3], [f64; UNITS]) {
+        let v = &self.vessel;
+        let pr = &v.propulsion;
+        let mut thrust = [0.0; 3];
+        let mut unit_thrust = [0.0; UNITS];
+        let units = &v.propulsor;
+        let uref = pr.current_ref_speed;
+        let mut nominal = [0.0; UNITS];
+        for (i, un) in units.iter().enumerate() {
+            let pd = x[ix::pitch(i)];
+            let f = self.thrust_fraction(pd.abs() / un.pd_max);
+            let t_nom = un.max_thrust * f * if pd < 0.0 { -un.reverse_ratio } else { 1.0 };
+            nominal[i] = if p.avail[i] { t_nom } else { 0.0 };
+        }
+        // Mean load of a group: |nominal thrust| over rated thrust, summed.
+        let mean_load = |g: &[usize]| {
+            g.iter().map(|&i| nominal[i].abs()).sum::<f64>()
+                / g.iter().map(|&i| units[i].max_thrust).sum::<f64>()
+        };
+        let prop_mean = mean_load(&self.props);
+        let stern_mean = mean_load(&self.stern);
+        for (i, un) in units.iter().enumerate() {
+            let lim = p.limit[i] * un.max_thrust;
+            let (fx, fy);
+            match un.kind {
+                Kind::Main => {
+                    let mut t = nominal[i]
+                        * (1.0 - pr.prop_axial_loss * ur / uref)
+                            .clamp(0.0, MAX_AXIAL_THRUST_FACTOR);
+                    t *= 1.0 - pr.prop_stern_interaction * stern_mean;
+                    let t = t.clamp(-lim, lim);
+                    let kp = pr.prop_lateral_low_pitch
+                        + (pr.prop_lateral_high_pitch - pr.prop_lateral_low_pitch)
+                            * (x[ix::pitch(i)].abs() / un.pd_max).min(1.0);
+                    let vloc = vr + un.x * r;
+                    fx = t;
+                    fy = -kp * t.abs() * vloc / uref;
+                    unit_thrust[i] = t;
+                }
+                Kind::Tunnel => {
+                    let mut t =
+                        nominal[i] * (1.0 - pr.tunnel_crossflow_loss * (ur.abs() / uref).min(1.0));
+                    let long = if un.name.starts_with("bow") {
+                        pr.bow_longitudinal
+                    } else {
+                        pr.stern_longitudinal
+                    };
+                    if un.name.starts_with("stern") {
+                        t *= 1.0 - pr.stern_prop_interaction * prop_mean;
+                    }
+                    let t = t.clamp(-lim, lim);
+                    fy = t;
+                    fx = -long * t.abs() * ur / uref;
+                    unit_thrust[i] = t;
+                }
+            }
+            thrust[0] += fx;
+            thrust[1] += fy;
+            thrust[2] += un.x * fy - un.y * fx;
+        }
+        (thrust, unit_thrust)
+    }
+
+    /// The pitch servos' derivatives into `dx`: second order with a rate
+    /// limit for the propellers; on-off tunnels with a dead zone (the valve
+    /// state is set between steps, [`Plant::update_valves`]) whose stroke
+    /// slows as the blades load up.
+    pub(super) fn servo_rates(
+        &self,
+        s: &State,
+        p: &Params,
+        x: &[f64; NX],
+        cmd: &Commands,
+        dx: &mut [f64; NX],
+    ) {
+        let units = &self.vessel.propulsor;
+        for (i, un) in units.iter().enumerate() {
+            let (pd, q) = (x[ix::pitch(i)], x[ix::pitch_rate(i)]);
+            let c = if p.avail[i] {
+                cmd[i].clamp(-un.pd_max, un.pd_max)
+            } else {
+                pd
+            };
+            let rate = un.rate_limit;
+            match un.kind {
+                Kind::Main => {
+                    dx[ix::pitch(i)] = q.clamp(-rate, rate);
+                    dx[ix::pitch_rate(i)] = un.servo_wn * un.servo_wn * (c - pd)
+                        - 2.0 * un.servo_zeta * un.servo_wn * q;
+                }
+                Kind::Tunnel => {
+                    let valve = s.valve[i] as f64;
+                    // Load correction: the stroke slows as the blades load up.
+                    let load = if valve * pd > 0.0 {
+                        1.0 - TUNNEL_STROKE_LOAD_SLOWDOWN * (pd.abs() / un.pd_max)
+                    } else {
+                        1.0
+                    };
+                    let target = valve * rate * load;
+                    dx[ix::pitch(i)] = q;
+                    dx[ix::pitch_rate(i)] = 2.0 * un.servo_zeta * un.servo_wn * (target - q);
+                }
+            }
+        }
+    }
+}

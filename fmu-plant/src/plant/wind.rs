@@ -77,3 +77,42 @@ impl Plant {
         [along * cs - dv * sn, along * sn + dv * cs]
     }
 }
+
+impl Plant {
+    /// The wind loads (surge, sway force, yaw moment; ship axes) on the wind
+    /// relative to the ship moving at (u, v) with heading sin/cos `sc`, for
+    /// the true wind `wind_e` (north, east, m/s), and the relative wind
+    /// (speed, direction it travels off the bow).
+    pub(super) fn wind_loads(
+        &self,
+        u: f64,
+        vv: f64,
+        (sp, cp): (f64, f64),
+        wind_e: [f64; 2],
+    ) -> ([f64; 3], [f64; 2]) {
+        let v = &self.vessel;
+        let sh = &v.ship;
+        let uw = cp * wind_e[0] + sp * wind_e[1];
+        let vw = -sp * wind_e[0] + cp * wind_e[1];
+        let (urw, vrw) = (u - uw, vv - vw);
+        let vr2 = urw * urw + vrw * vrw;
+        let rel = [vr2.sqrt(), (-vrw).atan2(-urw)];
+        let mut f = [0.0; 3];
+        if vr2 > 0.0 {
+            let wl = &v.wind_loads;
+            let gamma = -(vrw.atan2(urw)).to_degrees();
+            let sg = gamma.signum();
+            let g = gamma.abs();
+            let q = 0.5 * sh.rho_air * vr2;
+            f[0] = q * wl.frontal_area * interp(&self.wind_tab[0], &self.wind_tab[1], g);
+            f[1] = q * wl.lateral_area * sg * interp(&self.wind_tab[0], &self.wind_tab[2], g);
+            f[2] = q
+                * wl.lateral_area
+                * wl.length
+                * sg
+                * interp(&self.wind_tab[0], &self.wind_tab[3], g);
+        }
+
+        (f, rel)
+    }
+}
