@@ -680,6 +680,9 @@ impl<M: Model> Instance<M> {
         self.mode = s.mode;
         self.values = s.values.clone();
         self.state = s.state.clone();
+        if let Some(st) = self.state.as_mut() {
+            self.model.restore_state(st, &self.values);
+        }
         self.clock = s.clock;
         self.setup = s.setup;
         self.init_dirty = s.init_dirty;

@@ -245,6 +245,11 @@ pub trait Model: Sized + Send + 'static {
     /// parameters only. Default: nothing (`step` writes them).
     fn write_outputs(&self, _state: &Self::State, _values: &mut Values, _ctx: &Context) {}
 
+    /// Complete a state just restored (fmi2SetFMUstate, also after
+    /// fmi2DeSerializeFMUstate): rebuild derived data the state does not
+    /// carry. Default: nothing.
+    fn restore_state(&self, _state: &mut Self::State, _values: &Values) {}
+
     /// Check a state about to be restored against the model as it is now
     /// initialized (after its parameters were applied): the sizes of its
     /// vectors, for instance. The default checks only its shape

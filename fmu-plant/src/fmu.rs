@@ -388,6 +388,12 @@ impl Model for PlantFmu {
         }
     }
 
+    fn restore_state(&self, s: &mut plant::State, _v: &Values) {
+        if let Some(p) = &self.plant {
+            p.restore(s);
+        }
+    }
+
     fn check_state_shape(s: &plant::State, _v: &Values) -> Result<(), String> {
         s.check_shape()
     }

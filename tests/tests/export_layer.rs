@@ -579,3 +579,25 @@ fn structurally_invalid_serialized_state_is_refused() {
     dp_tests::assert_logged(&e, &["cannot be used", "variables"]);
     i.free_state(s).unwrap();
 }
+
+/// Issue 13 item 2: the sea's wave tables are derived data, rebuilt on
+/// restore, not carried by the saved state: the plant's serialized state is
+/// smaller than its wave tables alone (400 components × the RAO direction
+/// grid × 9 numbers), and it restores bit for bit (the serialization tests
+/// above).
+#[test]
+fn the_plants_serialized_state_carries_no_wave_tables() {
+    let f = Fmu::load(fmu("dp_plant")).unwrap();
+    let mut i = ready(&f, "p");
+    i.do_step(0.0, 0.5).unwrap();
+    let s = i.get_state().unwrap();
+    let bytes = i.serialize_state(&s).unwrap();
+    let v = dp_tests::vessel();
+    let tables = 400 * v.motion_rao.mu_deg.len() * 9 * 8;
+    println!(
+        "serialized plant state: {} bytes; wave tables alone: {tables} bytes",
+        bytes.len()
+    );
+    assert!(bytes.len() < tables, "{} bytes", bytes.len());
+    i.free_state(s).unwrap();
+}

@@ -97,7 +97,9 @@ pub struct State {
     pub t: f64,
     x: [f64; NX],
     valve: [i8; UNITS],
-    sea: Sea,
+    /// Shared with the snapshots taken of this state (copied only when the
+    /// current changes); in a serialized state only its key.
+    sea: std::sync::Arc<Sea>,
     wind: Wind,
     current_var: [Harmonics; 2],
     held_pos: [f64; 2],
@@ -174,7 +176,8 @@ impl State {
         h("current variation (speed)", &self.current_var[0])?;
         h("current variation (direction)", &self.current_var[1])?;
         let g = self.grid.borrow();
-        if g.valid {
+        // (A deserialized state's sea is rebuilt after this check.)
+        if g.valid && !self.sea.comps.is_empty() {
             let n = self.sea.comps.len();
             let m = self.wind.u.amp.len() + self.wind.v.amp.len();
             if g.wave.len() != n
@@ -201,6 +204,11 @@ impl Plant {
     /// direction grid of every wave component's RAO and drift tables.
     pub fn check_state(&self, s: &State) -> Result<(), String> {
         s.check_shape()?;
+        if s.sea.comps.is_empty() {
+            // A deserialized state: its sea is rebuilt from this plant's
+            // data by `restore`.
+            return Ok(());
+        }
         let n = self.mu_grid.len();
         if let Some((i, _)) = s
             .sea
@@ -331,7 +339,7 @@ impl Plant {
             t: t0,
             x,
             valve: [0; UNITS],
-            sea,
+            sea: std::sync::Arc::new(sea),
             wind,
             current_var: [cs, cd],
             held_pos: [0.0; 2],
@@ -345,21 +353,34 @@ impl Plant {
         s
     }
 
+    /// Complete a state restored from its serialized form: rebuild the sea's
+    /// components and tables (derived data, not saved) for the current
+    /// they were made for; the numbers are those of the saved state, bit for
+    /// bit (the same seed, parameters and current). A state that has them
+    /// (an in-memory snapshot) is left as it is.
+    pub fn restore(&self, s: &mut State) {
+        if s.sea.comps.len() == self.params.wave_components {
+            return;
+        }
+        let (vc, dc) = s.sea.key;
+        let p = Params {
+            current_speed: vc,
+            current_dir: dc,
+            ..self.params.clone()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+        s.sea = std::sync::Arc::new(self.build_sea(&p, &mut rng));
+        s.cache.borrow_mut().entries.clear();
+        s.cache.borrow_mut().slice = None;
+    }
+
     /// Advance from `s.t` to `t_end` with commands held: whole internal
     /// steps on the grid t0 + k·dt, a shorter step where `t_end` is off it.
     pub fn step(&self, s: &mut State, p: &Params, cmd: &Commands, t_end: f64) {
         // Tunable environment: rebuild what depends on it.
         if s.sea.key != (p.current_speed, p.current_dir) {
-            let mut sea = std::mem::replace(
-                &mut s.sea,
-                Sea {
-                    comps: vec![],
-                    drift_mean: vec![],
-                    key: (0.0, 0.0),
-                },
-            );
-            self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
-            s.sea = sea;
+            let sea = std::sync::Arc::make_mut(&mut s.sea);
+            self.encounter(sea, p.current_speed, p.current_dir, p.wave_dir);
             s.cache.borrow_mut().entries.clear();
             s.cache.borrow_mut().slice = None;
             s.grid.borrow_mut().valid = false;

@@ -22,13 +22,18 @@ pub(super) struct WaveComp {
     pub(super) drift_amp: Vec<[f64; 3]>,
 }
 
-/// The random sea and its current-dependent tables.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// The random sea and its current-dependent tables. Derived data: the
+/// components and tables follow from the seed, the fixed parameters and the
+/// current they were made for (`key`), so a saved FMU state carries only
+/// the key and [`Plant::restore`] rebuilds the rest (the same numbers).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(super) struct Sea {
+    #[serde(skip)]
     pub(super) comps: Vec<WaveComp>,
     /// Σ aᵢ² Dᵢ per direction of the grid (surge, sway, yaw): the sign
     /// of the slowly varying drift (linear in D, so interpolating these
     /// sums is interpolating the coefficients).
+    #[serde(skip)]
     pub(super) drift_mean: Vec<[f64; 3]>,
     /// Current (speed, dir) the encounter frequencies were computed for.
     pub(super) key: (f64, f64),
@@ -416,9 +421,9 @@ impl Plant {
     /// for, else a copy with the tables made anew.
     pub(super) fn sea_for<'a>(&self, s: &'a State, p: &Params) -> std::borrow::Cow<'a, Sea> {
         if s.sea.key == (p.current_speed, p.current_dir) && p.wave_dir == self.params.wave_dir {
-            return std::borrow::Cow::Borrowed(&s.sea);
+            return std::borrow::Cow::Borrowed(&*s.sea);
         }
-        let mut sea = s.sea.clone();
+        let mut sea = (*s.sea).clone();
         self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
         std::borrow::Cow::Owned(sea)
     }
