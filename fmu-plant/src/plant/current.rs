@@ -18,10 +18,10 @@ pub(super) struct CurrentTables {
 }
 
 impl Plant {
-    pub(super) fn current_at(&self, s: &State, p: &Params, t: f64) -> (f64, f64) {
+    pub(super) fn current_at(&self, e: &Environment, p: &Params, t: f64) -> (f64, f64) {
         if p.current_var > 0.0 {
-            let sp = p.current_speed * (1.0 + p.current_var * s.current_var[0].value(t)).max(0.0);
-            let dir = p.current_dir + p.current_var * s.current_var[1].value(t);
+            let sp = p.current_speed * (1.0 + p.current_var * e.current_var[0].value(t)).max(0.0);
+            let dir = p.current_dir + p.current_var * e.current_var[1].value(t);
             (sp, dir)
         } else {
             (p.current_speed, p.current_dir)

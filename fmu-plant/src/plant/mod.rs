@@ -91,22 +91,33 @@ mod stream {
 pub struct State {
     /// Internal steps taken: the last grid point passed is t0 + k·dt.
     pub k: u64,
-    /// Start time.
-    pub t0: f64,
     /// Current time.
     pub t: f64,
     x: [f64; NX],
     valve: [i8; UNITS],
-    /// Shared with the snapshots taken of this state (copied only when the
-    /// current changes); in a serialized state only its key.
-    sea: std::sync::Arc<Sea>,
-    wind: Wind,
-    current_var: [Harmonics; 2],
+    /// The environment: what sea.rs, wind.rs and current.rs work on.
+    env: Environment,
     held_pos: [f64; 2],
     /// Time of the last acoustic update.
     pub last_fix: f64,
     /// The drift force of the last step (at its midpoint), N, N·m.
     drift_step: [f64; 3],
+}
+
+/// The environment's part of the state, all that the sea, the wind and the
+/// current work on (each of their functions takes this, not the whole
+/// state): the sea (shared with snapshots, its tables rebuilt on restore),
+/// the gust field, the current's slow variation, the wave and gust
+/// phasors on the half-step grid and a cache of recent evaluations.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Environment {
+    /// Start of the half-step grid t0 + j·dt/2: the run's start time.
+    t0: f64,
+    /// Shared with the snapshots taken of this state (copied only when the
+    /// current changes); in a serialized state only its key.
+    sea: std::sync::Arc<Sea>,
+    wind: Wind,
+    current_var: [Harmonics; 2],
     grid: std::cell::RefCell<GridPhasors>,
     #[serde(skip)]
     cache: std::cell::RefCell<EnvCache>,
@@ -171,15 +182,15 @@ impl State {
             }
             Ok(())
         };
-        h("gust (longitudinal)", &self.wind.u)?;
-        h("gust (transverse)", &self.wind.v)?;
-        h("current variation (speed)", &self.current_var[0])?;
-        h("current variation (direction)", &self.current_var[1])?;
-        let g = self.grid.borrow();
+        h("gust (longitudinal)", &self.env.wind.u)?;
+        h("gust (transverse)", &self.env.wind.v)?;
+        h("current variation (speed)", &self.env.current_var[0])?;
+        h("current variation (direction)", &self.env.current_var[1])?;
+        let g = self.env.grid.borrow();
         // (A deserialized state's sea is rebuilt after this check.)
-        if g.valid && !self.sea.comps.is_empty() {
-            let n = self.sea.comps.len();
-            let m = self.wind.u.amp.len() + self.wind.v.amp.len();
+        if g.valid && !self.env.sea.comps.is_empty() {
+            let n = self.env.sea.comps.len();
+            let m = self.env.wind.u.amp.len() + self.env.wind.v.amp.len();
             if g.wave.len() != n
                 || g.wave_rot.len() != n
                 || g.gust.len() != m
@@ -204,13 +215,14 @@ impl Plant {
     /// direction grid of every wave component's RAO and drift tables.
     pub fn check_state(&self, s: &State) -> Result<(), String> {
         s.check_shape()?;
-        if s.sea.comps.is_empty() {
+        if s.env.sea.comps.is_empty() {
             // A deserialized state: its sea is rebuilt from this plant's
             // data by `restore`.
             return Ok(());
         }
         let n = self.mu_grid.len();
         if let Some((i, _)) = s
+            .env
             .sea
             .comps
             .iter()
@@ -219,13 +231,13 @@ impl Plant {
         {
             return Err(format!(
                 "wave component {i} has tables for {} directions; the vessel data set has {n}",
-                s.sea.comps[i].rao.len()
+                s.env.sea.comps[i].rao.len()
             ));
         }
-        if s.sea.drift_mean.len() != n {
+        if s.env.sea.drift_mean.len() != n {
             return Err(format!(
                 "the sea's drift sums cover {} directions; the vessel data set has {n}",
-                s.sea.drift_mean.len()
+                s.env.sea.drift_mean.len()
             ));
         }
         Ok(())
@@ -335,20 +347,22 @@ impl Plant {
         }
         let mut s = State {
             k: 0,
-            t0,
             t: t0,
             x,
             valve: [0; UNITS],
-            sea: std::sync::Arc::new(sea),
-            wind,
-            current_var: [cs, cd],
+            env: Environment {
+                t0,
+                sea: std::sync::Arc::new(sea),
+                wind,
+                current_var: [cs, cd],
+                grid: Default::default(),
+                cache: Default::default(),
+            },
             held_pos: [0.0; 2],
             last_fix: t0,
             drift_step: [0.0; 3],
-            grid: Default::default(),
-            cache: Default::default(),
         };
-        s.drift_step = self.drift(&s, t0, s.x[ix::PSI], p);
+        s.drift_step = self.drift(&s.env, t0, s.x[ix::PSI], p);
         self.acoustic_fix(&mut s, p);
         s
     }
@@ -359,45 +373,45 @@ impl Plant {
     /// bit (the same seed, parameters and current). A state that has them
     /// (an in-memory snapshot) is left as it is.
     pub fn restore(&self, s: &mut State) {
-        if s.sea.comps.len() == self.params.wave_components {
+        if s.env.sea.comps.len() == self.params.wave_components {
             return;
         }
-        let (vc, dc) = s.sea.key;
+        let (vc, dc) = s.env.sea.key;
         let p = Params {
             current_speed: vc,
             current_dir: dc,
             ..self.params.clone()
         };
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
-        s.sea = std::sync::Arc::new(self.build_sea(&p, &mut rng));
-        s.cache.borrow_mut().entries.clear();
-        s.cache.borrow_mut().slice = None;
+        s.env.sea = std::sync::Arc::new(self.build_sea(&p, &mut rng));
+        s.env.cache.borrow_mut().entries.clear();
+        s.env.cache.borrow_mut().slice = None;
     }
 
     /// Advance from `s.t` to `t_end` with commands held: whole internal
     /// steps on the grid t0 + k·dt, a shorter step where `t_end` is off it.
     pub fn step(&self, s: &mut State, p: &Params, cmd: &Commands, t_end: f64) {
         // Tunable environment: rebuild what depends on it.
-        if s.sea.key != (p.current_speed, p.current_dir) {
-            let sea = std::sync::Arc::make_mut(&mut s.sea);
+        if s.env.sea.key != (p.current_speed, p.current_dir) {
+            let sea = std::sync::Arc::make_mut(&mut s.env.sea);
             self.encounter(sea, p.current_speed, p.current_dir, p.wave_dir);
-            s.cache.borrow_mut().entries.clear();
-            s.cache.borrow_mut().slice = None;
-            s.grid.borrow_mut().valid = false;
+            s.env.cache.borrow_mut().entries.clear();
+            s.env.cache.borrow_mut().slice = None;
+            s.env.grid.borrow_mut().valid = false;
         }
-        if s.wind.key != p.wind_speed {
-            let mut w = s.wind.clone();
+        if s.env.wind.key != p.wind_speed {
+            let mut w = s.env.wind.clone();
             self.scale_wind(&mut w, p);
-            s.wind = w;
-            s.cache.borrow_mut().entries.clear();
-            s.grid.borrow_mut().valid = false;
+            s.env.wind = w;
+            s.env.cache.borrow_mut().entries.clear();
+            s.env.grid.borrow_mut().valid = false;
         }
         let dt = p.dt;
         let eps = 1e-9 * dt;
         loop {
-            let next = s.t0 + (s.k + 1) as f64 * dt;
+            let next = s.env.t0 + (s.k + 1) as f64 * dt;
             if next <= t_end + eps {
-                if s.k == 0 && (s.t - s.t0).abs() <= eps {
+                if s.k == 0 && (s.t - s.env.t0).abs() <= eps {
                     self.update_valves(s, p, cmd);
                 }
                 self.rk4(s, p, cmd, next - s.t);
@@ -424,9 +438,9 @@ impl Plant {
         let t = s.t;
         let x = &s.x;
         // The drift force of the step that ended here (what moved the ship).
-        let (drift, wind_e) = (s.drift_step, self.wind_at(s, p, t));
+        let (drift, wind_e) = (s.drift_step, self.wind_at(&s.env, p, t));
         let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], (drift, wind_e));
-        let (wf, zeta) = self.wave_frequency(s, p, t, x[ix::PSI]);
+        let (wf, zeta) = self.wave_frequency(&s.env, p, t, x[ix::PSI]);
         let (sp, cp) = x[ix::PSI].sin_cos();
         let north = x[ix::NORTH] + cp * wf[0] - sp * wf[1];
         let east = x[ix::EAST] + sp * wf[0] + cp * wf[1];

@@ -63,7 +63,7 @@ impl Plant {
         let am = &v.added_mass;
         let (psi, u, vv, r) = (x[ix::PSI], x[ix::U], x[ix::V], x[ix::R]);
         let (sp, cp) = psi.sin_cos();
-        let (vc, dc) = self.current_at(s, p, t);
+        let (vc, dc) = self.current_at(&s.env, p, t);
         let uc = vc * (dc - psi).cos();
         let vcb = vc * (dc - psi).sin();
         let (ur, vr) = (u - uc, vv - vcb);
@@ -145,10 +145,10 @@ impl Plant {
         // half-step grid advances by rotation, and a restored state must
         // take the same path as an uninterrupted run, bit for bit.)
         let x0 = s.x;
-        let w1 = self.wind_at(s, p, t);
-        let drift = self.drift(s, tm, x0[2], p);
+        let w1 = self.wind_at(&s.env, p, t);
+        let drift = self.drift(&s.env, tm, x0[2], p);
         s.drift_step = drift;
-        let env = |tt: f64, s: &State| (drift, self.wind_at(s, p, tt));
+        let env = |tt: f64, s: &State| (drift, self.wind_at(&s.env, p, tt));
         let (k1, _) = self.deriv(s, p, t, &x0, cmd, (drift, w1));
         let mut x = x0;
         for i in 0..NX {
@@ -185,7 +185,7 @@ impl Plant {
 
     pub(super) fn acoustic_fix(&self, s: &mut State, p: &Params) {
         let t = s.t;
-        let (wf, _) = self.wave_frequency(s, p, t, s.x[ix::PSI]);
+        let (wf, _) = self.wave_frequency(&s.env, p, t, s.x[ix::PSI]);
         let psi = s.x[ix::PSI] + wf[2];
         let (sp, cp) = s.x[ix::PSI].sin_cos();
         let n = s.x[ix::NORTH] + cp * wf[0] - sp * wf[1] - p.transponder[0];
@@ -229,7 +229,7 @@ impl Plant {
         drift: [f64; 3],
     ) -> [f64; 3] {
         let x = Self::at_rest(s, psi, pitch);
-        let wind = self.wind_at(s, p, s.t);
+        let wind = self.wind_at(&s.env, p, s.t);
         let (dx, _) = self.deriv(s, p, s.t, &x, pitch, (drift, wind));
         let m = self.mass_matrix();
         let mut f = [0.0; 3];
@@ -254,7 +254,7 @@ impl Plant {
     /// surge, sway, yaw force; columns: u, v, r.
     pub fn damping_matrix(&self, s: &State, p: &Params, cmd: &Commands) -> [[f64; 3]; 3] {
         let m = self.mass_matrix();
-        let wind = self.wind_at(s, p, s.t);
+        let wind = self.wind_at(&s.env, p, s.t);
         let env = ([0.0; 3], wind);
         let steps = [1e-3, 1e-3, 1e-5];
         let mut d = [[0.0; 3]; 3];

@@ -70,7 +70,7 @@ impl Plant {
         pitch: &Commands,
     ) -> [f64; UNITS] {
         let x = Self::at_rest(s, psi, pitch);
-        let wind = self.wind_at(s, p, s.t);
+        let wind = self.wind_at(&s.env, p, s.t);
         self.deriv(s, p, s.t, &x, pitch, ([0.0; 3], wind))
             .1
             .unit_thrust

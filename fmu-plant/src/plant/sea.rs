@@ -183,8 +183,8 @@ impl Plant {
     }
 
     /// Index of the cache entry for time t (computed if missing).
-    pub(super) fn env_entry(&self, s: &State, p: &Params, t: f64) -> usize {
-        let mut c = s.cache.borrow_mut();
+    pub(super) fn env_entry(&self, e: &Environment, p: &Params, t: f64) -> usize {
+        let mut c = e.cache.borrow_mut();
         let key = t.to_bits();
         if let Some(i) = c.entries.iter().position(|e| e.0 == key) {
             return i;
@@ -200,7 +200,7 @@ impl Plant {
             i
         };
         let mut buf = std::mem::take(&mut c.entries[i].1);
-        let gust = self.phasors(s, p, t, &mut buf);
+        let gust = self.phasors(e, p, t, &mut buf);
         c.entries[i] = (key, buf, gust);
         i
     }
@@ -209,21 +209,21 @@ impl Plant {
     /// rotation on the half-step grid, directly elsewhere.
     pub(super) fn phasors(
         &self,
-        s: &State,
+        e: &Environment,
         p: &Params,
         t: f64,
         wave: &mut Vec<[f64; 2]>,
     ) -> [f64; 2] {
         let half = 0.5 * p.dt;
-        let x = (t - s.t0) / half;
+        let x = (t - e.t0) / half;
         let j = x.round();
         let on_grid = j >= 0.0 && (x - j).abs() < 1e-9;
         let gusts = |g: &[[f64; 2]]| -> [f64; 2] {
             if !p.wind_gusts {
                 return [0.0, 0.0];
             }
-            let nu = s.wind.u.amp.len();
-            let su: f64 = s
+            let nu = e.wind.u.amp.len();
+            let su: f64 = e
                 .wind
                 .u
                 .amp
@@ -231,7 +231,7 @@ impl Plant {
                 .zip(&g[..nu])
                 .map(|(a, q)| a * q[0])
                 .sum();
-            let sv: f64 = s
+            let sv: f64 = e
                 .wind
                 .v
                 .amp
@@ -252,16 +252,16 @@ impl Plant {
                     })
                     .collect::<Vec<_>>()
             };
-            let mut v = h(&s.wind.u);
-            v.extend(h(&s.wind.v));
+            let mut v = h(&e.wind.u);
+            v.extend(h(&e.wind.v));
             v
         };
         let direct_wave = |t: f64| -> Vec<[f64; 2]> {
-            s.sea
+            e.sea
                 .comps
                 .iter()
                 .map(|w| {
-                    let (sn, cs) = (w.we * (t - s.t0) + w.eps).sin_cos();
+                    let (sn, cs) = (w.we * (t - e.t0) + w.eps).sin_cos();
                     [cs, sn]
                 })
                 .collect()
@@ -272,7 +272,7 @@ impl Plant {
             return gusts(&g);
         }
         let j = j as u64;
-        let mut g = s.grid.borrow_mut();
+        let mut g = e.grid.borrow_mut();
         if !g.valid || j < g.j {
             let rot = |w: f64| {
                 let (sn, cs) = (w * half).sin_cos();
@@ -282,14 +282,14 @@ impl Plant {
                 valid: true,
                 j,
                 wave: direct_wave(t),
-                wave_rot: s.sea.comps.iter().map(|w| rot(w.we)).collect(),
+                wave_rot: e.sea.comps.iter().map(|w| rot(w.we)).collect(),
                 gust: direct_gust(t),
-                gust_rot: s
+                gust_rot: e
                     .wind
                     .u
                     .omega
                     .iter()
-                    .chain(&s.wind.v.omega)
+                    .chain(&e.wind.v.omega)
                     .map(|w| rot(*w))
                     .collect(),
             };
@@ -318,7 +318,7 @@ impl Plant {
     /// First-order motions (surge, sway, yaw) and the elevation at time t.
     pub(super) fn wave_frequency(
         &self,
-        s: &State,
+        e: &Environment,
         p: &Params,
         t: f64,
         psi: f64,
@@ -327,9 +327,9 @@ impl Plant {
         let (j, f, sign) = self.mu_index(mu);
         let mut out = [0.0; 3];
         let mut zeta = 0.0;
-        let k = self.env_entry(s, p, t);
-        self.ensure_slice(s, j);
-        let cache = s.cache.borrow();
+        let k = self.env_entry(e, p, t);
+        self.ensure_slice(e, j);
+        let cache = e.cache.borrow();
         let sl = cache.slice.as_ref().expect("slice just made");
         for (((a, r0), dr), &[cs, sn]) in
             sl.a.iter()
@@ -363,13 +363,13 @@ impl Plant {
     }
 
     /// Make sure the cache holds the direction slice for grid interval j.
-    pub(super) fn ensure_slice(&self, s: &State, j: usize) {
-        let mut c = s.cache.borrow_mut();
+    pub(super) fn ensure_slice(&self, e: &Environment, j: usize) {
+        let mut c = e.cache.borrow_mut();
         if c.slice.as_ref().is_some_and(|d| d.j == j) {
             return;
         }
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
-        let comps = &s.sea.comps;
+        let comps = &e.sea.comps;
         c.slice = Some(DirSlice {
             j,
             a: comps.iter().map(|w| w.a).collect(),
@@ -389,14 +389,14 @@ impl Plant {
     /// Slowly varying drift (Newman's approximation, O(N) envelope form):
     /// F_q = sign(Σ aᵢ² D_q,i)·|Σ aᵢ √|D_q,i| e^{iθᵢ}|², the amplitudes aᵢ√|D|
     /// interpolated linearly in direction between the grid's tables.
-    pub(super) fn drift(&self, s: &State, t: f64, psi: f64, p: &Params) -> [f64; 3] {
+    pub(super) fn drift(&self, e: &Environment, t: f64, psi: f64, p: &Params) -> [f64; 3] {
         let mu = wrap(p.wave_dir - psi).to_degrees();
         let (j, f, sign) = self.mu_index(mu);
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
         let mut z = [[0.0f64; 2]; 3];
-        let k = self.env_entry(s, p, t);
-        self.ensure_slice(s, j);
-        let cache = s.cache.borrow();
+        let k = self.env_entry(e, p, t);
+        self.ensure_slice(e, j);
+        let cache = e.cache.borrow();
         let sl = cache.slice.as_ref().expect("slice just made");
         for ((g0, dg), &[cs, sn]) in sl.amp0.iter().zip(&sl.damp).zip(&cache.entries[k].1) {
             for q in 0..3 {
@@ -405,7 +405,7 @@ impl Plant {
                 z[q][1] += amp * sn;
             }
         }
-        let (m0, m1) = (s.sea.drift_mean[j], s.sea.drift_mean[j1]);
+        let (m0, m1) = (e.sea.drift_mean[j], e.sea.drift_mean[j1]);
         let mut out = [0.0; 3];
         for q in 0..3 {
             let mean = m0[q] + f * (m1[q] - m0[q]);
@@ -419,11 +419,11 @@ impl Plant {
     /// The state's sea with its encounter tables for `p`'s current and
     /// wave direction: the state's own when they are the ones it was made
     /// for, else a copy with the tables made anew.
-    pub(super) fn sea_for<'a>(&self, s: &'a State, p: &Params) -> std::borrow::Cow<'a, Sea> {
-        if s.sea.key == (p.current_speed, p.current_dir) && p.wave_dir == self.params.wave_dir {
-            return std::borrow::Cow::Borrowed(&*s.sea);
+    pub(super) fn sea_for<'a>(&self, e: &'a Environment, p: &Params) -> std::borrow::Cow<'a, Sea> {
+        if e.sea.key == (p.current_speed, p.current_dir) && p.wave_dir == self.params.wave_dir {
+            return std::borrow::Cow::Borrowed(&*e.sea);
         }
-        let mut sea = (*s.sea).clone();
+        let mut sea = (*e.sea).clone();
         self.encounter(&mut sea, p.current_speed, p.current_dir, p.wave_dir);
         std::borrow::Cow::Owned(sea)
     }
@@ -436,7 +436,7 @@ impl Plant {
     /// direction (which may differ from the state's: the tables are made
     /// anew for them).
     pub fn mean_drift(&self, s: &State, p: &Params, psi: f64) -> [f64; 3] {
-        let sea = self.sea_for(s, p);
+        let sea = self.sea_for(&s.env, p);
         let mu = wrap(p.wave_dir - psi).to_degrees();
         let (j, f, sign) = self.mu_index(mu);
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
@@ -464,7 +464,7 @@ impl Plant {
     /// current and wave direction (the time-domain record's variance, up
     /// to the finite record).
     pub fn wave_motion_variance(&self, s: &State, p: &Params, psi: f64) -> [f64; 3] {
-        let sea = self.sea_for(s, p);
+        let sea = self.sea_for(&s.env, p);
         let mu = wrap(p.wave_dir - psi).to_degrees();
         let (j, f, _) = self.mu_index(mu);
         let mut v = [0.0; 3];

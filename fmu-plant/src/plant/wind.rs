@@ -69,9 +69,9 @@ impl Plant {
         w.key = p.wind_speed;
     }
 
-    pub(super) fn wind_at(&self, s: &State, p: &Params, t: f64) -> [f64; 2] {
-        let k = self.env_entry(s, p, t);
-        let [du, dv] = s.cache.borrow().entries[k].2;
+    pub(super) fn wind_at(&self, e: &Environment, p: &Params, t: f64) -> [f64; 2] {
+        let k = self.env_entry(e, p, t);
+        let [du, dv] = e.cache.borrow().entries[k].2;
         let along = p.wind_speed + du;
         let (sn, cs) = p.wind_dir.sin_cos();
         [along * cs - dv * sn, along * sn + dv * cs]
