@@ -368,7 +368,7 @@ fn read_text(path: &Path) -> Result<SystemSpec, String> {
 /// A simulator to write: name, `source` (relative to the file), step as a
 /// multiple of the base step, initial values (SI).
 pub struct SimulatorOut {
-    /// Name.
+    /// Simulator (instance) name.
     pub name: String,
     /// FMU path relative to the file.
     pub source: String,

@@ -350,7 +350,7 @@ pub fn footprint(path: &Path, fp: &Footprint) -> Result<(), String> {
 /// A polar plot with compass bearings: 0° up (north or the bow), clockwise;
 /// traces of (bearing in degrees, radius).
 pub struct Polar {
-    /// Title.
+    /// Title drawn above the plot.
     pub title: String,
     /// Traces (bearing deg, radius).
     pub traces: Vec<Trace>,

@@ -278,7 +278,7 @@ pub struct ComponentOut {
     pub source: String,
     /// Step multiple.
     pub step: u64,
-    /// Values.
+    /// Start values of its variables, SI (written as the ssv:ParameterSet).
     pub values: Vec<(VarInfo, Value)>,
 }
 

@@ -209,7 +209,7 @@ impl Standard {
 /// its limits (N, forward and reverse, both ≥ 0).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Unit {
-    /// Name.
+    /// Unit name as the data set names it (prop_1, bow_2, ...).
     pub name: String,
     /// Position (x forward, y to starboard), m.
     pub x: f64,
@@ -282,7 +282,7 @@ pub fn units(v: &Vessel, limits: &[(f64, f64)]) -> Vec<Unit> {
 pub struct Plot {
     /// Directions the weather comes from, deg clockwise off the bow.
     pub dirs: Vec<f64>,
-    /// Intact.
+    /// Capability number (Beaufort) per direction, all units working.
     pub intact: Vec<u32>,
     /// Per unit lost: its name and the numbers.
     pub failures: Vec<(String, Vec<u32>)>,

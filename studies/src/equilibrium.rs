@@ -132,7 +132,7 @@ pub fn group_of(name: &str) -> usize {
 
 /// A map of equilibria over two directions.
 pub struct Map {
-    /// Title.
+    /// Title drawn above the map.
     pub title: String,
     /// What the x and y axes vary (travel directions, deg from north).
     pub x_label: String,

@@ -325,7 +325,7 @@ pub enum Channel {
     X,
     /// Sway position (ship y axis).
     Y,
-    /// Heading.
+    /// Heading (yaw), rad.
     Psi,
 }
 
@@ -343,7 +343,7 @@ impl Channel {
 /// The analysis of one channel in one zone.
 #[derive(Clone, Debug)]
 pub struct Case {
-    /// Channel.
+    /// The channel: surge x, sway y or heading.
     pub channel: Channel,
     /// Zone (A, B, C; the heading channel has one, A).
     pub zone: char,

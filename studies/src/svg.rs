@@ -19,7 +19,7 @@ pub struct Series {
 
 /// A plot.
 pub struct Plot {
-    /// Title.
+    /// Title drawn above the chart.
     pub title: String,
     /// x-axis label with unit.
     pub x_label: String,
@@ -33,7 +33,7 @@ pub struct Plot {
     pub range: Option<(f64, f64, f64, f64)>,
     /// Same scale on both axes (a Nyquist plot).
     pub equal: bool,
-    /// Curves.
+    /// The curves, each with its label and points.
     pub series: Vec<Series>,
     /// Marked points with a text (x, y, text).
     pub marks: Vec<(f64, f64, String)>,

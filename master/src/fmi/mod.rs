@@ -32,7 +32,7 @@ pub enum LoadError {
     /// The binary is missing or lacks functions.
     #[error("{file}: {message}")]
     Binary {
-        /// File.
+        /// The FMU file or folder, as given.
         file: String,
         /// What is wrong.
         message: String,
