@@ -46,19 +46,6 @@ pub struct Group {
     pub variables: Vec<(String, Option<String>)>,
 }
 
-/// Whether a file is an OspSystemStructure (by its root element).
-pub fn is_osp(path: &Path) -> bool {
-    path.extension().and_then(|e| e.to_str()) == Some("xml")
-        && std::fs::read_to_string(path)
-            .ok()
-            .and_then(|t| {
-                roxmltree::Document::parse(&t)
-                    .ok()
-                    .map(|d| d.root_element().tag_name().name() == "OspSystemStructure")
-            })
-            .unwrap_or(false)
-}
-
 /// Read an `OspModelDescription.xml`: its top-level variable groups.
 pub fn read_model_groups(path: &Path) -> Result<Vec<Group>, String> {
     let f = path.display().to_string();

@@ -175,20 +175,6 @@ pub fn stacked(path: &Path, title: &str, time: &[f64], channels: &[Channel]) -> 
     render_dyn(path, (1200, h), &|a| a.stacked(title, time, channels))
 }
 
-/// The same, as SVG text (for callers that embed it).
-pub fn stacked_svg(title: &str, time: &[f64], channels: &[Channel]) -> String {
-    register_font();
-    let h = 60 + 130 * channels.len().max(1) as u32;
-    let mut s = String::new();
-    {
-        let root = SVGBackend::with_string(&mut s, (1200, h)).into_drawing_area();
-        let _ = root.fill(&WHITE);
-        let _ = draw_stacked(&root, title, time, channels);
-        let _ = root.present();
-    }
-    s
-}
-
 /// A drawing area of either backend, for the plot functions (which are
 /// generic over the backend).
 pub trait AnyArea {
@@ -559,6 +545,14 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    /// A stacked plot as SVG text, drawn by [`stacked`] into a scratch file.
+    fn stacked_svg(title: &str, time: &[f64], channels: &[Channel]) -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("p.svg");
+        stacked(&p, title, time, channels).unwrap();
+        std::fs::read_to_string(&p).unwrap()
     }
 
     /// The text contents of an SVG's `<text>` elements, trimmed.
