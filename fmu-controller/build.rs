@@ -1,6 +1,9 @@
-//! The start values of the controller's tuning parameters come from
-//! resources/controller.toml (their one source): this writes them as Rust
-//! constants for the variable table.
+//! Generated at build time from the controller's data set
+//! (resources/controller.toml, their one source):
+//! - the start values of the tuning parameters, as Rust constants for the
+//!   variable table (`defaults.rs`);
+//! - the per-unit FMI variables (`avail.*`, `cmd.pd_*`, `thrust_req.*`), one
+//!   set per `[[unit]]`, from src/variables.rs.in (fmi2_export::codegen).
 use std::fmt::Write;
 
 fn main() {
@@ -65,6 +68,9 @@ fn main() {
             get(keys)
         );
     }
-    let dest = std::path::Path::new(&std::env::var("OUT_DIR").unwrap()).join("defaults.rs");
-    std::fs::write(dest, out).unwrap();
+    let dir = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    std::fs::write(dir.join("defaults.rs"), out).unwrap();
+    if let Err(e) = fmi2_export::codegen::generate(path, "unit", "src/variables.rs.in", &dir) {
+        panic!("{e}");
+    }
 }

@@ -12,6 +12,7 @@
 //! (tests, benchmarks), with identical behaviour.
 
 pub mod api;
+pub mod codegen;
 pub mod ffi;
 mod instance;
 pub mod log;

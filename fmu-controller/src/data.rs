@@ -90,16 +90,10 @@ pub struct ControllerData {
     pub unit: Vec<Unit>,
 }
 
-/// Unit names and order of the interface.
-pub const UNIT_NAMES: [&str; 7] = [
-    "prop_1", "prop_2", "bow_1", "bow_2", "bow_3", "stern_1", "stern_2",
-];
-
-/// The number of propulsors: the interface (the FMU's variables, fixed in
-/// its model description) has one command, thrust and availability per
-/// name in [`UNIT_NAMES`]; a data set with another layout is refused when
-/// it is read.
-pub const UNITS: usize = UNIT_NAMES.len();
+// `UNIT_NAMES` and `UNITS`: the units of the packaged data set; the
+// interface (the FMU's variables, fixed in its model description) has one
+// availability, command and requested thrust per name (build.rs).
+include!(concat!(env!("OUT_DIR"), "/units.rs"));
 
 impl ControllerData {
     /// Read and check.
@@ -110,13 +104,15 @@ impl ControllerData {
         let names: Vec<&str> = d.unit.iter().map(|u| u.name.as_str()).collect();
         if names != UNIT_NAMES {
             return Err(format!(
-                "{f}: [[unit]] names are {names:?}; expected {UNIT_NAMES:?} in that order"
+                "{f}: [[unit]] names are {names:?}; expected {UNIT_NAMES:?} in that order (the units this FMU was built with: its model description has their variables)"
             ));
         }
-        for (i, u) in d.unit.iter().enumerate() {
-            let want = match i {
-                0 | 1 => Group::Main,
-                2..=4 => Group::Bow,
+        for u in &d.unit {
+            // The group a unit's name gives it, as the plant's data set
+            // names its propulsors (prop_*, bow_*, stern_*).
+            let want = match u.name.split('_').next() {
+                Some("prop") => Group::Main,
+                Some("bow") => Group::Bow,
                 _ => Group::Stern,
             };
             let positive = |x: f64| x > 0.0 && x.is_finite();

@@ -221,10 +221,9 @@ pub struct Vessel {
     pub propulsion: Propulsion,
 }
 
-/// The names and order of the propulsors the interface expects.
-pub const UNIT_NAMES: [&str; 7] = [
-    "prop_1", "prop_2", "bow_1", "bow_2", "bow_3", "stern_1", "stern_2",
-];
+// `UNIT_NAMES` and `UNITS`: the propulsors of the packaged data set, whose
+// FMI variables the model description has (build.rs).
+include!(concat!(env!("OUT_DIR"), "/units.rs"));
 
 fn check_grid(file: &str, name: &str, g: &[f64], lo: f64, hi: f64) -> Result<(), String> {
     if g.len() < 2 {
@@ -384,7 +383,7 @@ impl Vessel {
         }
         let names: Vec<&str> = self.propulsor.iter().map(|p| p.name.as_str()).collect();
         if names != UNIT_NAMES {
-            return Err(format!("{f}: [[propulsor]] names are {names:?}; expected exactly {UNIT_NAMES:?} in that order"));
+            return Err(format!("{f}: [[propulsor]] names are {names:?}; expected exactly {UNIT_NAMES:?} in that order (the units this FMU was built with: its model description has their variables)"));
         }
         // The layout the interface and the interaction terms assume: main
         // propellers, tunnels forward of the CoG (bow) and aft of it (stern).

@@ -160,6 +160,62 @@ fn the_interface_names_of_the_issues_exist() {
     }
 }
 
+/// Issue 13 item 4: the units and their FMI variables come from the data
+/// sets the FMUs are packaged with. Read independently here (the TOML
+/// files), the plant's propulsors and the controller's units are the same
+/// list, and each FMU has exactly one variable of each per-unit kind per
+/// unit, in the data set's order, and no other.
+#[test]
+fn the_per_unit_variables_are_those_of_the_packaged_data_sets() {
+    let names = |file: &str, key: &str| -> Vec<String> {
+        let text = std::fs::read_to_string(root().join(file)).unwrap();
+        let doc: toml::Table = text.parse().unwrap();
+        doc[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let plant_units = names(
+        "fmu-plant/resources/vessels/pelican/vessel.toml",
+        "propulsor",
+    );
+    let ctrl_units = names("fmu-controller/resources/controller.toml", "unit");
+    assert_eq!(plant_units, ctrl_units);
+    assert_eq!(plant_units.len(), 7, "the Pelican's seven propulsors");
+    assert_eq!(dp_plant::data::UNIT_NAMES.to_vec(), plant_units);
+    assert_eq!(dp_controller::data::UNIT_NAMES.to_vec(), ctrl_units);
+    let check = |info: &ModelInfo, kinds: &[&str]| {
+        for kind in kinds {
+            let (prefix, rest) = kind.split_once('*').unwrap();
+            let found: Vec<&str> = info
+                .variables
+                .iter()
+                .filter_map(|v| v.name.strip_prefix(prefix)?.strip_suffix(rest))
+                .filter(|n| *n != "total") // power.total: the sum, not a unit
+                .collect();
+            assert_eq!(found, plant_units, "{}: {kind}", info.model_name);
+        }
+    };
+    check(
+        dp_plant::model_info(),
+        &[
+            "init.pd_*",
+            "avail.*",
+            "limit.*",
+            "cmd.pd_*",
+            "pitch.*",
+            "thrust.*",
+            "power.*",
+        ],
+    );
+    check(
+        dp_controller::model_info(),
+        &["avail.*", "cmd.pd_*", "thrust_req.*"],
+    );
+}
+
 /// Issue 12 item 1: the model descriptions declare that no output depends
 /// directly on an input (`dependencies=""`), and the FMUs behave so: set
 /// every input to another value and read every output without stepping —

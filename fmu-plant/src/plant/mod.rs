@@ -32,8 +32,7 @@ pub use params::{Commands, Outputs, Params};
 use sea::*;
 use wind::*;
 
-/// Number of propulsors.
-pub const UNITS: usize = 7;
+pub use crate::data::UNITS;
 /// The state vector's layout: the low-frequency position and heading
 /// (earth axes), the velocities (ship axes), then per propulsor its pitch
 /// and the pitch's rate of change (the servo's second state).
@@ -610,6 +609,38 @@ mod tests {
         assert_eq!(
             (plant.props.clone(), plant.stern.clone()),
             (vec![0, 1], vec![5, 6])
+        );
+    }
+
+    /// The FMU's units (and so its per-unit variables) are the propulsors of
+    /// the data set it was built with; a data set chosen at run time with
+    /// other units is refused with both lists, not run with the wrong ones.
+    #[test]
+    fn the_units_are_those_of_the_packaged_data_set() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("resources/vessels/pelican/vessel.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let doc: toml::Table = text.parse().unwrap();
+        let names: Vec<&str> = doc["propulsor"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, crate::data::UNIT_NAMES);
+        assert_eq!(UNITS, names.len());
+        let last = text.rfind("[[propulsor]]").unwrap();
+        let end = text[last..]
+            .find("\n[")
+            .map_or(text.len(), |e| last + e + 1);
+        let extra = text[last..end].replacen("name = \"stern_2\"", "name = \"stern_3\"", 1);
+        let eight = format!("{}{}{}", &text[..end], extra, &text[end..]);
+        let e = Vessel::parse(&eight, "eight.toml").unwrap_err();
+        assert!(
+            e.contains("eight.toml: [[propulsor]] names are")
+                && e.contains("\"stern_3\"")
+                && e.contains("the units this FMU was built with"),
+            "{e}"
         );
     }
 }
