@@ -11,7 +11,7 @@ fn main() {
     let mut s = plant.init(0.0);
     let t0 = std::time::Instant::now();
     for k in 1..=600 {
-        plant.step(&mut s, &p, &[0.0; 7], k as f64 * 1.0);
+        plant.step(&mut s, &p, &[0.0; dp_plant::plant::UNITS], k as f64 * 1.0);
         if k % 60 == 0 {
             let o = plant.outputs(&s, &p);
             println!("t={:5} N={:8.2} E={:8.2} psi={:7.2} wf=({:6.2},{:6.2},{:6.2}) wind={:?} drift={:?} cur={:?} zeta={:.2} sens=({:.2},{:.2})",

@@ -413,7 +413,7 @@ pub fn level2(st: &Standard, m: &Models, step_deg: f64) -> Result<Plot, String> 
             p.current_dir = to;
             let drift = plant.mean_drift(s, &p, 0.0);
             let tau = plant
-                .force_at_rest(s, &p, 0.0, &[0.0; 7], drift)
+                .force_at_rest(s, &p, 0.0, &[0.0; dp_plant::plant::UNITS], drift)
                 .map(|x| x * st.dynamic_factor);
             let fwd = plant.unit_thrust_at_rest(
                 s,

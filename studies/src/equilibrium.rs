@@ -25,7 +25,7 @@ pub const PAPER_LIMIT: f64 = 0.8;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Equilibrium {
     /// Pitch per unit.
-    pub pitch: [f64; 7],
+    pub pitch: [f64; dp_plant::plant::UNITS],
     /// Share of effective thrust per group (propellers, bow, stern): the
     /// largest unit of the group.
     pub utilisation: [f64; 3],
@@ -66,7 +66,7 @@ pub fn solve(m: &Models, p: &Params, psi: f64) -> Equilibrium {
     let drift = plant.mean_drift(s, p, psi);
     let scale = [1e3, 1e3, 1e5];
     let mut demand = [0.0f64; 3];
-    let mut pitch = [0.0f64; 7];
+    let mut pitch = [0.0f64; dp_plant::plant::UNITS];
     let mut residual = [f64::INFINITY; 3];
     let mut balanced = false;
     let mut stuck = 0;

@@ -363,7 +363,7 @@ fn delivered_share(m: &crate::models::Models) -> [f64; 2] {
     let plant = &m.plant;
     let v = &plant.vessel;
     let mut s = m.plant_state.clone();
-    let cmd: [f64; 7] = std::array::from_fn(|i| s.pitch(i));
+    let cmd: [f64; dp_plant::plant::UNITS] = std::array::from_fn(|i| s.pitch(i));
     let p = &plant.params;
     let t1 = s.t + p.dt;
     plant.step(&mut s, p, &cmd, t1);
@@ -392,7 +392,7 @@ pub fn analyse(m: &crate::models::Models) -> Vec<Case> {
     let plant = &m.plant;
     let v = &plant.vessel;
     let p = &plant.params;
-    let cmd: [f64; 7] = std::array::from_fn(|i| m.plant_state.pitch(i));
+    let cmd: [f64; dp_plant::plant::UNITS] = std::array::from_fn(|i| m.plant_state.pitch(i));
     let mass = plant.mass_matrix();
     let damp = plant.damping_matrix(&m.plant_state, p, &cmd);
     let share = delivered_share(m);

@@ -39,7 +39,7 @@ fn main() {
     cp.psi.td *= envf("TDPSI", 1.0);
     cp.ff_on = envf("FF", 1.0) > 0.5;
     let mut cs = CState::default();
-    let mut cmd = [0.0; 7];
+    let mut cmd = [0.0; dp_plant::plant::UNITS];
     let n = (dur / 0.5) as u64;
     let every: u64 = std::env::var("EVERY")
         .ok()

@@ -740,7 +740,7 @@ fn linearised_damping_is_the_plants_own() {
     };
     let p = Plant::new(vessel(), calm.clone()).unwrap();
     let s = p.init(0.0);
-    let d = p.damping_matrix(&s, &calm, &[0.0; 7]);
+    let d = p.damping_matrix(&s, &calm, &[0.0; dp_plant::plant::UNITS]);
     let lin = &vessel().damping.linear;
     for i in 0..3 {
         for j in 0..3 {
@@ -762,7 +762,7 @@ fn linearised_damping_is_the_plants_own() {
     };
     let p = Plant::new(vessel(), storm.clone()).unwrap();
     let s = p.init(0.0);
-    let d2 = p.damping_matrix(&s, &storm, &[0.0; 7]);
+    let d2 = p.damping_matrix(&s, &storm, &[0.0; dp_plant::plant::UNITS]);
     println!("damping in calm water {:.3e} / {:.3e} / {:.3e}, in the storm's current {:.3e} / {:.3e} / {:.3e}", d[0][0], d[1][1], d[2][2], d2[0][0], d2[1][1], d2[2][2]);
     for i in 0..3 {
         assert!(d2[i][i] > 0.0, "D[{i}][{i}] = {} in the current", d2[i][i]);
