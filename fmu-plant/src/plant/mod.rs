@@ -383,8 +383,7 @@ impl Plant {
         };
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
         s.env.sea = std::sync::Arc::new(self.build_sea(&p, &mut rng));
-        s.env.cache.borrow_mut().entries.clear();
-        s.env.cache.borrow_mut().slice = None;
+        s.env.cache.borrow_mut().clear();
     }
 
     /// Advance from `s.t` to `t_end` with commands held: whole internal
@@ -394,15 +393,14 @@ impl Plant {
         if s.env.sea.key != (p.current_speed, p.current_dir) {
             let sea = std::sync::Arc::make_mut(&mut s.env.sea);
             self.encounter(sea, p.current_speed, p.current_dir, p.wave_dir);
-            s.env.cache.borrow_mut().entries.clear();
-            s.env.cache.borrow_mut().slice = None;
+            s.env.cache.borrow_mut().clear();
             s.env.grid.borrow_mut().valid = false;
         }
         if s.env.wind.key != p.wind_speed {
             let mut w = s.env.wind.clone();
             self.scale_wind(&mut w, p);
             s.env.wind = w;
-            s.env.cache.borrow_mut().entries.clear();
+            s.env.cache.borrow_mut().clear();
             s.env.grid.borrow_mut().valid = false;
         }
         let dt = p.dt;

@@ -39,23 +39,62 @@ pub(super) struct Sea {
     pub(super) key: (f64, f64),
 }
 
-/// Entries of the environment cache: an RK4 step evaluates the environment
-/// at three times (t, t + h/2, t + h) and the outputs at the step's end
-/// reuse the last; four hold a step and the next one's start without
-/// recomputing.
+/// Entries of the environment cache: an RK4 step evaluates the gusts at
+/// three times (t, t + h/2, t + h) and the outputs at the step's end reuse
+/// the last; four hold a step and the next one's start without recomputing.
 pub(super) const ENV_CACHE_ENTRIES: usize = 4;
 
-/// Wave phasors and gust values at recently used times: the RK4 stage at
-/// t + h is the next step's start and the output time, so each set of
-/// harmonics is evaluated once per time. A pure cache: the numbers are the
-/// same as recomputed ones, and it is not part of the saved FMU state.
+/// Gust values at recently used times and the last drift and
+/// wave-frequency evaluations: the RK4 stage at t + h is the next step's
+/// start and the output time, and the acoustic fix and the outputs ask for
+/// the wave-frequency motions of the same instant, so each is evaluated once
+/// per time. A pure cache: the numbers are the same as recomputed ones, and
+/// it is not part of the saved FMU state. (The wave phasors themselves are
+/// read from the half-step grid, which holds them at its newest point.)
 #[derive(Clone, Debug, Default)]
 pub(super) struct EnvCache {
-    pub(super) entries: Vec<(u64, Vec<[f64; 2]>, [f64; 2])>,
+    /// (time's bits, gust values) in the order they were made.
+    pub(super) entries: Vec<(u64, [f64; 2])>,
     pub(super) next: usize,
     /// The wave tables at one pair of neighbouring directions of the grid,
     /// contiguous and premultiplied, for the sums over the components.
     pub(super) slice: Option<DirSlice>,
+    /// The last drift force: (time, heading, wave direction) bits and value.
+    pub(super) drift: Option<([u64; 3], [f64; 3])>,
+    /// The last wave-frequency motions and elevation, keyed the same way.
+    pub(super) wave: Option<([u64; 3], ([f64; 3], f64))>,
+}
+
+impl EnvCache {
+    /// Forget everything (the sea's tables or the wind changed).
+    pub(super) fn clear(&mut self) {
+        self.entries.clear();
+        self.next = 0;
+        self.slice = None;
+        self.drift = None;
+        self.wave = None;
+    }
+
+    fn gust(&self, t: f64) -> Option<[f64; 2]> {
+        let key = t.to_bits();
+        self.entries.iter().find(|e| e.0 == key).map(|e| e.1)
+    }
+
+    /// Keep the gust values of time t, replacing the oldest entry when full.
+    fn keep_gust(&mut self, t: f64, g: [f64; 2]) {
+        if self.entries.len() < ENV_CACHE_ENTRIES {
+            self.entries.push((t.to_bits(), g));
+        } else {
+            let i = self.next;
+            self.next = (i + 1) % ENV_CACHE_ENTRIES;
+            self.entries[i] = (t.to_bits(), g);
+        }
+    }
+}
+
+/// The memo key of an evaluation at time t, heading psi, wave direction.
+fn memo_key(t: f64, psi: f64, p: &Params) -> [u64; 3] {
+    [t.to_bits(), psi.to_bits(), p.wave_dir.to_bits()]
 }
 
 /// The wave components' tables at directions j and j + 1 of the grid, laid
@@ -182,98 +221,26 @@ impl Plant {
         sea.key = (vc, dir_c);
     }
 
-    /// Index of the cache entry for time t (computed if missing).
-    pub(super) fn env_entry(&self, e: &Environment, p: &Params, t: f64) -> usize {
-        let mut c = e.cache.borrow_mut();
-        let key = t.to_bits();
-        if let Some(i) = c.entries.iter().position(|e| e.0 == key) {
-            return i;
-        }
-        // ENV_CACHE_ENTRIES entries, reused in turn (their buffers too: no
-        // allocation per time once they exist).
-        let i = if c.entries.len() < ENV_CACHE_ENTRIES {
-            c.entries.push((key, Vec::new(), [0.0; 2]));
-            c.entries.len() - 1
-        } else {
-            let i = c.next;
-            c.next = (i + 1) % ENV_CACHE_ENTRIES;
-            i
-        };
-        let mut buf = std::mem::take(&mut c.entries[i].1);
-        let gust = self.phasors(e, p, t, &mut buf);
-        c.entries[i] = (key, buf, gust);
-        i
+    /// The half-step grid index of time t, if t is on the grid.
+    fn grid_index(e: &Environment, p: &Params, t: f64) -> Option<u64> {
+        let x = (t - e.t0) / (0.5 * p.dt);
+        let j = x.round();
+        (j >= 0.0 && (x - j).abs() < 1e-9).then_some(j as u64)
     }
 
-    /// Wave phasors (cos, sin) into `wave` and the gust values at t: by
-    /// rotation on the half-step grid, directly elsewhere.
-    pub(super) fn phasors(
+    /// The grid's phasors at grid point j: advanced by rotation from an
+    /// earlier point, made directly where the grid is invalid or already
+    /// past j (a pure restart: the numbers then follow from j alone).
+    fn grid_at<'a>(
         &self,
-        e: &Environment,
+        e: &'a Environment,
         p: &Params,
-        t: f64,
-        wave: &mut Vec<[f64; 2]>,
-    ) -> [f64; 2] {
-        let half = 0.5 * p.dt;
-        let x = (t - e.t0) / half;
-        let j = x.round();
-        let on_grid = j >= 0.0 && (x - j).abs() < 1e-9;
-        let gusts = |g: &[[f64; 2]]| -> [f64; 2] {
-            if !p.wind_gusts {
-                return [0.0, 0.0];
-            }
-            let nu = e.wind.u.amp.len();
-            let su: f64 = e
-                .wind
-                .u
-                .amp
-                .iter()
-                .zip(&g[..nu])
-                .map(|(a, q)| a * q[0])
-                .sum();
-            let sv: f64 = e
-                .wind
-                .v
-                .amp
-                .iter()
-                .zip(&g[nu..])
-                .map(|(a, q)| a * q[0])
-                .sum();
-            [su, sv]
-        };
-        let direct_gust = |t: f64| -> Vec<[f64; 2]> {
-            let h = |hm: &Harmonics| {
-                hm.omega
-                    .iter()
-                    .zip(&hm.phase)
-                    .map(|(w, ph)| {
-                        let (sn, cs) = (w * t + ph).sin_cos();
-                        [cs, sn]
-                    })
-                    .collect::<Vec<_>>()
-            };
-            let mut v = h(&e.wind.u);
-            v.extend(h(&e.wind.v));
-            v
-        };
-        let direct_wave = |t: f64| -> Vec<[f64; 2]> {
-            e.sea
-                .comps
-                .iter()
-                .map(|w| {
-                    let (sn, cs) = (w.we * (t - e.t0) + w.eps).sin_cos();
-                    [cs, sn]
-                })
-                .collect()
-        };
-        if !on_grid {
-            let g = direct_gust(t);
-            *wave = direct_wave(t);
-            return gusts(&g);
-        }
-        let j = j as u64;
+        j: u64,
+    ) -> std::cell::RefMut<'a, GridPhasors> {
         let mut g = e.grid.borrow_mut();
         if !g.valid || j < g.j {
+            let half = 0.5 * p.dt;
+            let t = e.t0 + j as f64 * half;
             let rot = |w: f64| {
                 let (sn, cs) = (w * half).sin_cos();
                 [cs, sn]
@@ -281,9 +248,9 @@ impl Plant {
             *g = GridPhasors {
                 valid: true,
                 j,
-                wave: direct_wave(t),
+                wave: direct_wave(e, t),
                 wave_rot: e.sea.comps.iter().map(|w| rot(w.we)).collect(),
-                gust: direct_gust(t),
+                gust: direct_gust(e, t),
                 gust_rot: e
                     .wind
                     .u
@@ -310,9 +277,142 @@ impl Plant {
             }
             g.j += 1;
         }
-        wave.clear();
-        wave.extend_from_slice(&g.wave);
-        gusts(&g.gust)
+        g
+    }
+
+    /// The gust values (longitudinal, transverse; m/s) at time t: cached,
+    /// from the half-step grid, or directly off it.
+    pub(super) fn gust_at(&self, e: &Environment, p: &Params, t: f64) -> [f64; 2] {
+        if let Some(g) = e.cache.borrow().gust(t) {
+            return g;
+        }
+        let g = match Self::grid_index(e, p, t) {
+            Some(j) => gust_sum(e, p, &self.grid_at(e, p, j).gust),
+            None => gust_sum(e, p, &direct_gust(e, t)),
+        };
+        e.cache.borrow_mut().keep_gust(t, g);
+        g
+    }
+
+    /// `f` of the wave phasors (cos, sin) at time t: the grid's at its
+    /// point, made directly off the grid.
+    fn with_waves<R>(
+        &self,
+        e: &Environment,
+        p: &Params,
+        t: f64,
+        f: impl FnOnce(&[[f64; 2]]) -> R,
+    ) -> R {
+        match Self::grid_index(e, p, t) {
+            Some(j) => {
+                // The gusts of this grid point first, as they are made
+                // together (a later request must find the same values).
+                if e.cache.borrow().gust(t).is_none() {
+                    self.gust_at(e, p, t);
+                }
+                f(&self.grid_at(e, p, j).wave)
+            }
+            None => f(&direct_wave(e, t)),
+        }
+    }
+
+    /// One RK4 step's environment on the grid, in one pass: from grid point
+    /// j (time t) to j + 1 (the midpoint, where the drift is taken with
+    /// heading `psi`) and j + 2 (the step's end), the gust values at both
+    /// and the drift at the midpoint. The same operations in the same order
+    /// as advancing one half step at a time and evaluating each quantity on
+    /// its own (bit-identical), but each harmonic is read once and the
+    /// independent sums run side by side. Does nothing where the step is not
+    /// a whole step on the grid starting at the grid's newest point (the
+    /// general path then serves).
+    pub(super) fn prepare_step(&self, e: &Environment, p: &Params, t: f64, h: f64, psi: f64) {
+        let (tm, te) = (t + 0.5 * h, t + h);
+        let (Some(j), Some(jm), Some(je)) = (
+            Self::grid_index(e, p, t),
+            Self::grid_index(e, p, tm),
+            Self::grid_index(e, p, te),
+        ) else {
+            return;
+        };
+        {
+            let g = e.grid.borrow();
+            if !g.valid || g.j != j || jm != j + 1 || je != j + 2 {
+                return;
+            }
+        }
+        let c = e.cache.borrow();
+        if c.gust(tm).is_some() || c.gust(te).is_some() {
+            return;
+        }
+        let w0 = c.gust(t);
+        drop(c);
+        if w0.is_none() {
+            self.gust_at(e, p, t);
+        }
+        let mu = wrap(p.wave_dir - psi).to_degrees();
+        let (dj, f, sign) = self.mu_index(mu);
+        let dj1 = (dj + 1).min(self.mu_grid.len() - 1);
+        self.ensure_slice(e, dj);
+        let mut g = e.grid.borrow_mut();
+        let GridPhasors {
+            wave,
+            wave_rot,
+            gust,
+            gust_rot,
+            ..
+        } = &mut *g;
+        // Waves: rotate twice, the drift sums with the midpoint's phasors.
+        let mut z = [[0.0f64; 2]; 3];
+        {
+            let cache = e.cache.borrow();
+            let sl = cache.slice.as_ref().expect("slice just made");
+            for (((q, r), g0), dg) in wave
+                .iter_mut()
+                .zip(wave_rot.iter())
+                .zip(&sl.amp0)
+                .zip(&sl.damp)
+            {
+                let [cs, sn] = cmul(*q, *r);
+                for k in 0..3 {
+                    let amp = g0[k] + f * dg[k];
+                    z[k][0] += amp * cs;
+                    z[k][1] += amp * sn;
+                }
+                *q = cmul([cs, sn], *r);
+            }
+        }
+        // Gusts: rotate twice, the longitudinal and transverse sums at both
+        // points (summed in the harmonics' order, as `gust_sum` does).
+        let nu = e.wind.u.amp.len();
+        let mut s = [-0.0f64; 4]; // u at jm, u at je, v at jm, v at je
+        let amps = e.wind.u.amp.iter().chain(&e.wind.v.amp);
+        for (i, ((q, r), a)) in gust.iter_mut().zip(gust_rot.iter()).zip(amps).enumerate() {
+            let q1 = cmul(*q, *r);
+            let q2 = cmul(q1, *r);
+            let o = if i < nu { 0 } else { 2 };
+            s[o] += a * q1[0];
+            s[o + 1] += a * q2[0];
+            *q = q2;
+        }
+        g.j = je;
+        drop(g);
+        let (gm, ge) = if p.wind_gusts {
+            ([s[0], s[2]], [s[1], s[3]])
+        } else {
+            ([0.0; 2], [0.0; 2])
+        };
+        let (m0, m1) = (e.sea.drift_mean[dj], e.sea.drift_mean[dj1]);
+        let mut out = [0.0; 3];
+        for q in 0..3 {
+            let mean = m0[q] + f * (m1[q] - m0[q]);
+            out[q] = mean.signum() * (z[q][0] * z[q][0] + z[q][1] * z[q][1]);
+        }
+        out[1] *= sign;
+        out[2] *= sign;
+        let mut c = e.cache.borrow_mut();
+        c.keep_gust(tm, gm);
+        c.keep_gust(te, ge);
+        c.drift = Some((memo_key(tm, psi, p), out));
     }
 
     /// First-order motions (surge, sway, yaw) and the elevation at time t.
@@ -323,30 +423,34 @@ impl Plant {
         t: f64,
         psi: f64,
     ) -> ([f64; 3], f64) {
-        let mu = wrap(p.wave_dir - psi).to_degrees();
-        let (j, f, sign) = self.mu_index(mu);
-        let mut out = [0.0; 3];
-        let mut zeta = 0.0;
-        let k = self.env_entry(e, p, t);
-        self.ensure_slice(e, j);
-        let cache = e.cache.borrow();
-        let sl = cache.slice.as_ref().expect("slice just made");
-        for (((a, r0), dr), &[cs, sn]) in
-            sl.a.iter()
-                .zip(&sl.rao0)
-                .zip(&sl.drao)
-                .zip(&cache.entries[k].1)
-        {
-            zeta += a * cs;
-            for q in 0..3 {
-                // Re{a H e^{i(ωt+ε)}}, a H interpolated in direction.
-                let re = r0[2 * q] + f * dr[2 * q];
-                let im = r0[2 * q + 1] + f * dr[2 * q + 1];
-                out[q] += re * cs - im * sn;
+        let key = memo_key(t, psi, p);
+        if let Some((k, v)) = e.cache.borrow().wave {
+            if k == key {
+                return v;
             }
         }
+        let mu = wrap(p.wave_dir - psi).to_degrees();
+        let (j, f, sign) = self.mu_index(mu);
+        self.ensure_slice(e, j);
+        let (mut out, zeta) = self.with_waves(e, p, t, |waves| {
+            let mut out = [0.0; 3];
+            let mut zeta = 0.0;
+            let cache = e.cache.borrow();
+            let sl = cache.slice.as_ref().expect("slice just made");
+            for (((a, r0), dr), &[cs, sn]) in sl.a.iter().zip(&sl.rao0).zip(&sl.drao).zip(waves) {
+                zeta += a * cs;
+                for q in 0..3 {
+                    // Re{a H e^{i(ωt+ε)}}, a H interpolated in direction.
+                    let re = r0[2 * q] + f * dr[2 * q];
+                    let im = r0[2 * q + 1] + f * dr[2 * q + 1];
+                    out[q] += re * cs - im * sn;
+                }
+            }
+            (out, zeta)
+        });
         out[1] *= sign;
         out[2] *= sign;
+        e.cache.borrow_mut().wave = Some((key, (out, zeta)));
         (out, zeta)
     }
 
@@ -390,21 +494,29 @@ impl Plant {
     /// F_q = sign(Σ aᵢ² D_q,i)·|Σ aᵢ √|D_q,i| e^{iθᵢ}|², the amplitudes aᵢ√|D|
     /// interpolated linearly in direction between the grid's tables.
     pub(super) fn drift(&self, e: &Environment, t: f64, psi: f64, p: &Params) -> [f64; 3] {
+        let key = memo_key(t, psi, p);
+        if let Some((k, v)) = e.cache.borrow().drift {
+            if k == key {
+                return v;
+            }
+        }
         let mu = wrap(p.wave_dir - psi).to_degrees();
         let (j, f, sign) = self.mu_index(mu);
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
-        let mut z = [[0.0f64; 2]; 3];
-        let k = self.env_entry(e, p, t);
         self.ensure_slice(e, j);
-        let cache = e.cache.borrow();
-        let sl = cache.slice.as_ref().expect("slice just made");
-        for ((g0, dg), &[cs, sn]) in sl.amp0.iter().zip(&sl.damp).zip(&cache.entries[k].1) {
-            for q in 0..3 {
-                let amp = g0[q] + f * dg[q];
-                z[q][0] += amp * cs;
-                z[q][1] += amp * sn;
+        let z = self.with_waves(e, p, t, |waves| {
+            let mut z = [[0.0f64; 2]; 3];
+            let cache = e.cache.borrow();
+            let sl = cache.slice.as_ref().expect("slice just made");
+            for ((g0, dg), &[cs, sn]) in sl.amp0.iter().zip(&sl.damp).zip(waves) {
+                for q in 0..3 {
+                    let amp = g0[q] + f * dg[q];
+                    z[q][0] += amp * cs;
+                    z[q][1] += amp * sn;
+                }
             }
-        }
+            z
+        });
         let (m0, m1) = (e.sea.drift_mean[j], e.sea.drift_mean[j1]);
         let mut out = [0.0; 3];
         for q in 0..3 {
@@ -413,6 +525,7 @@ impl Plant {
         }
         out[1] *= sign;
         out[2] *= sign;
+        e.cache.borrow_mut().drift = Some((key, out));
         out
     }
 
@@ -478,4 +591,54 @@ impl Plant {
         }
         v
     }
+}
+
+/// The gust phasors e^{i(ω t + φ)} at time t, computed directly
+/// (longitudinal then transverse).
+fn direct_gust(e: &Environment, t: f64) -> Vec<[f64; 2]> {
+    fn h(hm: &Harmonics, t: f64) -> impl Iterator<Item = [f64; 2]> + '_ {
+        hm.omega.iter().zip(&hm.phase).map(move |(w, ph)| {
+            let (sn, cs) = (w * t + ph).sin_cos();
+            [cs, sn]
+        })
+    }
+    h(&e.wind.u, t).chain(h(&e.wind.v, t)).collect()
+}
+
+/// The wave phasors e^{i(ω_e (t − t0) + ε)} at time t, computed directly.
+fn direct_wave(e: &Environment, t: f64) -> Vec<[f64; 2]> {
+    e.sea
+        .comps
+        .iter()
+        .map(|w| {
+            let (sn, cs) = (w.we * (t - e.t0) + w.eps).sin_cos();
+            [cs, sn]
+        })
+        .collect()
+}
+
+/// The gust values (longitudinal, transverse) of the phasors `g`: the
+/// harmonics' real parts times their amplitudes, summed in order.
+fn gust_sum(e: &Environment, p: &Params, g: &[[f64; 2]]) -> [f64; 2] {
+    if !p.wind_gusts {
+        return [0.0, 0.0];
+    }
+    let nu = e.wind.u.amp.len();
+    let su: f64 = e
+        .wind
+        .u
+        .amp
+        .iter()
+        .zip(&g[..nu])
+        .map(|(a, q)| a * q[0])
+        .sum();
+    let sv: f64 = e
+        .wind
+        .v
+        .amp
+        .iter()
+        .zip(&g[nu..])
+        .map(|(a, q)| a * q[0])
+        .sum();
+    [su, sv]
 }

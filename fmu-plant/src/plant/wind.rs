@@ -70,8 +70,7 @@ impl Plant {
     }
 
     pub(super) fn wind_at(&self, e: &Environment, p: &Params, t: f64) -> [f64; 2] {
-        let k = self.env_entry(e, p, t);
-        let [du, dv] = e.cache.borrow().entries[k].2;
+        let [du, dv] = self.gust_at(e, p, t);
         let along = p.wind_speed + du;
         let (sn, cs) = p.wind_dir.sin_cos();
         [along * cs - dv * sn, along * sn + dv * cs]
