@@ -62,7 +62,7 @@ pub(super) struct EnvCache {
     /// The last drift force: (time, heading, wave direction) bits and value.
     pub(super) drift: Option<([u64; 3], [f64; 3])>,
     /// The last wave-frequency motions and elevation, keyed the same way.
-    pub(super) wave: Option<([u64; 3], ([f64; 3], f64))>,
+    pub(super) wave: Option<([u64; 3], WaveMotion)>,
 }
 
 impl EnvCache {
@@ -91,6 +91,9 @@ impl EnvCache {
         }
     }
 }
+
+/// The wave-frequency motions (surge, sway, yaw) and the elevation.
+pub(super) type WaveMotion = ([f64; 3], f64);
 
 /// The memo key of an evaluation at time t, heading psi, wave direction.
 fn memo_key(t: f64, psi: f64, p: &Params) -> [u64; 3] {
