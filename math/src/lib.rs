@@ -21,6 +21,22 @@ pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     ys[i] + t * (ys[i + 1] - ys[i])
 }
 
+/// Linear interpolation of several tables on the same ascending `xs` at
+/// one `x`: the interval is found once; each value is what [`interp`]
+/// gives for its table.
+pub fn interp_many<const N: usize>(xs: &[f64], ys: [&[f64]; N], x: f64) -> [f64; N] {
+    let n = xs.len();
+    if x <= xs[0] {
+        return ys.map(|y| y[0]);
+    }
+    if x >= xs[n - 1] {
+        return ys.map(|y| y[n - 1]);
+    }
+    let i = xs.partition_point(|v| *v <= x) - 1;
+    let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
+    ys.map(|y| y[i] + t * (y[i + 1] - y[i]))
+}
+
 /// An angle wrapped into (−π, π].
 pub fn wrap(a: f64) -> f64 {
     let mut x = a % (2.0 * PI);
@@ -49,6 +65,17 @@ mod tests {
         assert_eq!(interp(&xs, &ys, 1.0), 20.0);
         assert_eq!(interp(&xs, &ys, -5.0), 10.0);
         assert_eq!(interp(&xs, &ys, 9.0), 0.0);
+    }
+
+    #[test]
+    fn interpolating_several_tables_at_once_is_interpolating_each() {
+        let xs = [0.0, 1.0, 3.0, 7.5];
+        let (a, b) = ([10.0, 20.0, 0.0, -3.0], [0.1, -0.7, 2.5, 9.0]);
+        for x in [-1.0, 0.0, 0.3, 1.0, 2.2, 3.0, 7.4, 7.5, 8.0] {
+            let [ia, ib] = interp_many(&xs, [&a, &b], x);
+            assert_eq!(ia.to_bits(), interp(&xs, &a, x).to_bits(), "{x}");
+            assert_eq!(ib.to_bits(), interp(&xs, &b, x).to_bits(), "{x}");
+        }
     }
 
     #[test]

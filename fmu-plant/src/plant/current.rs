@@ -46,9 +46,11 @@ impl Plant {
             let sg = beta.signum();
             let b = beta.abs();
             let q = 0.5 * rho * uu2;
-            f[0] += q * l * tt * interp(&self.cur.beta, &self.cur.cx, b);
-            f[1] += q * l * tt * sg * interp(&self.cur.beta, &self.cur.cy, b);
-            f[2] += q * l * l * tt * sg * interp(&self.cur.beta, &self.cur.cn, b);
+            let c = &self.cur;
+            let [cx, cy, cn] = interp_many(&c.beta, [&c.cx, &c.cy, &c.cn], b);
+            f[0] += q * l * tt * cx;
+            f[1] += q * l * tt * sg * cy;
+            f[2] += q * l * l * tt * sg * cn;
         }
         if r != 0.0 {
             let n = v.current_loads.strips;

@@ -13,7 +13,7 @@
 
 use crate::data::{column, interp, Kind, Vessel};
 use crate::weather::*;
-use dp_math::{cmul, wrap};
+use dp_math::{cmul, interp_many, wrap};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -480,11 +480,12 @@ impl Plant {
         }
         o.power_total = o.power.iter().sum();
         let k = s.k;
+        let wind_rel = relative_wind(ld.air_vel);
         o.sensor_heading = wrap(heading + p.gyro_noise * noise(p.seed, stream::GYRO, k));
         o.sensor_wind_speed =
-            (ld.wind_rel[0] + p.wind_speed_noise * noise(p.seed, stream::WIND_SPEED, k)).max(0.0);
+            (wind_rel[0] + p.wind_speed_noise * noise(p.seed, stream::WIND_SPEED, k)).max(0.0);
         o.sensor_wind_dir =
-            wrap(ld.wind_rel[1] + p.wind_dir_noise * noise(p.seed, stream::WIND_DIR, k));
+            wrap(wind_rel[1] + p.wind_dir_noise * noise(p.seed, stream::WIND_DIR, k));
         o
     }
 }

@@ -18,7 +18,9 @@ pub(super) struct Loads {
     pub(super) drift: [f64; 3],
     pub(super) unit_thrust: [f64; UNITS],
     pub(super) wind_true: [f64; 2],
-    pub(super) wind_rel: [f64; 2],
+    /// The ship's velocity relative to the air, ship axes ([`relative_wind`]
+    /// gives the relative wind's speed and direction).
+    pub(super) air_vel: [f64; 2],
 }
 
 impl Plant {
@@ -76,9 +78,9 @@ impl Plant {
         ld.current = self.current_loads(ur, vr, r);
 
         // Wind loads on the relative wind (wind.rs).
-        let (wind, wind_rel) = self.wind_loads(u, vv, (sp, cp), wind_e);
+        let (wind, air_vel) = self.wind_loads(u, vv, (sp, cp), wind_e);
         ld.wind_true = wind_e;
-        ld.wind_rel = wind_rel;
+        ld.air_vel = air_vel;
         ld.wind = wind;
 
         // Propulsors: thrust with its losses and side forces, and the pitch

@@ -80,8 +80,9 @@ impl Plant {
 impl Plant {
     /// The wind loads (surge, sway force, yaw moment; ship axes) on the wind
     /// relative to the ship moving at (u, v) with heading sin/cos `sc`, for
-    /// the true wind `wind_e` (north, east, m/s), and the relative wind
-    /// (speed, direction it travels off the bow).
+    /// the true wind `wind_e` (north, east, m/s), and the ship's velocity
+    /// relative to the air (ship axes, m/s: the relative wind reversed; its
+    /// speed and direction are taken only for the outputs, [`relative_wind`]).
     pub(super) fn wind_loads(
         &self,
         u: f64,
@@ -95,7 +96,7 @@ impl Plant {
         let vw = -sp * wind_e[0] + cp * wind_e[1];
         let (urw, vrw) = (u - uw, vv - vw);
         let vr2 = urw * urw + vrw * vrw;
-        let rel = [vr2.sqrt(), (-vrw).atan2(-urw)];
+        let rel = [urw, vrw];
         let mut f = [0.0; 3];
         if vr2 > 0.0 {
             let wl = &v.wind_loads;
@@ -103,15 +104,19 @@ impl Plant {
             let sg = gamma.signum();
             let g = gamma.abs();
             let q = 0.5 * sh.rho_air * vr2;
-            f[0] = q * wl.frontal_area * interp(&self.wind_tab[0], &self.wind_tab[1], g);
-            f[1] = q * wl.lateral_area * sg * interp(&self.wind_tab[0], &self.wind_tab[2], g);
-            f[2] = q
-                * wl.lateral_area
-                * wl.length
-                * sg
-                * interp(&self.wind_tab[0], &self.wind_tab[3], g);
+            let w = &self.wind_tab;
+            let [cx, cy, cn] = interp_many(&w[0], [&w[1], &w[2], &w[3]], g);
+            f[0] = q * wl.frontal_area * cx;
+            f[1] = q * wl.lateral_area * sg * cy;
+            f[2] = q * wl.lateral_area * wl.length * sg * cn;
         }
 
         (f, rel)
     }
+}
+
+/// The relative wind's speed (m/s) and the direction it travels off the bow
+/// (rad, clockwise) from the ship's velocity relative to the air (ship axes).
+pub(super) fn relative_wind([urw, vrw]: [f64; 2]) -> [f64; 2] {
+    [(urw * urw + vrw * vrw).sqrt(), (-vrw).atan2(-urw)]
 }
