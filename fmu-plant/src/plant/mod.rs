@@ -13,7 +13,7 @@
 
 use crate::data::{column, interp, Kind, Vessel};
 use crate::weather::*;
-use dp_math::{cmul, interp_many, wrap};
+use dp_math::{interp_many, wrap};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -190,10 +190,11 @@ impl State {
         if g.valid && !self.env.sea.comps.is_empty() {
             let n = self.env.sea.comps.len();
             let m = self.env.wind.u.amp.len() + self.env.wind.v.amp.len();
-            if g.wave.len() != n
-                || g.wave_rot.len() != n
-                || g.gust.len() != m
-                || g.gust_rot.len() != m
+            let sizes = |x: &Phasors| [x.re.len(), x.im.len()];
+            if sizes(&g.wave) != [n; 2]
+                || sizes(&g.wave_rot) != [n; 2]
+                || sizes(&g.gust) != [m; 2]
+                || sizes(&g.gust_rot) != [m; 2]
             {
                 return Err(format!(
                     "phasors: {} wave and {} gust phasors for {n} wave components and {m} gust harmonics",

@@ -147,9 +147,6 @@ impl Plant {
         // half-step grid advances by rotation, and a restored state must
         // take the same path as an uninterrupted run, bit for bit.)
         let x0 = s.x;
-        // On the grid, the step's gusts and drift in one pass (the same
-        // numbers; the calls below then find them).
-        self.prepare_step(&s.env, p, t, h, x0[2]);
         let w1 = self.wind_at(&s.env, p, t);
         let drift = self.drift(&s.env, tm, x0[2], p);
         s.drift_step = drift;

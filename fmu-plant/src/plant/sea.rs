@@ -101,18 +101,111 @@ fn memo_key(t: f64, psi: f64, p: &Params) -> [u64; 3] {
 }
 
 /// The wave components' tables at directions j and j + 1 of the grid, laid
-/// out contiguously: a·H at j and a·(H_{j+1} − H_j) for the motions, a√|D|
-/// at j and its difference for the drift. Rebuilt when the ship turns into
-/// another grid interval (rarely: the grid is 15° wide) or the sea's
+/// out contiguously, one array per quantity: a·H at j and a·(H_{j+1} − H_j)
+/// for the motions (re, im of surge, sway, yaw), a√|D| at j and its
+/// difference for the drift (surge, sway, yaw). Rebuilt when the ship turns
+/// into another grid interval (rarely: the grid is 15° wide) or the sea's
 /// tables change; derived data, not part of the saved state.
 #[derive(Clone, Debug)]
 pub(super) struct DirSlice {
     pub(super) j: usize,
     pub(super) a: Vec<f64>,
-    pub(super) rao0: Vec<[f64; 6]>,
-    pub(super) drao: Vec<[f64; 6]>,
-    pub(super) amp0: Vec<[f64; 3]>,
-    pub(super) damp: Vec<[f64; 3]>,
+    pub(super) rao0: [Vec<f64>; 6],
+    pub(super) drao: [Vec<f64>; 6],
+    pub(super) amp0: [Vec<f64>; 3],
+    pub(super) damp: [Vec<f64>; 3],
+}
+
+/// Unit phasors e^{iθ} as two arrays (cos θ, sin θ), so that rotating them
+/// and summing over them run on vectors.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub(super) struct Phasors {
+    pub(super) re: Vec<f64>,
+    pub(super) im: Vec<f64>,
+}
+
+impl Phasors {
+    /// e^{iθ} for each angle.
+    fn of_angles(angles: impl Iterator<Item = f64>) -> Phasors {
+        let (re, im) = angles
+            .map(|x| {
+                let (sn, cs) = x.sin_cos();
+                (cs, sn)
+            })
+            .unzip();
+        Phasors { re, im }
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.re.len()
+    }
+
+    /// Multiply each phasor by the one of `by` (the complex product
+    /// (c + is)(r + iq) = (cr − sq) + i(cq + sr)).
+    fn rotate(&mut self, by: &Phasors) {
+        let n = self.re.len();
+        let (re, im) = (&mut self.re[..n], &mut self.im[..n]);
+        let (rr, ri) = (&by.re[..n], &by.im[..n]);
+        for k in 0..n {
+            let (c, s) = (re[k], im[k]);
+            re[k] = c * rr[k] - s * ri[k];
+            im[k] = c * ri[k] + s * rr[k];
+        }
+    }
+}
+
+/// The sums over wave components and gust harmonics run in this many
+/// interleaved partial sums (component i into lane i mod LANES, the lanes
+/// added pairwise at the end): independent additions a processor overlaps
+/// and vectorizes, where one running sum waits on each addition. The order
+/// is fixed, so the numbers are the same on every machine.
+const LANES: usize = 4;
+
+/// The lanes' partial sums added: (l0 + l1) + (l2 + l3).
+#[inline(always)]
+fn total(l: [f64; LANES]) -> f64 {
+    (l[0] + l[1]) + (l[2] + l[3])
+}
+
+/// Σ xₖ·yₖ by lanes.
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len().min(y.len());
+    let (x, y) = (&x[..n], &y[..n]);
+    let mut acc = [0.0f64; LANES];
+    let (xc, yc) = (x.chunks_exact(LANES), y.chunks_exact(LANES));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (xs, ys) in xc.zip(yc) {
+        for l in 0..LANES {
+            acc[l] += xs[l] * ys[l];
+        }
+    }
+    for l in 0..xr.len() {
+        acc[l] += xr[l] * yr[l];
+    }
+    total(acc)
+}
+
+/// Σ (aₖ + f·bₖ)·yₖ by lanes: a table interpolated at fraction f between
+/// two directions, summed against the phasors' parts y.
+fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
+    let n = a.len().min(b.len()).min(y.len());
+    let (a, b, y) = (&a[..n], &b[..n], &y[..n]);
+    let mut acc = [0.0f64; LANES];
+    let (ac, bc, yc) = (
+        a.chunks_exact(LANES),
+        b.chunks_exact(LANES),
+        y.chunks_exact(LANES),
+    );
+    let (ar, br, yr) = (ac.remainder(), bc.remainder(), yc.remainder());
+    for ((as_, bs), ys) in ac.zip(bc).zip(yc) {
+        for l in 0..LANES {
+            acc[l] += (as_[l] + f * bs[l]) * ys[l];
+        }
+    }
+    for l in 0..ar.len() {
+        acc[l] += (ar[l] + f * br[l]) * yr[l];
+    }
+    total(acc)
 }
 
 /// Wave and gust phasors on the half-step grid t0 + j·dt/2, advanced by
@@ -123,12 +216,12 @@ pub(super) struct DirSlice {
 pub(super) struct GridPhasors {
     pub(super) valid: bool,
     pub(super) j: u64,
-    /// e^{i(ω_e t + ε)} per wave component, (re, im).
-    pub(super) wave: Vec<[f64; 2]>,
-    pub(super) wave_rot: Vec<[f64; 2]>,
+    /// e^{i(ω_e t + ε)} per wave component.
+    pub(super) wave: Phasors,
+    pub(super) wave_rot: Phasors,
     /// e^{i(ω t + φ)} per gust harmonic, longitudinal then transverse.
-    pub(super) gust: Vec<[f64; 2]>,
-    pub(super) gust_rot: Vec<[f64; 2]>,
+    pub(super) gust: Phasors,
+    pub(super) gust_rot: Phasors,
 }
 
 impl Plant {
@@ -244,24 +337,14 @@ impl Plant {
         if !g.valid || j < g.j {
             let half = 0.5 * p.dt;
             let t = e.t0 + j as f64 * half;
-            let rot = |w: f64| {
-                let (sn, cs) = (w * half).sin_cos();
-                [cs, sn]
-            };
+            let w = &e.wind;
             *g = GridPhasors {
                 valid: true,
                 j,
                 wave: direct_wave(e, t),
-                wave_rot: e.sea.comps.iter().map(|w| rot(w.we)).collect(),
+                wave_rot: Phasors::of_angles(e.sea.comps.iter().map(|c| c.we * half)),
                 gust: direct_gust(e, t),
-                gust_rot: e
-                    .wind
-                    .u
-                    .omega
-                    .iter()
-                    .chain(&e.wind.v.omega)
-                    .map(|w| rot(*w))
-                    .collect(),
+                gust_rot: Phasors::of_angles(w.u.omega.iter().chain(&w.v.omega).map(|x| x * half)),
             };
         }
         while g.j < j {
@@ -272,12 +355,8 @@ impl Plant {
                 gust_rot,
                 ..
             } = &mut *g;
-            for (q, r) in wave.iter_mut().zip(wave_rot.iter()) {
-                *q = cmul(*q, *r);
-            }
-            for (q, r) in gust.iter_mut().zip(gust_rot.iter()) {
-                *q = cmul(*q, *r);
-            }
+            wave.rotate(wave_rot);
+            gust.rotate(gust_rot);
             g.j += 1;
         }
         g
@@ -304,7 +383,7 @@ impl Plant {
         e: &Environment,
         p: &Params,
         t: f64,
-        f: impl FnOnce(&[[f64; 2]]) -> R,
+        f: impl FnOnce(&Phasors) -> R,
     ) -> R {
         match Self::grid_index(e, p, t) {
             Some(j) => {
@@ -317,105 +396,6 @@ impl Plant {
             }
             None => f(&direct_wave(e, t)),
         }
-    }
-
-    /// One RK4 step's environment on the grid, in one pass: from grid point
-    /// j (time t) to j + 1 (the midpoint, where the drift is taken with
-    /// heading `psi`) and j + 2 (the step's end), the gust values at both
-    /// and the drift at the midpoint. The same operations in the same order
-    /// as advancing one half step at a time and evaluating each quantity on
-    /// its own (bit-identical), but each harmonic is read once and the
-    /// independent sums run side by side. Does nothing where the step is not
-    /// a whole step on the grid starting at the grid's newest point (the
-    /// general path then serves).
-    pub(super) fn prepare_step(&self, e: &Environment, p: &Params, t: f64, h: f64, psi: f64) {
-        let (tm, te) = (t + 0.5 * h, t + h);
-        let (Some(j), Some(jm), Some(je)) = (
-            Self::grid_index(e, p, t),
-            Self::grid_index(e, p, tm),
-            Self::grid_index(e, p, te),
-        ) else {
-            return;
-        };
-        {
-            let g = e.grid.borrow();
-            if !g.valid || g.j != j || jm != j + 1 || je != j + 2 {
-                return;
-            }
-        }
-        let c = e.cache.borrow();
-        if c.gust(tm).is_some() || c.gust(te).is_some() {
-            return;
-        }
-        let w0 = c.gust(t);
-        drop(c);
-        if w0.is_none() {
-            self.gust_at(e, p, t);
-        }
-        let mu = wrap(p.wave_dir - psi).to_degrees();
-        let (dj, f, sign) = self.mu_index(mu);
-        let dj1 = (dj + 1).min(self.mu_grid.len() - 1);
-        self.ensure_slice(e, dj);
-        let mut g = e.grid.borrow_mut();
-        let GridPhasors {
-            wave,
-            wave_rot,
-            gust,
-            gust_rot,
-            ..
-        } = &mut *g;
-        // Waves: rotate twice, the drift sums with the midpoint's phasors.
-        let mut z = [[0.0f64; 2]; 3];
-        {
-            let cache = e.cache.borrow();
-            let sl = cache.slice.as_ref().expect("slice just made");
-            for (((q, r), g0), dg) in wave
-                .iter_mut()
-                .zip(wave_rot.iter())
-                .zip(&sl.amp0)
-                .zip(&sl.damp)
-            {
-                let [cs, sn] = cmul(*q, *r);
-                for k in 0..3 {
-                    let amp = g0[k] + f * dg[k];
-                    z[k][0] += amp * cs;
-                    z[k][1] += amp * sn;
-                }
-                *q = cmul([cs, sn], *r);
-            }
-        }
-        // Gusts: rotate twice, the longitudinal and transverse sums at both
-        // points (summed in the harmonics' order, as `gust_sum` does).
-        let nu = e.wind.u.amp.len();
-        let mut s = [-0.0f64; 4]; // u at jm, u at je, v at jm, v at je
-        let amps = e.wind.u.amp.iter().chain(&e.wind.v.amp);
-        for (i, ((q, r), a)) in gust.iter_mut().zip(gust_rot.iter()).zip(amps).enumerate() {
-            let q1 = cmul(*q, *r);
-            let q2 = cmul(q1, *r);
-            let o = if i < nu { 0 } else { 2 };
-            s[o] += a * q1[0];
-            s[o + 1] += a * q2[0];
-            *q = q2;
-        }
-        g.j = je;
-        drop(g);
-        let (gm, ge) = if p.wind_gusts {
-            ([s[0], s[2]], [s[1], s[3]])
-        } else {
-            ([0.0; 2], [0.0; 2])
-        };
-        let (m0, m1) = (e.sea.drift_mean[dj], e.sea.drift_mean[dj1]);
-        let mut out = [0.0; 3];
-        for q in 0..3 {
-            let mean = m0[q] + f * (m1[q] - m0[q]);
-            out[q] = mean.signum() * (z[q][0] * z[q][0] + z[q][1] * z[q][1]);
-        }
-        out[1] *= sign;
-        out[2] *= sign;
-        let mut c = e.cache.borrow_mut();
-        c.keep_gust(tm, gm);
-        c.keep_gust(te, ge);
-        c.drift = Some((memo_key(tm, psi, p), out));
     }
 
     /// First-order motions (surge, sway, yaw) and the elevation at time t.
@@ -435,21 +415,15 @@ impl Plant {
         let mu = wrap(p.wave_dir - psi).to_degrees();
         let (j, f, sign) = self.mu_index(mu);
         self.ensure_slice(e, j);
-        let (mut out, zeta) = self.with_waves(e, p, t, |waves| {
-            let mut out = [0.0; 3];
-            let mut zeta = 0.0;
+        let (mut out, zeta) = self.with_waves(e, p, t, |w| {
             let cache = e.cache.borrow();
             let sl = cache.slice.as_ref().expect("slice just made");
-            for (((a, r0), dr), &[cs, sn]) in sl.a.iter().zip(&sl.rao0).zip(&sl.drao).zip(waves) {
-                zeta += a * cs;
-                for q in 0..3 {
-                    // Re{a H e^{i(ωt+ε)}}, a H interpolated in direction.
-                    let re = r0[2 * q] + f * dr[2 * q];
-                    let im = r0[2 * q + 1] + f * dr[2 * q + 1];
-                    out[q] += re * cs - im * sn;
-                }
-            }
-            (out, zeta)
+            // Re{a H e^{i(ωt+ε)}} summed, a H interpolated in direction.
+            let motion = |q: usize| {
+                dot_interp(&sl.rao0[2 * q], &sl.drao[2 * q], f, &w.re)
+                    - dot_interp(&sl.rao0[2 * q + 1], &sl.drao[2 * q + 1], f, &w.im)
+            };
+            ([motion(0), motion(1), motion(2)], dot(&sl.a, &w.re))
         });
         out[1] *= sign;
         out[2] *= sign;
@@ -477,19 +451,19 @@ impl Plant {
         }
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
         let comps = &e.sea.comps;
+        let rao = |f: &dyn Fn(&WaveComp, usize) -> f64| -> [Vec<f64>; 6] {
+            std::array::from_fn(|q| comps.iter().map(|w| f(w, q)).collect())
+        };
+        let amp = |f: &dyn Fn(&WaveComp, usize) -> f64| -> [Vec<f64>; 3] {
+            std::array::from_fn(|q| comps.iter().map(|w| f(w, q)).collect())
+        };
         c.slice = Some(DirSlice {
             j,
             a: comps.iter().map(|w| w.a).collect(),
-            rao0: comps.iter().map(|w| w.rao[j].map(|x| w.a * x)).collect(),
-            drao: comps
-                .iter()
-                .map(|w| std::array::from_fn(|q| w.a * (w.rao[j1][q] - w.rao[j][q])))
-                .collect(),
-            amp0: comps.iter().map(|w| w.drift_amp[j]).collect(),
-            damp: comps
-                .iter()
-                .map(|w| std::array::from_fn(|q| w.drift_amp[j1][q] - w.drift_amp[j][q]))
-                .collect(),
+            rao0: rao(&|w, q| w.a * w.rao[j][q]),
+            drao: rao(&|w, q| w.a * (w.rao[j1][q] - w.rao[j][q])),
+            amp0: amp(&|w, q| w.drift_amp[j][q]),
+            damp: amp(&|w, q| w.drift_amp[j1][q] - w.drift_amp[j][q]),
         });
     }
 
@@ -507,27 +481,12 @@ impl Plant {
         let (j, f, sign) = self.mu_index(mu);
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
         self.ensure_slice(e, j);
-        let z = self.with_waves(e, p, t, |waves| {
-            let mut z = [[0.0f64; 2]; 3];
+        let z = self.with_waves(e, p, t, |w| {
             let cache = e.cache.borrow();
             let sl = cache.slice.as_ref().expect("slice just made");
-            for ((g0, dg), &[cs, sn]) in sl.amp0.iter().zip(&sl.damp).zip(waves) {
-                for q in 0..3 {
-                    let amp = g0[q] + f * dg[q];
-                    z[q][0] += amp * cs;
-                    z[q][1] += amp * sn;
-                }
-            }
-            z
+            drift_sums(sl, w, f)
         });
-        let (m0, m1) = (e.sea.drift_mean[j], e.sea.drift_mean[j1]);
-        let mut out = [0.0; 3];
-        for q in 0..3 {
-            let mean = m0[q] + f * (m1[q] - m0[q]);
-            out[q] = mean.signum() * (z[q][0] * z[q][0] + z[q][1] * z[q][1]);
-        }
-        out[1] *= sign;
-        out[2] *= sign;
+        let out = drift_force(e, z, j, j1, f, sign);
         e.cache.borrow_mut().drift = Some((key, out));
         out
     }
@@ -598,50 +557,67 @@ impl Plant {
 
 /// The gust phasors e^{i(ω t + φ)} at time t, computed directly
 /// (longitudinal then transverse).
-fn direct_gust(e: &Environment, t: f64) -> Vec<[f64; 2]> {
-    fn h(hm: &Harmonics, t: f64) -> impl Iterator<Item = [f64; 2]> + '_ {
-        hm.omega.iter().zip(&hm.phase).map(move |(w, ph)| {
-            let (sn, cs) = (w * t + ph).sin_cos();
-            [cs, sn]
-        })
-    }
-    h(&e.wind.u, t).chain(h(&e.wind.v, t)).collect()
+fn direct_gust(e: &Environment, t: f64) -> Phasors {
+    let w = &e.wind;
+    let h = |hm: &Harmonics| -> Vec<f64> {
+        hm.omega
+            .iter()
+            .zip(&hm.phase)
+            .map(|(x, ph)| x * t + ph)
+            .collect()
+    };
+    let mut angles = h(&w.u);
+    angles.extend(h(&w.v));
+    Phasors::of_angles(angles.into_iter())
 }
 
 /// The wave phasors e^{i(ω_e (t − t0) + ε)} at time t, computed directly.
-fn direct_wave(e: &Environment, t: f64) -> Vec<[f64; 2]> {
-    e.sea
-        .comps
-        .iter()
-        .map(|w| {
-            let (sn, cs) = (w.we * (t - e.t0) + w.eps).sin_cos();
-            [cs, sn]
-        })
-        .collect()
+fn direct_wave(e: &Environment, t: f64) -> Phasors {
+    Phasors::of_angles(e.sea.comps.iter().map(|w| w.we * (t - e.t0) + w.eps))
 }
 
 /// The gust values (longitudinal, transverse) of the phasors `g`: the
-/// harmonics' real parts times their amplitudes, summed in order.
-fn gust_sum(e: &Environment, p: &Params, g: &[[f64; 2]]) -> [f64; 2] {
+/// harmonics' real parts times their amplitudes, summed by lanes.
+fn gust_sum(e: &Environment, p: &Params, g: &Phasors) -> [f64; 2] {
     if !p.wind_gusts {
         return [0.0, 0.0];
     }
     let nu = e.wind.u.amp.len();
-    let su: f64 = e
-        .wind
-        .u
-        .amp
-        .iter()
-        .zip(&g[..nu])
-        .map(|(a, q)| a * q[0])
-        .sum();
-    let sv: f64 = e
-        .wind
-        .v
-        .amp
-        .iter()
-        .zip(&g[nu..])
-        .map(|(a, q)| a * q[0])
-        .sum();
-    [su, sv]
+    [
+        dot(&e.wind.u.amp, &g.re[..nu]),
+        dot(&e.wind.v.amp, &g.re[nu..]),
+    ]
+}
+
+/// Newman's envelope sums Σ aᵢ√|D_q,i| e^{iθᵢ} (surge, sway, yaw; re, im),
+/// the amplitudes interpolated at fraction `f` of the slice's interval.
+fn drift_sums(sl: &DirSlice, w: &Phasors, f: f64) -> [[f64; 2]; 3] {
+    std::array::from_fn(|q| {
+        [
+            dot_interp(&sl.amp0[q], &sl.damp[q], f, &w.re),
+            dot_interp(&sl.amp0[q], &sl.damp[q], f, &w.im),
+        ]
+    })
+}
+
+/// The slowly varying drift force from the envelope sums `z`:
+/// sign(Σ a²D)·|z|², the sign from the direction grid's means at j, j1
+/// interpolated at `f`; sway and yaw mirrored by `sign` (waves from port).
+fn drift_force(
+    e: &Environment,
+    z: [[f64; 2]; 3],
+    j: usize,
+    j1: usize,
+    f: f64,
+    sign: f64,
+) -> [f64; 3] {
+    let (m0, m1) = (e.sea.drift_mean[j], e.sea.drift_mean[j1]);
+    let mut out = [0.0; 3];
+    for q in 0..3 {
+        let mean = m0[q] + f * (m1[q] - m0[q]);
+        out[q] = mean.signum() * (z[q][0] * z[q][0] + z[q][1] * z[q][1]);
+    }
+    out[1] *= sign;
+    out[2] *= sign;
+    out
 }
