@@ -267,8 +267,13 @@ pub enum RunError {
 struct Cache {
     /// Per connection, the latest published value.
     values: Vec<Value>,
+    /// Per connection, whether it was published since it was last fed:
+    /// an FMU input keeps its value until set again, so only these are set.
+    fresh: Vec<bool>,
     /// Per slave, its outgoing connections (indices).
     out: Vec<Vec<usize>>,
+    /// Per slave, its incoming connections (indices).
+    inc: Vec<Vec<usize>>,
     /// Scratch for one slave's Real outputs.
     vrs: Vec<u32>,
     reals: Vec<f64>,
@@ -278,15 +283,27 @@ struct Cache {
 impl Cache {
     fn new(sys: &System) -> Cache {
         let mut out = vec![Vec::new(); sys.slaves.len()];
+        let mut inc = vec![Vec::new(); sys.slaves.len()];
         for (k, c) in sys.connections.iter().enumerate() {
             out[c.from].push(k);
+            inc[c.to].push(k);
         }
         Cache {
             values: vec![Value::Real(0.0); sys.connections.len()],
+            fresh: vec![true; sys.connections.len()],
             out,
+            inc,
             vrs: Vec::new(),
             reals: Vec::new(),
             picked: Vec::new(),
+        }
+    }
+
+    /// Set `slave`'s connected inputs again at its next feed, published or
+    /// not (something else may have set them: an event, an input source).
+    fn refresh_inputs_of(&mut self, slave: usize) {
+        for &k in &self.inc[slave] {
+            self.fresh[k] = true;
         }
     }
 }
@@ -311,6 +328,7 @@ fn publish_if(
             cache.vrs.push(c.from_var.vr);
         } else {
             cache.values[k] = sys.slaves[slave].get_value(&c.from_var)?;
+            cache.fresh[k] = true;
         }
     }
     if !cache.vrs.is_empty() {
@@ -321,6 +339,7 @@ fn publish_if(
                 Some((a, b)) => a * x + b,
                 None => x,
             });
+            cache.fresh[k] = true;
         }
     }
     Ok(())
@@ -337,11 +356,27 @@ fn read_before_next(m: u64, r_from: u64, r_to: u64) -> bool {
     m.div_ceil(r_to) * r_to < m + r_from
 }
 
-fn feed(sys: &mut System, cache: &Cache, slave: usize) -> Result<(), CallError> {
-    for (k, c) in sys.connections.iter().enumerate() {
-        if c.to == slave {
-            sys.slaves[slave].set_value(&c.to_var, &cache.values[k])?;
+/// Set the inputs of `slave` whose connections were published since they
+/// were last fed: the Real ones with one fmi2SetReal, the others one by one.
+fn feed(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), CallError> {
+    cache.vrs.clear();
+    cache.reals.clear();
+    for &k in &cache.inc[slave] {
+        if !cache.fresh[k] {
+            continue;
         }
+        cache.fresh[k] = false;
+        let c = &sys.connections[k];
+        match &cache.values[k] {
+            Value::Real(x) if c.to_var.ty == crate::fmi::VarType::Real => {
+                cache.vrs.push(c.to_var.vr);
+                cache.reals.push(*x);
+            }
+            v => sys.slaves[slave].set_value(&c.to_var, v)?,
+        }
+    }
+    if !cache.vrs.is_empty() {
+        sys.slaves[slave].set_real(&cache.vrs, &cache.reals)?;
     }
     Ok(())
 }
@@ -407,7 +442,8 @@ fn run_inner(
             publish(sys, &mut cache, i)?;
         }
         for i in 0..n {
-            feed(sys, &cache, i)?;
+            cache.refresh_inputs_of(i);
+            feed(sys, &mut cache, i)?;
         }
     }
     for s in sys.slaves.iter_mut() {
@@ -449,16 +485,24 @@ fn run_inner(
         for inp in inputs.iter_mut() {
             inp.apply(m, t, sys)?;
         }
+        if !inputs.is_empty() {
+            // An input source may set a connected input; the connection
+            // then sets it back before the step, as it always has.
+            for i in 0..n {
+                cache.refresh_inputs_of(i);
+            }
+        }
         while next_event < ev.len() && ev[next_event].tick <= m {
             let e = &ev[next_event];
             sys.slaves[e.slave].set_value(&e.var, &e.value)?;
+            cache.refresh_inputs_of(e.slave);
             next_event += 1;
         }
         match &st.method {
             Method::Jacobi => {
                 for &i in &order {
                     if m % st.ratios[i] == 0 {
-                        feed(sys, &cache, i)?;
+                        feed(sys, &mut cache, i)?;
                     }
                 }
                 for &i in &order {
@@ -471,7 +515,7 @@ fn run_inner(
             Method::GaussSeidel(_) => {
                 for &i in &order {
                     if m % st.ratios[i] == 0 {
-                        feed(sys, &cache, i)?;
+                        feed(sys, &mut cache, i)?;
                         let h = st.time(m + st.ratios[i]) - t;
                         step(sys, i, t, h, &mut outcome)?;
                         if outcome.ended.is_some() {
@@ -583,8 +627,12 @@ mod tests {
             Ok(())
         }
         fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+            self.calls.push(format!("set_real {vr:?} {v:?}"));
             for (r, x) in vr.iter().zip(v) {
                 self.values[*r as usize] = *x;
+            }
+            if self.in_init {
+                self.values[1] = self.values[3] * self.values[0];
             }
             Ok(())
         }
@@ -595,6 +643,8 @@ mod tests {
             Ok(())
         }
         fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+            self.calls
+                .push(format!("set_value {} {}", var.vr, v.as_f64()));
             self.values[var.vr as usize] = v.as_f64();
             if self.in_init {
                 // Outputs are calculated in initialization mode, as an FMU's are.
@@ -680,6 +730,98 @@ mod tests {
         let u = sys.slaves[0].variables()[0].clone();
         sys.start_values.push((0, u, Value::Real(1.0)));
         sys
+    }
+
+    /// A slave that hands its mock's call log out through a shared vector.
+    struct Logged(std::sync::Arc<std::sync::Mutex<Vec<String>>>, MockSlave);
+    impl Slave for Logged {
+        fn name(&self) -> &str {
+            self.1.name()
+        }
+        fn variables(&self) -> &[VarInfo] {
+            self.1.variables()
+        }
+        fn setup(&mut self, s: f64, e: Option<f64>) -> Result<(), CallError> {
+            self.1.setup(s, e)
+        }
+        fn enter_init(&mut self) -> Result<(), CallError> {
+            self.1.enter_init()
+        }
+        fn exit_init(&mut self) -> Result<(), CallError> {
+            self.1.exit_init()
+        }
+        fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+            let r = self.1.set_real(vr, v);
+            self.0
+                .lock()
+                .unwrap()
+                .push(self.1.calls.last().unwrap().clone());
+            r
+        }
+        fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+            self.1.get_real(vr, v)
+        }
+        fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+            let r = self.1.set_value(var, v);
+            self.0
+                .lock()
+                .unwrap()
+                .push(self.1.calls.last().unwrap().clone());
+            r
+        }
+        fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+            self.1.get_value(var)
+        }
+        fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+            self.0.lock().unwrap().push(format!("do_step {t}"));
+            self.1.do_step(t, h)
+        }
+        fn terminate(&mut self) -> Result<(), CallError> {
+            self.1.terminate()
+        }
+    }
+
+    /// An FMU input keeps its value until it is set again (FMI 2.0), so a
+    /// connection sets its consumer's input only after a publication: a
+    /// consumer stepping every tick fed by a producer stepping every third
+    /// gets its input at ticks 0, 3, 6 (once each, one fmi2SetReal), not
+    /// before every step, and holds the same values as before. An event
+    /// that sets the connected input is overwritten by the connection at
+    /// the consumer's next step, as when every step set it.
+    #[test]
+    fn connected_inputs_are_set_only_after_a_publication() {
+        let log = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let mut sys = chain();
+        let b = MockSlave::new("b", 3.0);
+        let u = b.variables()[0].clone();
+        sys.slaves[1] = Box::new(Logged(log.clone(), b));
+        let st = stepping(0.0, 8, vec![3, 1], Method::Jacobi);
+        let ev = [Event {
+            tick: 4,
+            slave: 1,
+            var: u,
+            value: Value::Real(99.0),
+        }];
+        let mut rec = Rec(vec![], 2);
+        run(&mut sys, &st, &ev, &mut [&mut rec], 1).unwrap();
+        let calls = log.lock().unwrap().clone();
+        let after_init: Vec<&String> = calls
+            .iter()
+            .skip_while(|c| !c.starts_with("do_step"))
+            .filter(|c| !c.starts_with("do_step"))
+            .collect();
+        assert_eq!(
+            after_init,
+            [
+                "set_real [0] [2.0]", // tick 3: a published y = 2·1
+                "set_value 0 99",     // tick 4: the event
+                "set_real [0] [2.0]", // tick 4: the connection sets it back
+                "set_real [0] [2.0]", // tick 6: a published again
+            ],
+            "{calls:?}"
+        );
+        // b's input was 2 at every step: its output 3·2 throughout.
+        assert!(rec.0.iter().all(|r| r.2[2] == 6.0), "{:?}", rec.0);
     }
 
     #[test]
