@@ -1,6 +1,6 @@
-//! Observers that record: a CSV streamed and flushed row by row (an
-//! interrupted run leaves a valid file), and running statistics for the
-//! JSON summary.
+//! Observers that record: a CSV streamed in whole rows, written at least
+//! every [`FLUSH_EVERY`] of wall time (an interrupted run leaves a valid file
+//! with its rows up to then), and running statistics for the JSON summary.
 
 use crate::algorithm::Observer;
 use serde::Serialize;
@@ -9,14 +9,27 @@ use std::path::{Path, PathBuf};
 
 pub use crate::algorithm::Signal;
 
+/// The CSV's rows are written when this much wall time has passed since the
+/// last write or [`FLUSH_BYTES`] are waiting, whichever comes first: a run
+/// killed midway loses at most this much of its latest rows, and a long run
+/// makes one write per block of rows instead of one per row.
+pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_millis(250);
+
+/// See [`FLUSH_EVERY`].
+pub const FLUSH_BYTES: usize = 1 << 14;
+
 /// Writes `time` and the signals to a CSV file as the run goes.
 pub struct CsvRecorder {
     path: PathBuf,
-    /// Unbuffered: each row is one write, so what is on disk is always
-    /// whole rows (a kill or a full disk never leaves half a row).
+    /// Written in whole rows, a block of them per write, so what is on disk
+    /// is always whole rows (a kill or a full disk never leaves half a row).
     out: std::fs::File,
     /// Bytes of complete lines written.
     good_len: u64,
+    /// Whole rows waiting to be written, and when the last write was.
+    pending: String,
+    pending_rows: u64,
+    last_write: std::time::Instant,
     line: String,
     signals: Vec<Signal>,
     /// Statistics of every signal over the recorded samples.
@@ -51,19 +64,27 @@ impl CsvRecorder {
             signals,
             stats,
             rows: 0,
+            pending: String::new(),
+            pending_rows: 0,
+            last_write: std::time::Instant::now(),
             line: String::new(),
         };
-        rec.write_line(&format!("{}\n", header.join(",")))?;
+        rec.pending = format!("{}\n", header.join(","));
+        rec.write_pending()?;
         Ok(rec)
     }
 
-    /// Write one whole line with one call. If the write fails (a full
-    /// disk), the file is cut back to its last complete line, so it never
-    /// ends in a partial row.
-    fn write_line(&mut self, line: &str) -> Result<(), String> {
-        match self.out.write_all(line.as_bytes()) {
+    /// Write the waiting rows with one call. If the write fails (a full
+    /// disk), the file is cut back to its last complete row, so it never
+    /// ends in a partial one.
+    fn write_pending(&mut self) -> Result<(), String> {
+        let r = self.out.write_all(self.pending.as_bytes());
+        self.last_write = std::time::Instant::now();
+        match r {
             Ok(()) => {
-                self.good_len += line.len() as u64;
+                self.good_len += self.pending.len() as u64;
+                self.pending.clear();
+                self.pending_rows = 0;
                 Ok(())
             }
             Err(e) => {
@@ -72,7 +93,7 @@ impl CsvRecorder {
                 Err(format!(
                     "{}: cannot write ({e}); the file keeps its {} complete rows",
                     self.path.display(),
-                    self.rows
+                    self.rows - self.pending_rows
                 ))
             }
         }
@@ -80,6 +101,16 @@ impl CsvRecorder {
     /// The signals.
     pub fn signals(&self) -> &[Signal] {
         &self.signals
+    }
+}
+
+impl Drop for CsvRecorder {
+    /// Rows still waiting when the recorder goes away without `finish` (a
+    /// panic unwinding, an early return) are written: best effort.
+    fn drop(&mut self) {
+        if !self.pending.is_empty() {
+            let _ = self.write_pending();
+        }
     }
 }
 
@@ -99,16 +130,22 @@ impl Observer for CsvRecorder {
             line.push_str(b.format(*x));
         }
         line.push('\n');
-        let r = self.write_line(&line);
+        self.pending.push_str(&line);
         self.line = line;
-        r?;
+        self.pending_rows += 1;
+        self.rows += 1;
         for (x, st) in values.iter().zip(self.stats.iter_mut()) {
             st.add(*x);
         }
-        self.rows += 1;
+        if self.pending.len() >= FLUSH_BYTES || self.last_write.elapsed() >= FLUSH_EVERY {
+            self.write_pending()?;
+        }
         Ok(())
     }
     fn finish(&mut self) -> Result<(), String> {
+        if !self.pending.is_empty() {
+            self.write_pending()?;
+        }
         self.out
             .flush()
             .map_err(|e| format!("{}: {e}", self.path.display()))
@@ -268,5 +305,42 @@ mod tests {
     fn header_names_are_quoted() {
         assert_eq!(quote("plant.ship.north"), "\"plant.ship.north\"");
         assert_eq!(quote("a\"b"), "\"a\"\"b\"");
+    }
+
+    /// Rows go to disk in blocks, whole rows only: a fast run's rows wait
+    /// (one write per block), a row sampled after FLUSH_EVERY of wall time
+    /// writes them all, and finish writes the rest.
+    #[test]
+    fn rows_are_written_in_blocks_of_whole_rows_at_least_every_flush_interval() {
+        let d = tempfile::tempdir().unwrap();
+        let path = d.path().join("r.csv");
+        let m = crate::slave::VarInfo {
+            name: "x".into(),
+            vr: 0,
+            ty: crate::fmi::VarType::Real,
+            causality: crate::fmi::Causality::Output,
+            variability: crate::fmi::Variability::Continuous,
+            unit: None,
+        };
+        let sig = Signal {
+            slave: 0,
+            var: m,
+            column: "o.x".into(),
+        };
+        let mut r = CsvRecorder::create(&path, vec![sig]).unwrap();
+        let lines = || std::fs::read_to_string(&path).unwrap().lines().count();
+        for k in 0..10 {
+            r.sample(k, k as f64, &[0.5]).unwrap();
+        }
+        assert_eq!(lines(), 1, "the header only: ten quick rows wait");
+        std::thread::sleep(FLUSH_EVERY);
+        r.sample(10, 10.0, &[0.25]).unwrap();
+        assert_eq!(lines(), 12, "a row after the interval writes all waiting");
+        r.sample(11, 11.0, &[1.0]).unwrap();
+        assert_eq!(lines(), 12);
+        r.finish().unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.lines().count(), 13);
+        assert!(text.ends_with("11.0,1.0\n"), "{text}");
     }
 }
