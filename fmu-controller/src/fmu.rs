@@ -92,8 +92,10 @@ fn inputs(v: &Values) -> Inputs {
     }
 }
 
-fn write_outputs(s: &State, v: &mut Values) {
-    let o = &s.ctrl.out;
+/// The controller's held outputs into their FMI variables (what an
+/// importer reads; public so that an in-process loop records the same).
+pub fn write_outputs(c: &controller::State, v: &mut Values) {
+    let o = &c.out;
     for k in 0..UNITS {
         v.set(CMD[k], o.pitch[k]);
         v.set(THR[k], o.thrust[k]);
@@ -127,7 +129,7 @@ fn write_outputs(s: &State, v: &mut Values) {
         (V::SatProp, b(o.saturated[0])),
         (V::SatBow, b(o.saturated[1])),
         (V::SatStern, b(o.saturated[2])),
-        (V::Samples, s.ctrl.samples as f64),
+        (V::Samples, c.samples as f64),
     ];
     for (k, x) in pairs {
         v.set(k, x);
@@ -189,7 +191,7 @@ impl Model for ControllerFmu {
             t0,
             degraded_logged: false,
         };
-        write_outputs(&s, v);
+        write_outputs(&s.ctrl, v);
         Ok(s)
     }
 
@@ -222,7 +224,7 @@ impl Model for ControllerFmu {
             s.next = (((t - s.t0) / period + 1e-9).floor() as u64) + 1;
         }
         // A step that ends before the next instant holds the outputs.
-        write_outputs(s, v);
+        write_outputs(&s.ctrl, v);
         Ok(())
     }
 }

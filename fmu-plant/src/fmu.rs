@@ -103,7 +103,9 @@ pub fn params(v: &Values) -> Result<Params, String> {
     })
 }
 
-fn write_outputs(o: &plant::Outputs, v: &mut Values) {
+/// The plant's outputs into their FMI variables (what an importer reads
+/// after a step; public so that an in-process loop records the same).
+pub fn write_outputs(o: &plant::Outputs, v: &mut Values) {
     let pairs = [
         (V::SensorPosX, o.sensor_pos[0]),
         (V::SensorPosY, o.sensor_pos[1]),

@@ -107,7 +107,13 @@ pub struct Stepping {
 impl Stepping {
     /// Time of a tick: start + m·base, from integers.
     pub fn time(&self, m: u64) -> f64 {
-        self.start + (m as u128 * self.base_ns as u128) as f64 / 1e9
+        // m·base in nanoseconds, exact; in u64 where it fits (the usual
+        // case, and a hardware conversion), else in u128: the same value.
+        let ns = match m.checked_mul(self.base_ns) {
+            Some(ns) => ns as f64,
+            None => (m as u128 * self.base_ns as u128) as f64,
+        };
+        self.start + ns / 1e9
     }
     /// Stop time.
     pub fn stop(&self) -> f64 {
@@ -460,21 +466,51 @@ fn run_inner(
         Method::Jacobi => (0..n).collect(),
         Method::GaussSeidel(o) => o.clone(),
     };
+    // Per slave, whether it steps at this tick (m a multiple of its ratio),
+    // kept by countdown rather than a division per slave and tick.
+    let mut due = vec![true; n];
+    let mut until: Vec<u64> = vec![0; n];
+    let mut until_sample = 0u64;
+    // The time of this tick and of the next (the end of a one-tick step),
+    // each computed once.
+    let mut t_next = st.time(0);
     for m in 0..=st.ticks {
-        let t = st.time(m);
+        let t = t_next;
+        t_next = st.time(m + 1);
+        let end = |i: usize| {
+            if st.ratios[i] == 1 {
+                t_next
+            } else {
+                st.time(m + st.ratios[i])
+            }
+        };
+        for i in 0..n {
+            due[i] = until[i] == 0;
+            until[i] = if due[i] {
+                st.ratios[i].max(1) - 1
+            } else {
+                until[i] - 1
+            };
+        }
+        let sample = until_sample == 0;
+        until_sample = if sample {
+            interval - 1
+        } else {
+            until_sample - 1
+        };
         if m > 0 && matches!(st.method, Method::Jacobi) {
             // Only what a consumer reads before the next publication: a
             // plant stepping every tick is read by a controller stepping
             // every fifth at that fifth tick only.
             for i in 0..n {
-                if m % st.ratios[i] == 0 {
+                if due[i] && !cache.out[i].is_empty() {
                     let r = &st.ratios;
                     publish_if(sys, &mut cache, i, |c| read_before_next(m, r[i], r[c.to]))?;
                 }
             }
         }
-        if m % interval == 0 || m == st.ticks {
-            sampler.read(sys, |i| m % st.ratios[i] == 0)?;
+        if sample || m == st.ticks {
+            sampler.read(sys, |i| due[i])?;
             for (o, v) in observers.iter_mut().zip(&sampler.views) {
                 o.sample(m, t, v).map_err(RunError::Observer)?;
             }
@@ -501,22 +537,22 @@ fn run_inner(
         match &st.method {
             Method::Jacobi => {
                 for &i in &order {
-                    if m % st.ratios[i] == 0 {
+                    if due[i] && !cache.inc[i].is_empty() {
                         feed(sys, &mut cache, i)?;
                     }
                 }
                 for &i in &order {
-                    if m % st.ratios[i] == 0 {
-                        let h = st.time(m + st.ratios[i]) - t;
+                    if due[i] {
+                        let h = end(i) - t;
                         step(sys, i, t, h, &mut outcome)?;
                     }
                 }
             }
             Method::GaussSeidel(_) => {
                 for &i in &order {
-                    if m % st.ratios[i] == 0 {
+                    if due[i] {
                         feed(sys, &mut cache, i)?;
-                        let h = st.time(m + st.ratios[i]) - t;
+                        let h = end(i) - t;
                         step(sys, i, t, h, &mut outcome)?;
                         if outcome.ended.is_some() {
                             break;

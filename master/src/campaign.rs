@@ -484,6 +484,10 @@ impl Campaign {
             .stderr(err.try_clone()?)
             .spawn()?;
         let t0 = std::time::Instant::now();
+        // Polled (the case timeout needs it), first often, then every 20 ms:
+        // a short case is noticed within about a millisecond of its end, a
+        // long one costs a wake-up every 20 ms.
+        let mut nap = std::time::Duration::from_millis(1);
         let status = loop {
             if let Some(st) = child.try_wait()? {
                 break Some(st);
@@ -493,7 +497,8 @@ impl Campaign {
                 let _ = child.wait();
                 break None;
             }
-            std::thread::sleep(std::time::Duration::from_millis(20));
+            std::thread::sleep(nap);
+            nap = (nap * 2).min(std::time::Duration::from_millis(20));
         };
         let mut text = String::new();
         err.rewind()?;

@@ -1,6 +1,8 @@
-"""Per-step cost of a trivial FMU (the export layer's oscillator) in fmpy
-(a Python loop over FMU2Slave.doStep) and in libcosim (libcosimpy, two
-oscillators, fixed-step), for `cargo bench -p dp-tests --bench storm`.
+"""Per-step cost of a trivial FMU (the export layer's oscillator holding
+its state, one sub-step: the step does nothing but the FMI bookkeeping) in
+fmpy (a Python loop over FMU2Slave.doStep) and in libcosim (libcosimpy, two
+oscillators, fixed-step), for `cargo bench -p dp-tests --bench storm`, which
+runs the master with the same FMU and settings.
 
     python tests/bench/overhead.py target/fmu/oscillator.fmu 100000
 
@@ -21,6 +23,9 @@ d = extract(fmu)
 s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="o")
 s.instantiate()
 s.setupExperiment(startTime=0.0)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+s.setInteger([vr["substeps"]], [1])
+s.setBoolean([vr["frozen"]], [True])
 s.enterInitializationMode()
 s.exitInitializationMode()
 t0 = time.perf_counter()
@@ -37,7 +42,9 @@ from libcosimpy.CosimSlave import CosimLocalSlave  # noqa: E402
 log_output_level(CosimLogLevel.ERROR)
 ex = CosimExecution.from_step_size(step_size=int(h * 1e9))
 for i in range(2):
-    ex.add_local_slave(CosimLocalSlave(fmu_path=fmu, instance_name=f"o{i}"))
+    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=fmu, instance_name=f"o{i}"))
+    ex.integer_initial_value(idx, vr["substeps"], 1)
+    ex.boolean_initial_value(idx, vr["frozen"], True)
 t0 = time.perf_counter()
 ex.step(n)
 cosim_us = (time.perf_counter() - t0) / (2 * n) * 1e6

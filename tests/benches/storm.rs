@@ -6,12 +6,19 @@
 //!    second; and the same with a baseline build's binary and FMUs if
 //!    `DP_BENCH_BASELINE` names its checkout (both as child processes, so
 //!    the ratio compares like with like);
-//! 2. the same models in-process, computing the same outputs;
-//! 3. the master's cost per FMU step with trivial FMUs (two oscillators),
-//!    early and late in simulated time, against a Python loop over fmpy and
-//!    against libcosim (tests/bench/overhead.py in the test venv, `.venv`);
+//! 2. the same models in-process, computing the same outputs: once without
+//!    a record, once writing the same record (every output of both models
+//!    every second, with the master's own CSV writer) — the second is the
+//!    same job as the master's, so their ratio is the cost of the FMI
+//!    boundary and the master;
+//! 3. the master's cost per FMU step with trivial FMUs (two oscillators that
+//!    hold their state, one sub-step: the step does nothing but the FMI
+//!    bookkeeping), early and late in simulated time, against a Python loop
+//!    over fmpy and against libcosim with the same FMUs and settings
+//!    (tests/bench/overhead.py in the test venv, `.venv`); and with the
+//!    oscillator integrating (four RK4 sub-steps), as the layer's tests run it;
 //! 4. cost against the number of wave components (50–400) and simulated time;
-//! 5. a campaign on 2 workers against 1;
+//! 5. a campaign of four one-hour storms on 2 workers against 1;
 //! 6. peak memory of a three-hour run with recording, against a one-hour one.
 //!
 //! Prints the figures, the ratios and each target's verdict.
@@ -77,15 +84,62 @@ fn child_run(root: &Path, hours: f64, reps: usize) -> f64 {
 /// The storm in-process: the same models and the same work per step as
 /// through the FMUs (the plant's outputs when they are read: every fifth
 /// plant step, for the controller, whose samples also serve the recording).
-fn in_process(hours: f64, p: Params) -> f64 {
+/// With `record`, every output of both models is written every second into
+/// a CSV by the master's own writer, as `dp-master run` records the storm.
+fn in_process(hours: f64, p: Params, record: Option<&Path>) -> f64 {
+    use dp_master::record::{CsvRecorder, Signal};
+    use dp_master::slave::VarInfo;
     let (plant, ctrl, cp) = dp_tests::models(p.clone());
+    let outputs = |vars: &'static [fmi2_export::Var]| -> Vec<usize> {
+        (0..vars.len())
+            .filter(|&i| vars[i].causality == fmi2_export::Causality::Output)
+            .filter(|&i| vars[i].ty != fmi2_export::VarType::String)
+            .collect()
+    };
+    let (pvars, cvars) = (dp_plant::fmu::VARS, dp_controller::fmu::VARS);
+    let (pout, cout) = (outputs(pvars), outputs(cvars));
+    let signals = || -> Vec<Signal> {
+        let sig = |slave: usize, prefix: &str, v: &fmi2_export::Var, vr: usize| Signal {
+            slave,
+            var: VarInfo {
+                name: v.name.to_string(),
+                vr: vr as u32,
+                ty: dp_master::fmi::VarType::Real,
+                causality: v.causality,
+                variability: v.variability,
+                unit: v.unit.map(str::to_string),
+            },
+            column: format!("{prefix}.{}", v.name),
+        };
+        let a = pout.iter().map(|&i| sig(0, "plant", &pvars[i], i));
+        let b = cout.iter().map(|&i| sig(1, "controller", &cvars[i], i));
+        a.chain(b).collect()
+    };
     timed(3, || {
         let mut s = plant.init(0.0);
         let mut cs = CState::default();
         let mut o = plant.outputs(&s, &p);
+        let mut rec = record.map(|f| CsvRecorder::create(f, signals()).unwrap());
+        let (mut pv, mut cv) = (
+            fmi2_export::Values::from_table(pvars),
+            fmi2_export::Values::from_table(cvars),
+        );
+        let mut row = Vec::with_capacity(pout.len() + cout.len());
         let n = (hours * 3600.0 / 0.5).round() as u64;
-        for k in 0..n {
+        for k in 0..=n {
             ctrl.sample(&mut cs, &cp, &dp_tests::sensor_inputs(&o));
+            if let Some(r) = rec.as_mut().filter(|_| k % 2 == 0) {
+                use dp_master::algorithm::Observer;
+                dp_plant::fmu::write_outputs(&o, &mut pv);
+                dp_controller::fmu::write_outputs(&cs, &mut cv);
+                row.clear();
+                row.extend(pout.iter().map(|&i| pv.num[i]));
+                row.extend(cout.iter().map(|&i| cv.num[i]));
+                r.sample(k, k as f64 * 0.5, &row).unwrap();
+            }
+            if k == n {
+                break;
+            }
             let cmd = cs.out.pitch;
             for j in 1..=5 {
                 plant.step(&mut s, &p, &cmd, (k * 5 + j) as f64 * 0.1);
@@ -95,14 +149,25 @@ fn in_process(hours: f64, p: Params) -> f64 {
             // every 1 s falls on the same steps).
             o = plant.outputs(&s, &p);
         }
+        if let Some(r) = rec.as_mut() {
+            use dp_master::algorithm::Observer;
+            r.finish().unwrap();
+        }
         std::hint::black_box(&o);
     })
 }
 
-/// Seconds per FMU step of two coupled oscillators through the master.
-fn oscillators(ticks: u64) -> f64 {
+/// Seconds per FMU step of two oscillators through the master; `trivial`:
+/// they hold their state with one sub-step (a step that does nothing but
+/// the FMI bookkeeping), else they integrate with four RK4 sub-steps.
+fn oscillators(ticks: u64, trivial: bool) -> f64 {
+    let values = if trivial {
+        "[instance.values]\nsubsteps = 1\nfrozen = true\n"
+    } else {
+        ""
+    };
     let toml = format!(
-        "stop = {}\nbase_step = 0.01\n[[instance]]\nname = \"a\"\nfmu = \"{{oscillator}}\"\n[[instance]]\nname = \"b\"\nfmu = \"{{oscillator}}\"\n[record]\ninterval = {}\nvariables = [\"a.x\"]\n",
+        "stop = {}\nbase_step = 0.01\n[[instance]]\nname = \"a\"\nfmu = \"{{oscillator}}\"\n{values}[[instance]]\nname = \"b\"\nfmu = \"{{oscillator}}\"\n{values}[record]\ninterval = {}\nvariables = [\"a.x\"]\n",
         ticks as f64 * 0.01,
         ticks as f64 * 0.01
     );
@@ -130,9 +195,11 @@ fn peak_rss(root: &Path, hours: f64) -> Option<f64> {
         .and_then(|x| x.trim().parse().ok())
 }
 
+/// Wall time of a campaign of four one-hour storms (four seeds) on `jobs`
+/// workers (each case a child process, as campaigns run them).
 fn campaign(root: &Path, jobs: usize) -> f64 {
     let dir = tempfile::tempdir().unwrap();
-    let sc = storm_file(root, 0.5, dir.path());
+    let sc = storm_file(root, 1.0, dir.path());
     let file = dir.path().join("campaign.toml");
     std::fs::write(
         &file,
@@ -143,7 +210,7 @@ fn campaign(root: &Path, jobs: usize) -> f64 {
         ),
     )
     .unwrap();
-    timed(1, || {
+    timed(3, || {
         let st = Command::new(root.join("target/release/dp-master"))
             .args(["campaign", "run"])
             .arg(&file)
@@ -184,20 +251,41 @@ fn main() {
         println!("baseline: set DP_BENCH_BASELINE to a checkout with target/release/dp-master and target/fmu");
     }
     println!("== 2. in-process, the same models and outputs");
-    let inproc = in_process(hours, Params::default());
-    println!("in-process:                                 {inproc:.3} s");
+    let inproc = in_process(hours, Params::default(), None);
+    let scratch = tempfile::tempdir().unwrap();
+    let inproc_rec = in_process(
+        hours,
+        Params::default(),
+        Some(&scratch.path().join("results.csv")),
+    );
+    println!("in-process, no record:                      {inproc:.3} s");
+    println!("in-process, the same record as the master:  {inproc_rec:.3} s");
     println!(
-        "through the master / in-process:            {:.3}",
+        "through the master / in-process with the record: {:.3} (without: {:.3})",
+        master / inproc_rec,
         master / inproc
     );
-    println!("== 3. the master per FMU step, trivial FMUs (two oscillators)");
-    let early = oscillators(100_000);
-    let late = oscillators(1_000_000);
+    println!("== 3. the master per FMU step, two oscillators");
+    // Per FMU step at the margin: the difference of two runs, so that the
+    // fixed cost of a run (start-up, unpacking, files) is not spread over
+    // the steps (the Python loops below time their stepping loop only).
+    let total = |ticks: u64, trivial: bool| oscillators(ticks, trivial) * (2 * ticks) as f64;
+    let (t1, t10, t20) = (
+        total(100_000, true),
+        total(1_000_000, true),
+        total(2_000_000, true),
+    );
+    let early = (t10 - t1) / (2.0 * 900_000.0);
+    let late = (t20 - t10) / (2.0 * 1_000_000.0);
+    let integrating = (total(1_000_000, false) - total(100_000, false)) / (2.0 * 900_000.0);
     println!(
-        "dp-master: {:.3} µs per FMU step over 1e5 ticks, {:.3} µs over 1e6 ticks (ratio {:.2})",
+        "dp-master, trivial steps: {:.4} µs per FMU step from tick 1e5 to 1e6, {:.4} µs from 1e6 to 2e6 (ratio {:.2}); whole runs of 1e5 / 1e6 ticks {:.3} / {:.3} s; integrating (4 RK4 sub-steps): {:.4} µs",
         early * 1e6,
         late * 1e6,
-        late / early
+        late / early,
+        t1,
+        t10,
+        integrating * 1e6
     );
     let py = root.join(".venv/bin/python");
     let fmu = root.join("target/fmu/oscillator.fmu");
@@ -217,7 +305,7 @@ fn main() {
             ))
         });
     match others {
-        Some((f, c)) => println!("fmpy loop: {f:.3} µs per step ({:.0}x the master); libcosim: {c:.3} µs per FMU step ({:.0}x)", f / (early * 1e6), c / (early * 1e6)),
+        Some((f, c)) => println!("trivial steps: fmpy loop {f:.3} µs per step ({:.0}x the master); libcosim {c:.3} µs per FMU step ({:.0}x)", f / (early * 1e6), c / (early * 1e6)),
         None => println!("fmpy/libcosim: not measured (needs {} from scripts/test.sh)", py.display()),
     }
     println!("== 4. cost against wave components and simulated time (in-process)");
@@ -229,6 +317,7 @@ fn main() {
                 wave_components: n,
                 ..Params::default()
             },
+            None,
         );
         println!("{n:>4} components: {:.3} s per simulated hour", 2.0 * t);
         per_n.push((n as f64, 2.0 * t));
@@ -244,12 +333,12 @@ fn main() {
         "largest deviation from linear in the components: {:.1} %",
         100.0 * dev
     );
-    let one = in_process(1.0, Params::default());
+    let one = in_process(1.0, Params::default(), None);
     println!(
         "1 h in-process {one:.3} s, 3 h {inproc:.3} s: ratio {:.2} (3.00 is linear)",
         inproc / one
     );
-    println!("== 5. a campaign of 4 half-hour storms");
+    println!("== 5. a campaign of 4 one-hour storms");
     let c1 = campaign(&root, 1);
     let c2 = campaign(&root, 2);
     println!(
@@ -274,9 +363,9 @@ fn main() {
         );
     }
     println!(
-        "2. in-process and master within 10 %: {:.1} %, {}",
-        100.0 * (master / inproc - 1.0),
-        verdict((master / inproc - 1.0).abs() <= 0.1)
+        "2. in-process (the same record) and master within 10 %: {:.1} %, {}",
+        100.0 * (master / inproc_rec - 1.0),
+        verdict((master / inproc_rec - 1.0).abs() <= 0.1)
     );
     if let Some((f, c)) = others {
         println!(
@@ -287,7 +376,7 @@ fn main() {
         );
     }
     println!(
-        "3. no slowdown with simulated time: 1e6/1e5 ticks {:.2}, {}",
+        "3. no slowdown with simulated time: per step late/early {:.2}, {}",
         late / early,
         verdict(late / early < 1.2)
     );

@@ -90,7 +90,6 @@ fn outputs(s: &State, v: &mut Values) {
     v.set(V::Energy, e);
     v.set(V::Steps, s.steps as f64);
     v.set(V::Moving, if s.v.abs() > 1e-6 { 1.0 } else { 0.0 });
-    v.strings[V::LabelOut as usize] = v.get_str(V::Label).to_string();
 }
 
 impl Model for Oscillator {
@@ -116,6 +115,8 @@ impl Model for Oscillator {
             steps: 0,
         };
         outputs(&s, v);
+        // A fixed parameter's echo: written once, not at every step.
+        v.strings[V::LabelOut as usize] = v.get_str(V::Label).to_string();
         Ok(s)
     }
 
