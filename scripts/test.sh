@@ -19,6 +19,11 @@ if ((${#need[@]})); then
   fi
 fi
 
+# The master's cache of unpacked FMUs inside the work tree, not in $HOME:
+# the tests leave nothing outside the clone (and start from an empty cache
+# on a fresh one).
+export DP_MASTER_CACHE="$PWD/target/fmu-cache"
+
 echo "== Python venv (tests/python/requirements.txt)"
 scripts/setup-python.sh
 

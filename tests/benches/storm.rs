@@ -47,23 +47,40 @@ fn timed(reps: usize, mut f: impl FnMut()) -> f64 {
 }
 
 /// The storm scenario of a checkout at `root`, `hours` long, recording
-/// every second, with absolute FMU paths; written into `dir`.
-fn storm_file(root: &Path, hours: f64, dir: &Path) -> PathBuf {
+/// every second, with absolute FMU paths; written into `dir`. Without
+/// `plots`, its `[[plot]]` tables are left out (the same run and record,
+/// no figures drawn).
+fn storm_file(root: &Path, hours: f64, dir: &Path, plots: bool) -> PathBuf {
     let text = std::fs::read_to_string(root.join("scenarios/storm.toml")).unwrap();
     let fmu = root.join("target/fmu");
-    let text = text
+    let mut text = text
         .replace("stop = 3600.0", &format!("stop = {}", hours * 3600.0))
         .replace("../target/fmu", &fmu.display().to_string())
         .replace("interval = 0.5", "interval = 1.0");
-    let p = dir.join(format!("storm-{hours}h.toml"));
+    if !plots {
+        // Each [[plot]] table runs to the next table header.
+        let mut kept = Vec::new();
+        let mut in_plot = false;
+        for line in text.lines() {
+            if line.starts_with('[') {
+                in_plot = line.trim() == "[[plot]]" || line.starts_with("[[plot.");
+            }
+            if !in_plot {
+                kept.push(line);
+            }
+        }
+        text = kept.join("\n") + "\n";
+        assert!(!text.contains("[[plot]]"));
+    }
+    let p = dir.join(format!("storm-{hours}h-{plots}.toml"));
     std::fs::write(&p, text).unwrap();
     p
 }
 
 /// Wall time of `dp-master run` of a checkout on its storm.
-fn child_run(root: &Path, hours: f64, reps: usize) -> f64 {
+fn child_run(root: &Path, hours: f64, reps: usize, plots: bool) -> f64 {
     let dir = tempfile::tempdir().unwrap();
-    let sc = storm_file(root, hours, dir.path());
+    let sc = storm_file(root, hours, dir.path(), plots);
     let bin = root.join("target/release/dp-master");
     timed(reps, || {
         let st = Command::new(&bin)
@@ -86,10 +103,10 @@ fn child_run(root: &Path, hours: f64, reps: usize) -> f64 {
 /// plant step, for the controller, whose samples also serve the recording).
 /// With `record`, every output of both models is written every second into
 /// a CSV by the master's own writer, as `dp-master run` records the storm.
-fn in_process(hours: f64, p: Params, record: Option<&Path>) -> f64 {
+/// The models are built from their data sets inside the timing.
+fn in_process(hours: f64, p: Params, record: Option<&Path>, reps: usize) -> f64 {
     use dp_master::record::{CsvRecorder, Signal};
     use dp_master::slave::VarInfo;
-    let (plant, ctrl, cp) = dp_tests::models(p.clone());
     let outputs = |vars: &'static [fmi2_export::Var]| -> Vec<usize> {
         (0..vars.len())
             .filter(|&i| vars[i].causality == fmi2_export::Causality::Output)
@@ -115,7 +132,10 @@ fn in_process(hours: f64, p: Params, record: Option<&Path>) -> f64 {
         let b = cout.iter().map(|&i| sig(1, "controller", &cvars[i], i));
         a.chain(b).collect()
     };
-    timed(3, || {
+    timed(reps, || {
+        // The models are built from their data sets inside the timing, as
+        // an FMU instance builds them.
+        let (plant, ctrl, cp) = dp_tests::models(p.clone());
         let mut s = plant.init(0.0);
         let mut cs = CState::default();
         let mut o = plant.outputs(&s, &p);
@@ -179,7 +199,7 @@ fn oscillators(ticks: u64, trivial: bool) -> f64 {
 /// Peak resident memory (kB) of a `dp-master run`, by /usr/bin/time.
 fn peak_rss(root: &Path, hours: f64) -> Option<f64> {
     let dir = tempfile::tempdir().unwrap();
-    let sc = storm_file(root, hours, dir.path());
+    let sc = storm_file(root, hours, dir.path(), true);
     let out = Command::new("/usr/bin/time")
         .arg("-v")
         .arg(root.join("target/release/dp-master"))
@@ -199,7 +219,7 @@ fn peak_rss(root: &Path, hours: f64) -> Option<f64> {
 /// workers (each case a child process, as campaigns run them).
 fn campaign(root: &Path, jobs: usize) -> f64 {
     let dir = tempfile::tempdir().unwrap();
-    let sc = storm_file(root, 1.0, dir.path());
+    let sc = storm_file(root, 1.0, dir.path(), true);
     let file = dir.path().join("campaign.toml");
     std::fs::write(
         &file,
@@ -236,14 +256,32 @@ fn verdict(ok: bool) -> &'static str {
 fn main() {
     let root = dp_tests::root();
     let hours = 3.0;
+    let only = std::env::var("DP_BENCH_ONLY").ok();
+    if only.as_deref() == Some("boundary") {
+        // Section 2's pairs alone (for work on the FMI boundary and the master).
+        let scratch = tempfile::tempdir().unwrap();
+        let rec = scratch.path().join("results.csv");
+        let mut ratios = vec![];
+        for _ in 0..7 {
+            let m = child_run(&root, hours, 1, false);
+            let i = in_process(hours, Params::default(), Some(&rec), 1);
+            println!(
+                "master without plots {m:.3} s, in-process with the record {i:.3} s: {:.3}",
+                m / i
+            );
+            ratios.push(m / i);
+        }
+        println!("median ratio {:.3}", median(ratios));
+        return;
+    }
     println!("== 1. the three-hour storm (recording every second)");
-    let master = child_run(&root, hours, 3);
+    let master = child_run(&root, hours, 3, true);
     println!(
         "dp-master run, this build:                  {master:.3} s ({:.0}x real time)",
         hours * 3600.0 / master
     );
     let baseline = std::env::var_os("DP_BENCH_BASELINE").map(PathBuf::from);
-    let base = baseline.as_ref().map(|b| child_run(b, hours, 3));
+    let base = baseline.as_ref().map(|b| child_run(b, hours, 3, true));
     if let (Some(b), Some(t)) = (&baseline, base) {
         println!("dp-master run, baseline {}: {t:.3} s", b.display());
         println!("speed-up over the baseline: {:.2}x", t / master);
@@ -251,17 +289,27 @@ fn main() {
         println!("baseline: set DP_BENCH_BASELINE to a checkout with target/release/dp-master and target/fmu");
     }
     println!("== 2. in-process, the same models and outputs");
-    let inproc = in_process(hours, Params::default(), None);
+    let inproc = in_process(hours, Params::default(), None, 3);
     let scratch = tempfile::tempdir().unwrap();
-    let inproc_rec = in_process(
-        hours,
-        Params::default(),
-        Some(&scratch.path().join("results.csv")),
-    );
+    // The same job both ways, run in turn five times (the machine's speed
+    // drifts: each pair shares its moment), the median of the pairs' ratios.
+    let rec = scratch.path().join("results.csv");
+    let pairs: Vec<(f64, f64)> = (0..5)
+        .map(|_| {
+            (
+                child_run(&root, hours, 1, false),
+                in_process(hours, Params::default(), Some(&rec), 1),
+            )
+        })
+        .collect();
+    let master_np = median(pairs.iter().map(|p| p.0).collect());
+    let inproc_rec = median(pairs.iter().map(|p| p.1).collect());
+    let boundary = median(pairs.iter().map(|p| p.0 / p.1).collect());
     println!("in-process, no record:                      {inproc:.3} s");
     println!("in-process, the same record as the master:  {inproc_rec:.3} s");
+    println!("dp-master run, the same without its plots:  {master_np:.3} s");
     println!(
-        "through the master / in-process with the record: {:.3} (without: {:.3})",
+        "through the master (no plots) / in-process with the record: {boundary:.3} (median of 5 paired runs); with the plots {:.3}; in-process without the record {:.3}",
         master / inproc_rec,
         master / inproc
     );
@@ -318,6 +366,7 @@ fn main() {
                 ..Params::default()
             },
             None,
+            3,
         );
         println!("{n:>4} components: {:.3} s per simulated hour", 2.0 * t);
         per_n.push((n as f64, 2.0 * t));
@@ -333,7 +382,7 @@ fn main() {
         "largest deviation from linear in the components: {:.1} %",
         100.0 * dev
     );
-    let one = in_process(1.0, Params::default(), None);
+    let one = in_process(1.0, Params::default(), None, 3);
     println!(
         "1 h in-process {one:.3} s, 3 h {inproc:.3} s: ratio {:.2} (3.00 is linear)",
         inproc / one
@@ -363,9 +412,9 @@ fn main() {
         );
     }
     println!(
-        "2. in-process (the same record) and master within 10 %: {:.1} %, {}",
-        100.0 * (master / inproc_rec - 1.0),
-        verdict((master / inproc_rec - 1.0).abs() <= 0.1)
+        "2. in-process and master, the same job (run and record), within 10 %: {:.1} %, {}",
+        100.0 * (boundary - 1.0),
+        verdict((boundary - 1.0).abs() <= 0.1)
     );
     if let Some((f, c)) = others {
         println!(

@@ -1,6 +1,7 @@
 //! Importing FMI 2.0 Co-Simulation FMUs: unpack, read the model description,
 //! open the binary, resolve all functions, and drive instances safely.
 
+pub mod cache;
 pub mod md;
 pub mod raw;
 
@@ -153,8 +154,8 @@ impl Limits {
 /// Unpack a zip archive into `dir`, refusing what could reach outside it
 /// or exhaust the machine: entries whose names leave the folder, symbolic
 /// links, duplicate names, more entries or bytes than [`Limits`] allow. A
-/// damaged entry (CRC error) is named.
-pub fn unpack(archive: &Path, dir: &Path) -> Result<(), String> {
+/// damaged entry (CRC error) is named. Returns the entries and bytes written.
+pub fn unpack(archive: &Path, dir: &Path) -> Result<(usize, u64), String> {
     use std::io::Read;
     let lim = Limits::current()?;
     let f = std::fs::File::open(archive).map_err(|e| format!("cannot open: {e}"))?;
@@ -232,7 +233,7 @@ pub fn unpack(archive: &Path, dir: &Path) -> Result<(), String> {
                 .map_err(|x| format!("{}: {x}", out.display()))?;
         }
     }
-    Ok(())
+    Ok((z.len(), total))
 }
 
 /// The entry count of a zip's end-of-central-directory record (`None`
@@ -337,14 +338,7 @@ impl Fmu {
                 .map_err(|e| archive_err(path, format!("cannot resolve the folder: {e}")))?;
             (abs, None)
         } else {
-            sweep_stale_unpack_folders();
-            let tmp = tempfile::Builder::new()
-                .prefix(&unpack_prefix("fmu"))
-                .tempdir()
-                .map_err(|e| {
-                    archive_err(path, format!("cannot create a folder to unpack into: {e}"))
-                })?;
-            unpack(path, tmp.path()).map_err(|e| {
+            let unpack_err = |e: String| {
                 archive_err(
                     path,
                     if e.starts_with("not a valid zip") {
@@ -353,8 +347,22 @@ impl Fmu {
                         format!("cannot unpack: {e}")
                     },
                 )
-            })?;
-            (tmp.path().to_path_buf(), Some(tmp))
+            };
+            sweep_stale_unpack_folders();
+            match cache::unpacked(path, |d| unpack(path, d)) {
+                Some(Ok(dir)) => (dir, None),
+                Some(Err(e)) => return Err(unpack_err(e)),
+                None => {
+                    let tmp = tempfile::Builder::new()
+                        .prefix(&unpack_prefix("fmu"))
+                        .tempdir()
+                        .map_err(|e| {
+                            archive_err(path, format!("cannot create a folder to unpack into: {e}"))
+                        })?;
+                    unpack(path, tmp.path()).map_err(unpack_err)?;
+                    (tmp.path().to_path_buf(), Some(tmp))
+                }
+            }
         };
         let mdp = dir.join("modelDescription.xml");
         if !mdp.is_file() {

@@ -1,0 +1,201 @@
+//! Issue 14: the persistent cache of unpacked FMUs (master/src/fmi/cache.rs).
+//! Each test runs the master as a child process with its own cache folder
+//! (`DP_MASTER_CACHE`), so that the tests do not share one.
+
+use dp_tests::{fmu, master_exe, scratch};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// `dp-master info FMU` with the cache in `cache` and extra environment.
+fn info(cache: &Path, fmu: &Path, env: &[(&str, &str)]) -> (bool, String) {
+    let o = Command::new(master_exe())
+        .args(["info", fmu.to_str().unwrap()])
+        .env("DP_MASTER_CACHE", cache)
+        .env("TMPDIR", cache.parent().unwrap().join("tmp"))
+        .envs(env.iter().copied())
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ),
+    )
+}
+
+/// The complete entries of a cache folder (their names) and anything else.
+fn entries(cache: &Path) -> (Vec<String>, Vec<String>) {
+    let mut done = vec![];
+    let mut other = vec![];
+    for e in std::fs::read_dir(cache).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name().to_string_lossy().to_string();
+        if e.path().join(".dp-master-complete").is_file() {
+            done.push(name);
+        } else {
+            other.push(name);
+        }
+    }
+    done.sort();
+    (done, other)
+}
+
+/// A copy of the oscillator FMU with one extra resource file: another
+/// archive, so another cache entry.
+fn variant(dir: &Path, k: usize) -> PathBuf {
+    use std::io::{Read, Write};
+    let src = fmu("oscillator");
+    let dst = dir.join(format!("osc-{k}.fmu"));
+    let mut z = zip::ZipArchive::new(std::fs::File::open(&src).unwrap()).unwrap();
+    let mut w = zip::ZipWriter::new(std::fs::File::create(&dst).unwrap());
+    let o = zip::write::SimpleFileOptions::default();
+    for i in 0..z.len() {
+        let mut e = z.by_index(i).unwrap();
+        if e.is_dir() {
+            continue;
+        }
+        let name = e.name().to_string();
+        let mut b = vec![];
+        e.read_to_end(&mut b).unwrap();
+        w.start_file(name, o).unwrap();
+        w.write_all(&b).unwrap();
+    }
+    w.start_file("resources/variant.txt", o).unwrap();
+    w.write_all(format!("{k}").as_bytes()).unwrap();
+    w.finish().unwrap();
+    dst
+}
+
+fn setup(name: &str) -> (PathBuf, PathBuf) {
+    let d = scratch(name);
+    std::fs::create_dir_all(d.join("tmp")).unwrap();
+    (d.clone(), d.join("cache"))
+}
+
+/// An FMU is unpacked once into a folder named by the SHA-256 of its bytes
+/// and reused by the next process: no temporary unpack folder, the same
+/// complete entry, its marker touched.
+#[test]
+fn an_fmu_is_unpacked_once_and_reused() {
+    let (d, cache) = setup("cache_reuse");
+    let osc = fmu("oscillator");
+    let (ok, out) = info(&cache, &osc, &[]);
+    assert!(ok, "{out}");
+    let (first, other) = entries(&cache);
+    assert_eq!(first.len(), 1, "{first:?} {other:?}");
+    assert!(other.is_empty(), "nothing half-made left: {other:?}");
+    assert_eq!(first[0], key(&osc), "named by the SHA-256 of the archive");
+    let dir = cache.join(&first[0]);
+    assert!(dir.join("binaries/linux64/oscillator.so").is_file());
+    let marker = dir.join(".dp-master-complete");
+    let t0 = std::fs::metadata(&marker).unwrap().modified().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let (ok, out) = info(&cache, &osc, &[]);
+    assert!(ok, "{out}");
+    assert_eq!(entries(&cache).0, first, "the same entry");
+    let t1 = std::fs::metadata(&marker).unwrap().modified().unwrap();
+    assert!(t1 > t0, "a reuse marks the entry as recently used");
+    let tmp: Vec<_> = std::fs::read_dir(d.join("tmp")).unwrap().collect();
+    assert!(tmp.is_empty(), "no temporary unpack folder: {tmp:?}");
+    // Switched off: unpacked into a temporary folder (removed after), the
+    // cache untouched.
+    let off = d.join("cache-off");
+    let o = Command::new(master_exe())
+        .args(["info", osc.to_str().unwrap()])
+        .env("DP_MASTER_CACHE", "off")
+        .env("XDG_CACHE_HOME", &off)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(!off.exists(), "DP_MASTER_CACHE=off writes no cache");
+}
+
+/// The limits on unpacking hold for a cached FMU as for a fresh one: an
+/// entry larger than the limits in force is not reused, and the archive
+/// is refused with the usual message.
+#[test]
+fn the_unpacking_limits_apply_to_a_cached_fmu() {
+    let (_d, cache) = setup("cache_limits");
+    let osc = fmu("oscillator");
+    let (ok, out) = info(&cache, &osc, &[]);
+    assert!(ok, "{out}");
+    let (ok, out) = info(&cache, &osc, &[("DP_MASTER_MAX_ENTRIES", "2")]);
+    assert!(!ok && out.contains("more than the limit of 2"), "{out}");
+    let (ok, out) = info(&cache, &osc, &[("DP_MASTER_MAX_UNPACKED", "1000")]);
+    assert!(
+        !ok && out.contains("more than the limit of 1000 bytes"),
+        "{out}"
+    );
+    let (ok, out) = info(&cache, &osc, &[("DP_MASTER_MAX_MD_BYTES", "1000")]);
+    assert!(
+        !ok && out.contains("modelDescription.xml is larger than the limit of 1000 bytes"),
+        "{out}"
+    );
+    let (ok, out) = info(&cache, &osc, &[]);
+    assert!(ok, "{out}");
+}
+
+/// A hostile or broken archive leaves nothing in the cache; a folder left
+/// half-made by a process that died is removed by the next one.
+#[test]
+fn a_failed_unpack_leaves_nothing_and_stale_folders_are_swept() {
+    let (d, cache) = setup("cache_failed");
+    let bad = d.join("bad.fmu");
+    std::fs::write(&bad, b"PK\x03\x04 not really a zip").unwrap();
+    let (ok, out) = info(&cache, &bad, &[]);
+    assert!(!ok && out.contains("bad.fmu"), "{out}");
+    std::fs::create_dir_all(&cache).unwrap();
+    assert_eq!(entries(&cache), (vec![], vec![]), "nothing left");
+    // pid 4194304 is above Linux's pid_max: no such process runs.
+    let stale = cache.join(".partial-4194304-0123456789abcdef-1");
+    std::fs::create_dir_all(stale.join("binaries")).unwrap();
+    let (ok, out) = info(&cache, &fmu("oscillator"), &[]);
+    assert!(ok, "{out}");
+    let (done, other) = entries(&cache);
+    assert_eq!((done.len(), other), (1, vec![]), "the stale folder is gone");
+}
+
+/// Processes unpacking the same FMU at once all succeed and leave one
+/// entry; beyond KEEP entries the least recently used go.
+#[test]
+fn concurrent_unpacks_share_one_entry_and_old_entries_are_evicted() {
+    let (d, cache) = setup("cache_concurrent");
+    let v0 = variant(&d, 0);
+    let kids: Vec<_> = (0..4)
+        .map(|_| {
+            Command::new(master_exe())
+                .args(["info", v0.to_str().unwrap()])
+                .env("DP_MASTER_CACHE", &cache)
+                .stdout(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for mut k in kids {
+        assert!(k.wait().unwrap().success());
+    }
+    let (done, other) = entries(&cache);
+    assert_eq!(done.len(), 1, "{done:?}");
+    assert!(other.is_empty(), "{other:?}");
+    let keep = dp_master::fmi::cache::KEEP;
+    for k in 1..=keep {
+        let (ok, out) = info(&cache, &variant(&d, k), &[]);
+        assert!(ok, "{out}");
+    }
+    let (done, _) = entries(&cache);
+    assert_eq!(done.len(), keep, "at most KEEP entries");
+    assert!(
+        !done.contains(&key(&v0)),
+        "the least recently used (the first variant) went"
+    );
+    assert!(done.contains(&key(&variant(&d, keep))), "the newest stayed");
+}
+
+/// The cache key of an archive: the SHA-256 of its bytes, in hex.
+fn key(archive: &Path) -> String {
+    use sha2::{Digest, Sha256};
+    let h = Sha256::digest(std::fs::read(archive).unwrap());
+    h.iter().map(|b| format!("{b:02x}")).collect()
+}
