@@ -66,8 +66,8 @@ impl Plant {
         let (psi, u, vv, r) = (x[ix::PSI], x[ix::U], x[ix::V], x[ix::R]);
         let (sp, cp) = psi.sin_cos();
         let (vc, dc) = self.current_at(&s.env, p, t);
-        let uc = vc * (dc - psi).cos();
-        let vcb = vc * (dc - psi).sin();
+        let (sd, cd) = (dc - psi).sin_cos();
+        let (uc, vcb) = (vc * cd, vc * sd);
         let (ur, vr) = (u - uc, vv - vcb);
         let mut ld = Loads {
             drift,

@@ -208,6 +208,35 @@ fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
     total(acc)
 }
 
+/// [`dot_interp`] against both parts of the phasors at once: the same two
+/// sums, the interpolated table read and computed once per component.
+fn dot_interp2(a: &[f64], b: &[f64], f: f64, w: &Phasors) -> [f64; 2] {
+    let n = a.len().min(b.len()).min(w.len());
+    let (a, b, re, im) = (&a[..n], &b[..n], &w.re[..n], &w.im[..n]);
+    let mut acc = [[0.0f64; LANES]; 2];
+    let (ac, bc) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let (rc, ic) = (re.chunks_exact(LANES), im.chunks_exact(LANES));
+    let (ar, br, rr, ir) = (
+        ac.remainder(),
+        bc.remainder(),
+        rc.remainder(),
+        ic.remainder(),
+    );
+    for (((as_, bs), rs), is) in ac.zip(bc).zip(rc).zip(ic) {
+        for l in 0..LANES {
+            let amp = as_[l] + f * bs[l];
+            acc[0][l] += amp * rs[l];
+            acc[1][l] += amp * is[l];
+        }
+    }
+    for l in 0..ar.len() {
+        let amp = ar[l] + f * br[l];
+        acc[0][l] += amp * rr[l];
+        acc[1][l] += amp * ir[l];
+    }
+    acc.map(total)
+}
+
 /// Wave and gust phasors on the half-step grid t0 + j·dt/2, advanced by
 /// rotation (one complex multiplication per harmonic and half step instead
 /// of a sine and a cosine). Part of the state: the numbers depend on the
@@ -592,12 +621,7 @@ fn gust_sum(e: &Environment, p: &Params, g: &Phasors) -> [f64; 2] {
 /// Newman's envelope sums Σ aᵢ√|D_q,i| e^{iθᵢ} (surge, sway, yaw; re, im),
 /// the amplitudes interpolated at fraction `f` of the slice's interval.
 fn drift_sums(sl: &DirSlice, w: &Phasors, f: f64) -> [[f64; 2]; 3] {
-    std::array::from_fn(|q| {
-        [
-            dot_interp(&sl.amp0[q], &sl.damp[q], f, &w.re),
-            dot_interp(&sl.amp0[q], &sl.damp[q], f, &w.im),
-        ]
-    })
+    std::array::from_fn(|q| dot_interp2(&sl.amp0[q], &sl.damp[q], f, w))
 }
 
 /// The slowly varying drift force from the envelope sums `z`:
