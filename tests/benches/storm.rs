@@ -13,12 +13,13 @@
 //!    boundary and the master;
 //! 3. the master's cost per FMU step with trivial FMUs (two oscillators that
 //!    hold their state, one sub-step: the step does nothing but the FMI
-//!    bookkeeping), early and late in simulated time, against a Python loop
-//!    over fmpy and against libcosim with the same FMUs and settings
+//!    bookkeeping), at the margin between two run lengths, against a Python
+//!    loop over fmpy and against libcosim with the same FMUs and settings
 //!    (tests/bench/overhead.py in the test venv, `.venv`); and with the
-//!    oscillator integrating (four RK4 sub-steps), as the layer's tests run it;
+//!    oscillator integrating (four RK4 sub-steps, as the layer's tests run
+//!    it), early and late in simulated time (a subnormal trap would show);
 //! 4. cost against the number of wave components (50–400) and simulated time;
-//! 5. a campaign of four one-hour storms on 2 workers against 1;
+//! 5. a campaign of eight one-hour storms on 2 workers against 1;
 //! 6. peak memory of a three-hour run with recording, against a one-hour one.
 //!
 //! Prints the figures, the ratios and each target's verdict.
@@ -215,7 +216,7 @@ fn peak_rss(root: &Path, hours: f64) -> Option<f64> {
         .and_then(|x| x.trim().parse().ok())
 }
 
-/// Wall time of a campaign of four one-hour storms (four seeds) on `jobs`
+/// Wall time of a campaign of eight one-hour storms (eight seeds) on `jobs`
 /// workers (each case a child process, as campaigns run them).
 fn campaign(root: &Path, jobs: usize) -> f64 {
     let dir = tempfile::tempdir().unwrap();
@@ -224,13 +225,13 @@ fn campaign(root: &Path, jobs: usize) -> f64 {
     std::fs::write(
         &file,
         format!(
-            "scenario = \"{}\"\noutput = \"{}\"\nseed = 1\nseeds = 4\nseed_variables = [\"plant.seed\"]\n",
+            "scenario = \"{}\"\noutput = \"{}\"\nseed = 1\nseeds = 8\nseed_variables = [\"plant.seed\"]\n",
             sc.display(),
             dir.path().join("out").display()
         ),
     )
     .unwrap();
-    timed(3, || {
+    timed(1, || {
         let st = Command::new(root.join("target/release/dp-master"))
             .args(["campaign", "run"])
             .arg(&file)
@@ -275,17 +276,30 @@ fn main() {
         return;
     }
     println!("== 1. the three-hour storm (recording every second)");
-    let master = child_run(&root, hours, 3, true);
+    // Five runs; with a baseline, this build and the baseline in turn (the
+    // machine's speed drifts: each pair shares its moment) and the median of
+    // the pairs' ratios.
+    let baseline = std::env::var_os("DP_BENCH_BASELINE").map(PathBuf::from);
+    let runs: Vec<(f64, Option<f64>)> = (0..5)
+        .map(|_| {
+            let t = child_run(&root, hours, 1, true);
+            (t, baseline.as_ref().map(|b| child_run(b, hours, 1, true)))
+        })
+        .collect();
+    let master = median(runs.iter().map(|r| r.0).collect());
+    let fastest = runs.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
     println!(
-        "dp-master run, this build:                  {master:.3} s ({:.0}x real time)",
+        "dp-master run, this build:                  {master:.3} s ({:.0}x real time; fastest of 5 {fastest:.3} s)",
         hours * 3600.0 / master
     );
-    let baseline = std::env::var_os("DP_BENCH_BASELINE").map(PathBuf::from);
-    let base = baseline.as_ref().map(|b| child_run(b, hours, 3, true));
-    if let (Some(b), Some(t)) = (&baseline, base) {
+    let speedup = baseline.as_ref().map(|b| {
+        let t = median(runs.iter().filter_map(|r| r.1).collect());
+        let up = median(runs.iter().filter_map(|r| r.1.map(|x| x / r.0)).collect());
         println!("dp-master run, baseline {}: {t:.3} s", b.display());
-        println!("speed-up over the baseline: {:.2}x", t / master);
-    } else {
+        println!("speed-up over the baseline: {up:.2}x (median of 5 paired runs)");
+        up
+    });
+    if baseline.is_none() {
         println!("baseline: set DP_BENCH_BASELINE to a checkout with target/release/dp-master and target/fmu");
     }
     println!("== 2. in-process, the same models and outputs");
@@ -318,22 +332,26 @@ fn main() {
     // fixed cost of a run (start-up, unpacking, files) is not spread over
     // the steps (the Python loops below time their stepping loop only).
     let total = |ticks: u64, trivial: bool| oscillators(ticks, trivial) * (2 * ticks) as f64;
-    let (t1, t10, t20) = (
-        total(100_000, true),
-        total(1_000_000, true),
-        total(2_000_000, true),
-    );
+    let (t1, t10) = (total(100_000, true), total(1_000_000, true));
     let early = (t10 - t1) / (2.0 * 900_000.0);
-    let late = (t20 - t10) / (2.0 * 1_000_000.0);
-    let integrating = (total(1_000_000, false) - total(100_000, false)) / (2.0 * 900_000.0);
+    // Slowdown with simulated time: the integrating oscillator (the one a
+    // subnormal trap would slow), per step from tick 1e5 to 1e6 against
+    // from 1e6 to 3e6 (to 30,000 s of simulated time).
+    let (i1, i10, i30) = (
+        total(100_000, false),
+        total(1_000_000, false),
+        total(3_000_000, false),
+    );
+    let integrating = (i10 - i1) / (2.0 * 900_000.0);
+    let late = (i30 - i10) / (2.0 * 2_000_000.0);
     println!(
-        "dp-master, trivial steps: {:.4} µs per FMU step from tick 1e5 to 1e6, {:.4} µs from 1e6 to 2e6 (ratio {:.2}); whole runs of 1e5 / 1e6 ticks {:.3} / {:.3} s; integrating (4 RK4 sub-steps): {:.4} µs",
+        "dp-master, trivial steps: {:.4} µs per FMU step from tick 1e5 to 1e6 (whole runs of 1e5 / 1e6 ticks {:.3} / {:.3} s); integrating (4 RK4 sub-steps): {:.4} µs from tick 1e5 to 1e6, {:.4} µs from 1e6 to 3e6 (ratio {:.2})",
         early * 1e6,
-        late * 1e6,
-        late / early,
         t1,
         t10,
-        integrating * 1e6
+        integrating * 1e6,
+        late * 1e6,
+        late / integrating
     );
     let py = root.join(".venv/bin/python");
     let fmu = root.join("target/fmu/oscillator.fmu");
@@ -360,16 +378,16 @@ fn main() {
     let mut per_n = vec![];
     for n in [50usize, 100, 200, 400] {
         let t = in_process(
-            0.5,
+            1.0,
             Params {
                 wave_components: n,
                 ..Params::default()
             },
             None,
-            3,
+            5,
         );
-        println!("{n:>4} components: {:.3} s per simulated hour", 2.0 * t);
-        per_n.push((n as f64, 2.0 * t));
+        println!("{n:>4} components: {t:.3} s per simulated hour");
+        per_n.push((n as f64, t));
     }
     // Linear: the 100 and 200 points on the line through 50 and 400.
     let (a, b) = (per_n[0], per_n[3]);
@@ -382,17 +400,23 @@ fn main() {
         "largest deviation from linear in the components: {:.1} %",
         100.0 * dev
     );
-    let one = in_process(1.0, Params::default(), None, 3);
+    let one = per_n[3].1;
     println!(
         "1 h in-process {one:.3} s, 3 h {inproc:.3} s: ratio {:.2} (3.00 is linear)",
         inproc / one
     );
-    println!("== 5. a campaign of 4 one-hour storms");
-    let c1 = campaign(&root, 1);
-    let c2 = campaign(&root, 2);
+    println!("== 5. a campaign of 8 one-hour storms");
+    // 1 and 2 workers in turn, three pairs, the median of the ratios.
+    let pairs: Vec<(f64, f64)> = (0..3)
+        .map(|_| (campaign(&root, 1), campaign(&root, 2)))
+        .collect();
+    let (c1, c2) = (
+        median(pairs.iter().map(|p| p.0).collect()),
+        median(pairs.iter().map(|p| p.1).collect()),
+    );
+    let workers = median(pairs.iter().map(|p| p.0 / p.1).collect());
     println!(
-        "1 worker {c1:.2} s, 2 workers {c2:.2} s: speed-up {:.2}",
-        c1 / c2
+        "1 worker {c1:.2} s, 2 workers {c2:.2} s: speed-up {workers:.2} (median of 3 paired runs)"
     );
     println!("== 6. peak memory of dp-master run, recording every second");
     let m1 = peak_rss(&root, 1.0);
@@ -404,11 +428,10 @@ fn main() {
         master,
         verdict(master < 0.54)
     );
-    if let Some(t) = base {
+    if let Some(up) = speedup {
         println!(
-            "1. at least 3.2x faster than the baseline: {:.2}x, {}",
-            t / master,
-            verdict(t / master >= 3.2)
+            "1. at least 3.2x faster than the baseline: {up:.2}x, {}",
+            verdict(up >= 3.2)
         );
     }
     println!(
@@ -426,8 +449,8 @@ fn main() {
     }
     println!(
         "3. no slowdown with simulated time: per step late/early {:.2}, {}",
-        late / early,
-        verdict(late / early < 1.2)
+        late / integrating,
+        verdict(late / integrating < 1.2)
     );
     println!(
         "4. linear in components (within 15 %): {:.1} %, {}",
@@ -436,8 +459,8 @@ fn main() {
     );
     println!(
         "4. campaign on 2 workers at least 1.8x: {:.2}x, {}",
-        c1 / c2,
-        verdict(c1 / c2 >= 1.8)
+        workers,
+        verdict(workers >= 1.8)
     );
     if let (Some(a), Some(b)) = (m1, m3) {
         println!("4. memory of a 3-h run < 50 MB and independent of duration: {:.1} MB (1 h {:.1} MB), {}", b / 1024.0, a / 1024.0, verdict(b < 50.0 * 1024.0 && b < 1.2 * a));

@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 mod current;
+mod lanes;
 mod motion;
 pub mod params;
 mod propulsors;

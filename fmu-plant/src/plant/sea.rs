@@ -3,6 +3,7 @@
 //! wave-frequency motions and the slowly varying drift (Newman's
 //! approximation).
 
+use super::lanes::{dot, dot_interp, dot_interp2, rotate};
 use super::*;
 
 /// One wave component with its tables on the direction grid.
@@ -143,98 +144,8 @@ impl Phasors {
     /// Multiply each phasor by the one of `by` (the complex product
     /// (c + is)(r + iq) = (cr − sq) + i(cq + sr)).
     fn rotate(&mut self, by: &Phasors) {
-        let n = self.re.len();
-        let (re, im) = (&mut self.re[..n], &mut self.im[..n]);
-        let (rr, ri) = (&by.re[..n], &by.im[..n]);
-        for k in 0..n {
-            let (c, s) = (re[k], im[k]);
-            re[k] = c * rr[k] - s * ri[k];
-            im[k] = c * ri[k] + s * rr[k];
-        }
+        rotate(&mut self.re, &mut self.im, &by.re, &by.im);
     }
-}
-
-/// The sums over wave components and gust harmonics run in this many
-/// interleaved partial sums (component i into lane i mod LANES, the lanes
-/// added pairwise at the end): independent additions a processor overlaps
-/// and vectorizes, where one running sum waits on each addition. The order
-/// is fixed, so the numbers are the same on every machine.
-const LANES: usize = 4;
-
-/// The lanes' partial sums added: (l0 + l1) + (l2 + l3).
-#[inline(always)]
-fn total(l: [f64; LANES]) -> f64 {
-    (l[0] + l[1]) + (l[2] + l[3])
-}
-
-/// Σ xₖ·yₖ by lanes.
-fn dot(x: &[f64], y: &[f64]) -> f64 {
-    let n = x.len().min(y.len());
-    let (x, y) = (&x[..n], &y[..n]);
-    let mut acc = [0.0f64; LANES];
-    let (xc, yc) = (x.chunks_exact(LANES), y.chunks_exact(LANES));
-    let (xr, yr) = (xc.remainder(), yc.remainder());
-    for (xs, ys) in xc.zip(yc) {
-        for l in 0..LANES {
-            acc[l] += xs[l] * ys[l];
-        }
-    }
-    for l in 0..xr.len() {
-        acc[l] += xr[l] * yr[l];
-    }
-    total(acc)
-}
-
-/// Σ (aₖ + f·bₖ)·yₖ by lanes: a table interpolated at fraction f between
-/// two directions, summed against the phasors' parts y.
-fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
-    let n = a.len().min(b.len()).min(y.len());
-    let (a, b, y) = (&a[..n], &b[..n], &y[..n]);
-    let mut acc = [0.0f64; LANES];
-    let (ac, bc, yc) = (
-        a.chunks_exact(LANES),
-        b.chunks_exact(LANES),
-        y.chunks_exact(LANES),
-    );
-    let (ar, br, yr) = (ac.remainder(), bc.remainder(), yc.remainder());
-    for ((as_, bs), ys) in ac.zip(bc).zip(yc) {
-        for l in 0..LANES {
-            acc[l] += (as_[l] + f * bs[l]) * ys[l];
-        }
-    }
-    for l in 0..ar.len() {
-        acc[l] += (ar[l] + f * br[l]) * yr[l];
-    }
-    total(acc)
-}
-
-/// [`dot_interp`] against both parts of the phasors at once: the same two
-/// sums, the interpolated table read and computed once per component.
-fn dot_interp2(a: &[f64], b: &[f64], f: f64, w: &Phasors) -> [f64; 2] {
-    let n = a.len().min(b.len()).min(w.len());
-    let (a, b, re, im) = (&a[..n], &b[..n], &w.re[..n], &w.im[..n]);
-    let mut acc = [[0.0f64; LANES]; 2];
-    let (ac, bc) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
-    let (rc, ic) = (re.chunks_exact(LANES), im.chunks_exact(LANES));
-    let (ar, br, rr, ir) = (
-        ac.remainder(),
-        bc.remainder(),
-        rc.remainder(),
-        ic.remainder(),
-    );
-    for (((as_, bs), rs), is) in ac.zip(bc).zip(rc).zip(ic) {
-        for l in 0..LANES {
-            let amp = as_[l] + f * bs[l];
-            acc[0][l] += amp * rs[l];
-            acc[1][l] += amp * is[l];
-        }
-    }
-    for l in 0..ar.len() {
-        let amp = ar[l] + f * br[l];
-        acc[0][l] += amp * rr[l];
-        acc[1][l] += amp * ir[l];
-    }
-    acc.map(total)
 }
 
 /// Wave and gust phasors on the half-step grid t0 + j·dt/2, advanced by
@@ -621,7 +532,7 @@ fn gust_sum(e: &Environment, p: &Params, g: &Phasors) -> [f64; 2] {
 /// Newman's envelope sums Σ aᵢ√|D_q,i| e^{iθᵢ} (surge, sway, yaw; re, im),
 /// the amplitudes interpolated at fraction `f` of the slice's interval.
 fn drift_sums(sl: &DirSlice, w: &Phasors, f: f64) -> [[f64; 2]; 3] {
-    std::array::from_fn(|q| dot_interp2(&sl.amp0[q], &sl.damp[q], f, w))
+    std::array::from_fn(|q| dot_interp2(&sl.amp0[q], &sl.damp[q], f, &w.re, &w.im))
 }
 
 /// The slowly varying drift force from the envelope sums `z`:
