@@ -133,12 +133,15 @@ impl Plant {
                 Kind::Tunnel => {
                     let mut t =
                         nominal[i] * (1.0 - pr.tunnel_crossflow_loss * (ur.abs() / uref).min(1.0));
-                    let long = if un.name.starts_with("bow") {
-                        pr.bow_longitudinal
-                    } else {
+                    // A tunnel is a stern or a bow one (the data set's
+                    // layout, checked when it is read).
+                    let is_stern = self.stern.contains(&i);
+                    let long = if is_stern {
                         pr.stern_longitudinal
+                    } else {
+                        pr.bow_longitudinal
                     };
-                    if un.name.starts_with("stern") {
+                    if is_stern {
                         t *= 1.0 - pr.stern_prop_interaction * prop_mean;
                     }
                     let t = t.clamp(-lim, lim);
