@@ -351,10 +351,10 @@ fn main() {
     println!("== 2. in-process, the same models and outputs");
     let inproc = in_process(hours, Params::default(), None, 0);
     let scratch = tempfile::tempdir().unwrap();
-    // The same job both ways, run in turn five times (the machine's speed
+    // The same job both ways, run in turn nine times (the machine's speed
     // drifts: each pair shares its moment), the median of the pairs' ratios.
     let rec = scratch.path().join("results.csv");
-    let pairs: Vec<(f64, f64)> = (0..5)
+    let pairs: Vec<(f64, f64)> = (0..9)
         .map(|_| {
             (
                 child_run(&root, hours, 1, false),
@@ -369,7 +369,7 @@ fn main() {
     println!("in-process, the same record as the master:  {inproc_rec:.3} s");
     println!("dp-master run, the same without its plots:  {master_np:.3} s");
     println!(
-        "through the master (no plots) / in-process with the record: {boundary:.3} (median of 5 paired runs); with the plots {:.3}; in-process without the record {:.3}",
+        "through the master (no plots) / in-process with the record: {boundary:.3} (median of 9 paired runs); with the plots {:.3}; in-process without the record {:.3}",
         master / inproc_rec,
         master / inproc
     );
