@@ -768,7 +768,7 @@ mod tests {
         sys
     }
 
-    /// A slave that hands its mock's call log out through a shared vector.
+    /// A slave that logs its calls (sets, gets, steps) into a shared vector.
     struct Logged(std::sync::Arc<std::sync::Mutex<Vec<String>>>, MockSlave);
     impl Slave for Logged {
         fn name(&self) -> &str {
@@ -795,6 +795,7 @@ mod tests {
             r
         }
         fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+            self.0.lock().unwrap().push(format!("get_real {vr:?}"));
             self.1.get_real(vr, v)
         }
         fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
@@ -806,6 +807,7 @@ mod tests {
             r
         }
         fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+            self.0.lock().unwrap().push(format!("get_value {}", var.vr));
             self.1.get_value(var)
         }
         fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
@@ -844,7 +846,7 @@ mod tests {
         let after_init: Vec<&String> = calls
             .iter()
             .skip_while(|c| !c.starts_with("do_step"))
-            .filter(|c| !c.starts_with("do_step"))
+            .filter(|c| c.starts_with("set_"))
             .collect();
         assert_eq!(
             after_init,
@@ -958,49 +960,11 @@ mod tests {
     /// its own signals in its own order.
     #[test]
     fn observers_share_one_read_per_slave_and_sample() {
-        struct Calls(std::sync::Arc<std::sync::Mutex<Vec<String>>>, MockSlave);
-        impl Slave for Calls {
-            fn name(&self) -> &str {
-                self.1.name()
-            }
-            fn variables(&self) -> &[VarInfo] {
-                self.1.variables()
-            }
-            fn setup(&mut self, s: f64, e: Option<f64>) -> Result<(), CallError> {
-                self.1.setup(s, e)
-            }
-            fn enter_init(&mut self) -> Result<(), CallError> {
-                self.1.enter_init()
-            }
-            fn exit_init(&mut self) -> Result<(), CallError> {
-                self.1.exit_init()
-            }
-            fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
-                self.1.set_real(vr, v)
-            }
-            fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
-                self.0.lock().unwrap().push(format!("get_real {vr:?}"));
-                self.1.get_real(vr, v)
-            }
-            fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
-                self.1.set_value(var, v)
-            }
-            fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
-                self.0.lock().unwrap().push(format!("get_value {}", var.vr));
-                self.1.get_value(var)
-            }
-            fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
-                self.1.do_step(t, h)
-            }
-            fn terminate(&mut self) -> Result<(), CallError> {
-                self.1.terminate()
-            }
-        }
         let log = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
         let a = MockSlave::new("a", 2.0);
         let u = a.variables()[0].clone();
         let mut sys = System {
-            slaves: vec![Box::new(Calls(log.clone(), a))],
+            slaves: vec![Box::new(Logged(log.clone(), a))],
             connections: vec![],
             start_values: vec![(0, u, Value::Real(1.0))],
         };

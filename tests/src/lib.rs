@@ -2,7 +2,7 @@
 //! in-process closed loop of plant and controller (the same models the
 //! FMUs wrap) for quick studies.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
@@ -38,6 +38,25 @@ pub fn master_exe() -> PathBuf {
         p.display()
     );
     p
+}
+
+/// `dp-master ARGS` run in `dir` with extra environment variables: whether
+/// it succeeded, and its stdout followed by its stderr.
+pub fn master_output(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> (bool, String) {
+    let o = std::process::Command::new(master_exe())
+        .args(args)
+        .current_dir(dir)
+        .envs(env.iter().copied())
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ),
+    )
 }
 
 /// Run the master with arguments; returns (success, stdout, stderr).

@@ -8,21 +8,14 @@ use std::process::Command;
 
 /// `dp-master info FMU` with the cache in `cache` and extra environment.
 fn info(cache: &Path, fmu: &Path, env: &[(&str, &str)]) -> (bool, String) {
-    let o = Command::new(master_exe())
-        .args(["info", fmu.to_str().unwrap()])
-        .env("DP_MASTER_CACHE", cache)
-        .env("TMPDIR", cache.parent().unwrap().join("tmp"))
-        .envs(env.iter().copied())
-        .output()
-        .unwrap();
-    (
-        o.status.success(),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&o.stdout),
-            String::from_utf8_lossy(&o.stderr)
-        ),
-    )
+    let dir = cache.parent().unwrap();
+    let tmp = dir.join("tmp");
+    let mut all = vec![
+        ("DP_MASTER_CACHE", cache.to_str().unwrap()),
+        ("TMPDIR", tmp.to_str().unwrap()),
+    ];
+    all.extend_from_slice(env);
+    dp_tests::master_output(dir, &["info", fmu.to_str().unwrap()], &all)
 }
 
 /// The complete entries of a cache folder (their names) and anything else.

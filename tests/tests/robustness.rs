@@ -568,20 +568,7 @@ fn repack(src: &Path, dst: &Path, edit: Edit, extra: &[(&str, Vec<u8>)]) {
 }
 
 fn info(dir: &Path, fmu: &Path, env: &[(&str, &str)]) -> (bool, String) {
-    let o = Command::new(master_exe())
-        .args(["info", fmu.to_str().unwrap()])
-        .current_dir(dir)
-        .envs(env.iter().copied())
-        .output()
-        .unwrap();
-    (
-        o.status.success(),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&o.stdout),
-            String::from_utf8_lossy(&o.stderr)
-        ),
-    )
+    dp_tests::master_output(dir, &["info", fmu.to_str().unwrap()], env)
 }
 
 /// Items 9, 11, 14, 15: archives and descriptions that would crash the
