@@ -49,21 +49,34 @@ pub(super) fn dot(x: &[f64], y: &[f64]) -> f64 {
     portable::dot(x, y)
 }
 
-/// Σ (aₖ + f·bₖ)·yₖ by lanes for two y at once: a table interpolated at
-/// fraction f between two directions (computed once per element), summed
-/// against both parts of the phasors.
-pub(super) fn dot_interp2(a: &[f64], b: &[f64], f: f64, y0: &[f64], y1: &[f64]) -> [f64; 2] {
-    let n = a.len().min(b.len()).min(y0.len()).min(y1.len());
-    let (a, b, y0, y1) = (&a[..n], &b[..n], &y0[..n], &y1[..n]);
+/// Σ (aᵠₖ + f·bᵠₖ)·yₖ by lanes for three tables q = 0, 1, 2 and two y at
+/// once: tables interpolated at fraction f between two directions (each
+/// computed once per element), summed against both parts of the phasors,
+/// each y read once.
+pub(super) fn dot_interp2x3(
+    a: [&[f64]; 3],
+    b: [&[f64]; 3],
+    f: f64,
+    y0: &[f64],
+    y1: &[f64],
+) -> [[f64; 2]; 3] {
+    let n = a
+        .iter()
+        .chain(&b)
+        .map(|v| v.len())
+        .fold(y0.len().min(y1.len()), usize::min);
+    let a = a.map(|v| &v[..n]);
+    let b = b.map(|v| &v[..n]);
+    let (y0, y1) = (&y0[..n], &y1[..n]);
     #[cfg(target_arch = "x86_64")]
     if have_avx() {
         // SAFETY: as in `rotate`.
-        return unsafe { avx::dot_interp2(a, b, f, y0, y1) };
+        return unsafe { avx::dot_interp2x3(a, b, f, y0, y1) };
     }
-    portable::dot_interp2(a, b, f, y0, y1)
+    std::array::from_fn(|q| portable::dot_interp2(a[q], b[q], f, y0, y1))
 }
 
-/// Σ (aₖ + f·bₖ)·yₖ by lanes (see [`dot_interp2`]).
+/// Σ (aₖ + f·bₖ)·yₖ by lanes (see [`dot_interp2x3`]).
 pub(super) fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
     let n = a.len().min(b.len()).min(y.len());
     let (a, b, y) = (&a[..n], &b[..n], &y[..n]);
@@ -193,34 +206,42 @@ mod avx {
     }
 
     #[target_feature(enable = "avx")]
-    pub(super) unsafe fn dot_interp2(
-        a: &[f64],
-        b: &[f64],
+    pub(super) unsafe fn dot_interp2x3(
+        a: [&[f64]; 3],
+        b: [&[f64]; 3],
         f: f64,
         y0: &[f64],
         y1: &[f64],
-    ) -> [f64; 2] {
-        let n = a.len();
+    ) -> [[f64; 2]; 3] {
+        let n = y0.len();
         let full = n / LANES * LANES;
         let fv = _mm256_set1_pd(f);
-        let (mut s0, mut s1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        let mut s = [[_mm256_setzero_pd(); 2]; 3];
         let mut k = 0;
         while k < full {
-            let amp = _mm256_add_pd(
-                _mm256_loadu_pd(a.as_ptr().add(k)),
-                _mm256_mul_pd(fv, _mm256_loadu_pd(b.as_ptr().add(k))),
-            );
-            s0 = _mm256_add_pd(s0, _mm256_mul_pd(amp, _mm256_loadu_pd(y0.as_ptr().add(k))));
-            s1 = _mm256_add_pd(s1, _mm256_mul_pd(amp, _mm256_loadu_pd(y1.as_ptr().add(k))));
+            let c = _mm256_loadu_pd(y0.as_ptr().add(k));
+            let d = _mm256_loadu_pd(y1.as_ptr().add(k));
+            for q in 0..3 {
+                let amp = _mm256_add_pd(
+                    _mm256_loadu_pd(a[q].as_ptr().add(k)),
+                    _mm256_mul_pd(fv, _mm256_loadu_pd(b[q].as_ptr().add(k))),
+                );
+                s[q][0] = _mm256_add_pd(s[q][0], _mm256_mul_pd(amp, c));
+                s[q][1] = _mm256_add_pd(s[q][1], _mm256_mul_pd(amp, d));
+            }
             k += LANES;
         }
-        let (mut l0, mut l1) = (lanes(s0), lanes(s1));
-        for k in full..n {
-            let amp = a[k] + f * b[k];
-            l0[k - full] += amp * y0[k];
-            l1[k - full] += amp * y1[k];
+        let mut out = [[0.0; 2]; 3];
+        for q in 0..3 {
+            let (mut l0, mut l1) = (lanes(s[q][0]), lanes(s[q][1]));
+            for k in full..n {
+                let amp = a[q][k] + f * b[q][k];
+                l0[k - full] += amp * y0[k];
+                l1[k - full] += amp * y1[k];
+            }
+            out[q] = [total(l0), total(l1)];
         }
-        [total(l0), total(l1)]
+        out
     }
 }
 
@@ -263,11 +284,18 @@ mod tests {
                         avx::dot_interp(&a, &b, f, &y0).to_bits(),
                         portable::dot_interp(&a, &b, f, &y0).to_bits()
                     );
-                    let (p, q) = (
-                        avx::dot_interp2(&a, &b, f, &y0, &y1),
+                    let (a2, b2, a3, b3) = (data(n, 5), data(n, 6), data(n, 7), data(n, 8));
+                    let three = avx::dot_interp2x3([&a, &a2, &a3], [&b, &b2, &b3], f, &y0, &y1);
+                    let one_by_one = [
                         portable::dot_interp2(&a, &b, f, &y0, &y1),
+                        portable::dot_interp2(&a2, &b2, f, &y0, &y1),
+                        portable::dot_interp2(&a3, &b3, f, &y0, &y1),
+                    ];
+                    assert_eq!(
+                        three.map(|x| x.map(f64::to_bits)),
+                        one_by_one.map(|x| x.map(f64::to_bits)),
+                        "n = {n}"
                     );
-                    assert_eq!(p.map(f64::to_bits), q.map(f64::to_bits), "n = {n}");
                     let (mut r1, mut i1) = (a.clone(), b.clone());
                     let (mut r2, mut i2) = (a.clone(), b.clone());
                     avx::rotate(&mut r1, &mut i1, &y0, &y1);
@@ -291,6 +319,7 @@ mod tests {
         let running: f64 = x.iter().sum();
         assert_ne!(running, 7.0, "a running sum loses the ones next to 1e16");
         assert_eq!(dot_interp(&x, &ones, 0.0, &ones), 7.0);
-        assert_eq!(dot_interp2(&x, &ones, 0.0, &ones, &x), [7.0, dot(&x, &x)]);
+        let three = dot_interp2x3([&x; 3], [&ones; 3], 0.0, &ones, &x);
+        assert_eq!(three, [[7.0, dot(&x, &x)]; 3]);
     }
 }

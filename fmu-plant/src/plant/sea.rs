@@ -3,7 +3,7 @@
 //! wave-frequency motions and the slowly varying drift (Newman's
 //! approximation).
 
-use super::lanes::{dot, dot_interp, dot_interp2, rotate};
+use super::lanes::{dot, dot_interp, dot_interp2x3, rotate};
 use super::*;
 
 /// One wave component with its tables on the direction grid.
@@ -532,7 +532,10 @@ fn gust_sum(e: &Environment, p: &Params, g: &Phasors) -> [f64; 2] {
 /// Newman's envelope sums Σ aᵢ√|D_q,i| e^{iθᵢ} (surge, sway, yaw; re, im),
 /// the amplitudes interpolated at fraction `f` of the slice's interval.
 fn drift_sums(sl: &DirSlice, w: &Phasors, f: f64) -> [[f64; 2]; 3] {
-    std::array::from_fn(|q| dot_interp2(&sl.amp0[q], &sl.damp[q], f, &w.re, &w.im))
+    fn t(v: &[Vec<f64>; 3]) -> [&[f64]; 3] {
+        [&v[0], &v[1], &v[2]]
+    }
+    dot_interp2x3(t(&sl.amp0), t(&sl.damp), f, &w.re, &w.im)
 }
 
 /// The slowly varying drift force from the envelope sums `z`:
