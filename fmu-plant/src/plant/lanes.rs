@@ -37,6 +37,25 @@ pub(super) fn rotate(re: &mut [f64], im: &mut [f64], rr: &[f64], ri: &[f64]) {
     portable::rotate(re, im, rr, ri);
 }
 
+/// [`rotate`], then Σ aₖ·reₖ by lanes over the rotated real parts (as
+/// [`dot`] would give it), in one pass.
+pub(super) fn rotate_dot(re: &mut [f64], im: &mut [f64], rr: &[f64], ri: &[f64], a: &[f64]) -> f64 {
+    let n = re
+        .len()
+        .min(im.len())
+        .min(rr.len())
+        .min(ri.len())
+        .min(a.len());
+    let (re, im, rr, ri, a) = (&mut re[..n], &mut im[..n], &rr[..n], &ri[..n], &a[..n]);
+    #[cfg(target_arch = "x86_64")]
+    if have_avx() {
+        // SAFETY: as in `rotate`.
+        return unsafe { avx::rotate_dot(re, im, rr, ri, a) };
+    }
+    portable::rotate(re, im, rr, ri);
+    portable::dot(a, re)
+}
+
 /// Σ xₖ·yₖ by lanes.
 pub(super) fn dot(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len().min(y.len());
@@ -160,6 +179,38 @@ mod avx {
             k += LANES;
         }
         super::portable::rotate(&mut re[full..], &mut im[full..], &rr[full..], &ri[full..]);
+    }
+
+    #[target_feature(enable = "avx")]
+    pub(super) unsafe fn rotate_dot(
+        re: &mut [f64],
+        im: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        a: &[f64],
+    ) -> f64 {
+        let n = re.len();
+        let full = n / LANES * LANES;
+        let mut acc = _mm256_setzero_pd();
+        let mut k = 0;
+        while k < full {
+            let c = _mm256_loadu_pd(re.as_ptr().add(k));
+            let s = _mm256_loadu_pd(im.as_ptr().add(k));
+            let r = _mm256_loadu_pd(rr.as_ptr().add(k));
+            let q = _mm256_loadu_pd(ri.as_ptr().add(k));
+            let nr = _mm256_sub_pd(_mm256_mul_pd(c, r), _mm256_mul_pd(s, q));
+            let ni = _mm256_add_pd(_mm256_mul_pd(c, q), _mm256_mul_pd(s, r));
+            _mm256_storeu_pd(re.as_mut_ptr().add(k), nr);
+            _mm256_storeu_pd(im.as_mut_ptr().add(k), ni);
+            acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(a.as_ptr().add(k)), nr));
+            k += LANES;
+        }
+        super::portable::rotate(&mut re[full..], &mut im[full..], &rr[full..], &ri[full..]);
+        let mut l = lanes(acc);
+        for k in full..n {
+            l[k - full] += a[k] * re[k];
+        }
+        total(l)
     }
 
     #[target_feature(enable = "avx")]
@@ -296,6 +347,16 @@ mod tests {
                         one_by_one.map(|x| x.map(f64::to_bits)),
                         "n = {n}"
                     );
+                    let (mut r3, mut i3) = (a.clone(), b.clone());
+                    let fused = avx::rotate_dot(&mut r3, &mut i3, &y0, &y1, &a2);
+                    let (mut r4, mut i4) = (a.clone(), b.clone());
+                    portable::rotate(&mut r4, &mut i4, &y0, &y1);
+                    assert_eq!(
+                        fused.to_bits(),
+                        portable::dot(&a2, &r4).to_bits(),
+                        "n = {n}"
+                    );
+                    assert_eq!((bits(&r3), bits(&i3)), (bits(&r4), bits(&i4)), "n = {n}");
                     let (mut r1, mut i1) = (a.clone(), b.clone());
                     let (mut r2, mut i2) = (a.clone(), b.clone());
                     avx::rotate(&mut r1, &mut i1, &y0, &y1);

@@ -3,7 +3,7 @@
 //! wave-frequency motions and the slowly varying drift (Newman's
 //! approximation).
 
-use super::lanes::{dot, dot_interp, dot_interp2x3, rotate};
+use super::lanes::{dot, dot_interp, dot_interp2x3, rotate, rotate_dot};
 use super::*;
 
 /// One wave component with its tables on the direction grid.
@@ -273,7 +273,20 @@ impl Plant {
         p: &Params,
         j: u64,
     ) -> std::cell::RefMut<'a, GridPhasors> {
+        self.grid_at_gusts(e, p, j).0
+    }
+
+    /// [`Plant::grid_at`], and the gust values at j when the last half step
+    /// to j was a rotation (the gust sums then come in the same pass, as
+    /// [`gust_sum`] would give them).
+    fn grid_at_gusts<'a>(
+        &self,
+        e: &'a Environment,
+        p: &Params,
+        j: u64,
+    ) -> (std::cell::RefMut<'a, GridPhasors>, Option<[f64; 2]>) {
         let mut g = e.grid.borrow_mut();
+        let mut sums = None;
         if !g.valid || j < g.j {
             let half = 0.5 * p.dt;
             let t = e.t0 + j as f64 * half;
@@ -288,6 +301,7 @@ impl Plant {
             };
         }
         while g.j < j {
+            let last = g.j + 1 == j;
             let GridPhasors {
                 wave,
                 wave_rot,
@@ -296,10 +310,22 @@ impl Plant {
                 ..
             } = &mut *g;
             wave.rotate(wave_rot);
-            gust.rotate(gust_rot);
+            if last && p.wind_gusts {
+                let nu = e.wind.u.amp.len();
+                let (ur, vr) = gust.re.split_at_mut(nu);
+                let (ui, vi) = gust.im.split_at_mut(nu);
+                let (urr, vrr) = gust_rot.re.split_at(nu);
+                let (uri, vri) = gust_rot.im.split_at(nu);
+                sums = Some([
+                    rotate_dot(ur, ui, urr, uri, &e.wind.u.amp),
+                    rotate_dot(vr, vi, vrr, vri, &e.wind.v.amp),
+                ]);
+            } else {
+                gust.rotate(gust_rot);
+            }
             g.j += 1;
         }
-        g
+        (g, sums)
     }
 
     /// The gust values (longitudinal, transverse; m/s) at time t: cached,
@@ -309,7 +335,10 @@ impl Plant {
             return g;
         }
         let g = match Self::grid_index(e, p, t) {
-            Some(j) => gust_sum(e, p, &self.grid_at(e, p, j).gust),
+            Some(j) => match self.grid_at_gusts(e, p, j) {
+                (_, Some(sums)) => sums,
+                (g, None) => gust_sum(e, p, &g.gust),
+            },
             None => gust_sum(e, p, &direct_gust(e, t)),
         };
         e.cache.borrow_mut().keep_gust(t, g);
