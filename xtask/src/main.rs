@@ -21,8 +21,11 @@ struct Fmu {
     info: fn() -> &'static ModelInfo,
     resources: &'static str,
     /// The FMU's OspModelDescription (OSP-IS variable groups), written
-    /// beside the .fmu as libcosim looks for it; empty: none.
+    /// beside the .fmu as libcosim looks for it, from this template: each
+    /// line with the unit placeholder repeated per unit (`units`); empty: none.
     osp: &'static str,
+    /// The units the FMU was built with (its data set's).
+    units: &'static [&'static str],
 }
 
 const FMUS: &[Fmu] = &[
@@ -30,19 +33,22 @@ const FMUS: &[Fmu] = &[
         package: "fmu-plant",
         info: dp_plant::model_info,
         resources: "fmu-plant/resources",
-        osp: "fmu-plant/osp/dp_plant_OspModelDescription.xml",
+        osp: "fmu-plant/osp/dp_plant_OspModelDescription.xml.in",
+        units: &dp_plant::data::UNIT_NAMES,
     },
     Fmu {
         package: "fmu-controller",
         info: dp_controller::model_info,
         resources: "fmu-controller/resources",
-        osp: "fmu-controller/osp/dp_controller_OspModelDescription.xml",
+        osp: "fmu-controller/osp/dp_controller_OspModelDescription.xml.in",
+        units: &dp_controller::data::UNIT_NAMES,
     },
     Fmu {
         package: "fmi2-oscillator",
         info: oscillator::model_info,
         resources: "",
         osp: "",
+        units: &[],
     },
 ];
 
@@ -185,8 +191,17 @@ fn package(native: bool) -> Result<()> {
         println!("wrote {}", path.display());
         if !f.osp.is_empty() {
             let src = root().join(f.osp);
-            let dst = out.join(src.file_name().unwrap());
-            std::fs::copy(&src, &dst).with_context(|| format!("copying {}", src.display()))?;
+            let name = src
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .replace(".xml.in", ".xml");
+            let dst = out.join(name);
+            let tpl = std::fs::read_to_string(&src)
+                .with_context(|| format!("reading {}", src.display()))?;
+            let units: Vec<String> = f.units.iter().map(|u| u.to_string()).collect();
+            std::fs::write(&dst, fmi2_export::codegen::expand(&tpl, &units))
+                .with_context(|| format!("writing {}", dst.display()))?;
             println!("wrote {}", dst.display());
         }
     }
