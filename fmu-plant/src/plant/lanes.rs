@@ -162,20 +162,28 @@ mod avx {
         a
     }
 
+    /// Rotate the four phasors at k (k + 4 ≤ the slices' length); returns
+    /// their new real parts.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    unsafe fn rotate4(re: &mut [f64], im: &mut [f64], rr: &[f64], ri: &[f64], k: usize) -> __m256d {
+        let c = _mm256_loadu_pd(re.as_ptr().add(k));
+        let s = _mm256_loadu_pd(im.as_ptr().add(k));
+        let r = _mm256_loadu_pd(rr.as_ptr().add(k));
+        let q = _mm256_loadu_pd(ri.as_ptr().add(k));
+        let nr = _mm256_sub_pd(_mm256_mul_pd(c, r), _mm256_mul_pd(s, q));
+        let ni = _mm256_add_pd(_mm256_mul_pd(c, q), _mm256_mul_pd(s, r));
+        _mm256_storeu_pd(re.as_mut_ptr().add(k), nr);
+        _mm256_storeu_pd(im.as_mut_ptr().add(k), ni);
+        nr
+    }
+
     #[target_feature(enable = "avx")]
     pub(super) unsafe fn rotate(re: &mut [f64], im: &mut [f64], rr: &[f64], ri: &[f64]) {
-        let n = re.len();
-        let full = n / LANES * LANES;
+        let full = re.len() / LANES * LANES;
         let mut k = 0;
         while k < full {
-            let c = _mm256_loadu_pd(re.as_ptr().add(k));
-            let s = _mm256_loadu_pd(im.as_ptr().add(k));
-            let r = _mm256_loadu_pd(rr.as_ptr().add(k));
-            let q = _mm256_loadu_pd(ri.as_ptr().add(k));
-            let nr = _mm256_sub_pd(_mm256_mul_pd(c, r), _mm256_mul_pd(s, q));
-            let ni = _mm256_add_pd(_mm256_mul_pd(c, q), _mm256_mul_pd(s, r));
-            _mm256_storeu_pd(re.as_mut_ptr().add(k), nr);
-            _mm256_storeu_pd(im.as_mut_ptr().add(k), ni);
+            rotate4(re, im, rr, ri, k);
             k += LANES;
         }
         super::portable::rotate(&mut re[full..], &mut im[full..], &rr[full..], &ri[full..]);
@@ -194,14 +202,7 @@ mod avx {
         let mut acc = _mm256_setzero_pd();
         let mut k = 0;
         while k < full {
-            let c = _mm256_loadu_pd(re.as_ptr().add(k));
-            let s = _mm256_loadu_pd(im.as_ptr().add(k));
-            let r = _mm256_loadu_pd(rr.as_ptr().add(k));
-            let q = _mm256_loadu_pd(ri.as_ptr().add(k));
-            let nr = _mm256_sub_pd(_mm256_mul_pd(c, r), _mm256_mul_pd(s, q));
-            let ni = _mm256_add_pd(_mm256_mul_pd(c, q), _mm256_mul_pd(s, r));
-            _mm256_storeu_pd(re.as_mut_ptr().add(k), nr);
-            _mm256_storeu_pd(im.as_mut_ptr().add(k), ni);
+            let nr = rotate4(re, im, rr, ri, k);
             acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(a.as_ptr().add(k)), nr));
             k += LANES;
         }
