@@ -101,6 +101,18 @@ fn memo_key(t: f64, psi: f64, p: &Params) -> [u64; 3] {
     [t.to_bits(), psi.to_bits(), p.wave_dir.to_bits()]
 }
 
+/// A wave direction relative to the bow on the tables' direction grid:
+/// between grid directions j and j1 (= j + 1, or j at the grid's end), at
+/// fraction f; sign −1 for waves from port (the tables' starboard values
+/// mirrored: sway and yaw change sign).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct DirIndex {
+    pub(super) j: usize,
+    pub(super) j1: usize,
+    pub(super) f: f64,
+    pub(super) sign: f64,
+}
+
 /// The wave components' tables at directions j and j + 1 of the grid, laid
 /// out contiguously, one array per quantity: a·H at j and a·(H_{j+1} − H_j)
 /// for the motions (re, im of surge, sway, yaw), a√|D| at j and its
@@ -381,12 +393,9 @@ impl Plant {
                 return v;
             }
         }
-        let mu = wrap(p.wave_dir - psi).to_degrees();
-        let (j, f, sign) = self.mu_index(mu);
-        self.ensure_slice(e, j);
-        let (mut out, zeta) = self.with_waves(e, p, t, |w| {
-            let cache = e.cache.borrow();
-            let sl = cache.slice.as_ref().expect("slice just made");
+        let d = self.dir_index(p, psi);
+        let f = d.f;
+        let (mut out, zeta) = self.over_components(e, p, t, &d, |sl, w| {
             // Re{a H e^{i(ωt+ε)}} summed, a H interpolated in direction.
             let motion = |q: usize| {
                 dot_interp(&sl.rao0[2 * q], &sl.drao[2 * q], f, &w.re)
@@ -394,26 +403,58 @@ impl Plant {
             };
             ([motion(0), motion(1), motion(2)], dot(&sl.a, &w.re))
         });
-        out[1] *= sign;
-        out[2] *= sign;
+        out[1] *= d.sign;
+        out[2] *= d.sign;
         e.cache.borrow_mut().wave = Some((key, (out, zeta)));
         (out, zeta)
     }
 
-    pub(super) fn mu_index(&self, mu_deg: f64) -> (usize, f64, f64) {
+    /// Where the waves come from relative to the bow (wave direction less
+    /// heading `psi`) on the tables' direction grid, which covers 0–180°
+    /// (waves from port mirror those from starboard).
+    fn dir_index(&self, p: &Params, psi: f64) -> DirIndex {
+        let mu_deg = wrap(p.wave_dir - psi).to_degrees();
         let sign = if mu_deg < 0.0 { -1.0 } else { 1.0 };
         let m = mu_deg.abs();
         let g = &self.mu_grid;
         let n = g.len();
         if m >= g[n - 1] {
-            return (n - 1, 0.0, sign);
+            return DirIndex {
+                j: n - 1,
+                j1: n - 1,
+                f: 0.0,
+                sign,
+            };
         }
         let j = g.partition_point(|v| *v <= m).max(1) - 1;
-        (j, (m - g[j]) / (g[j + 1] - g[j]), sign)
+        let f = (m - g[j]) / (g[j + 1] - g[j]);
+        DirIndex {
+            j,
+            j1: (j + 1).min(n - 1),
+            f,
+            sign,
+        }
+    }
+
+    /// `f` of the direction slice for heading `psi` and the wave phasors at
+    /// time t (the sums over the components of the drift and the motions).
+    fn over_components<R>(
+        &self,
+        e: &Environment,
+        p: &Params,
+        t: f64,
+        d: &DirIndex,
+        f: impl FnOnce(&DirSlice, &Phasors) -> R,
+    ) -> R {
+        self.ensure_slice(e, d.j);
+        self.with_waves(e, p, t, |w| {
+            let cache = e.cache.borrow();
+            f(cache.slice.as_ref().expect("slice just made"), w)
+        })
     }
 
     /// Make sure the cache holds the direction slice for grid interval j.
-    pub(super) fn ensure_slice(&self, e: &Environment, j: usize) {
+    fn ensure_slice(&self, e: &Environment, j: usize) {
         let mut c = e.cache.borrow_mut();
         if c.slice.as_ref().is_some_and(|d| d.j == j) {
             return;
@@ -446,16 +487,9 @@ impl Plant {
                 return v;
             }
         }
-        let mu = wrap(p.wave_dir - psi).to_degrees();
-        let (j, f, sign) = self.mu_index(mu);
-        let j1 = (j + 1).min(self.mu_grid.len() - 1);
-        self.ensure_slice(e, j);
-        let z = self.with_waves(e, p, t, |w| {
-            let cache = e.cache.borrow();
-            let sl = cache.slice.as_ref().expect("slice just made");
-            drift_sums(sl, w, f)
-        });
-        let out = drift_force(e, z, j, j1, f, sign);
+        let d = self.dir_index(p, psi);
+        let z = self.over_components(e, p, t, &d, |sl, w| drift_sums(sl, w, d.f));
+        let out = drift_force(e, z, &d);
         e.cache.borrow_mut().drift = Some((key, out));
         out
     }
@@ -481,9 +515,7 @@ impl Plant {
     /// anew for them).
     pub fn mean_drift(&self, s: &State, p: &Params, psi: f64) -> [f64; 3] {
         let sea = self.sea_for(&s.env, p);
-        let mu = wrap(p.wave_dir - psi).to_degrees();
-        let (j, f, sign) = self.mu_index(mu);
-        let j1 = (j + 1).min(self.mu_grid.len() - 1);
+        let DirIndex { j, j1, f, sign } = self.dir_index(p, psi);
         let mut abs = [0.0f64; 3];
         for c in &sea.comps {
             let (g0, g1) = (&c.drift_amp[j], &c.drift_amp[j1]);
@@ -509,11 +541,10 @@ impl Plant {
     /// to the finite record).
     pub fn wave_motion_variance(&self, s: &State, p: &Params, psi: f64) -> [f64; 3] {
         let sea = self.sea_for(&s.env, p);
-        let mu = wrap(p.wave_dir - psi).to_degrees();
-        let (j, f, _) = self.mu_index(mu);
+        let DirIndex { j, j1, f, .. } = self.dir_index(p, psi);
         let mut v = [0.0; 3];
         for c in &sea.comps {
-            let (r0, r1) = (&c.rao[j], &c.rao[(j + 1).min(c.rao.len() - 1)]);
+            let (r0, r1) = (&c.rao[j], &c.rao[j1]);
             for (q, vq) in v.iter_mut().enumerate() {
                 let re = r0[2 * q] + f * (r1[2 * q] - r0[2 * q]);
                 let im = r0[2 * q + 1] + f * (r1[2 * q + 1] - r0[2 * q + 1]);
@@ -568,16 +599,10 @@ fn drift_sums(sl: &DirSlice, w: &Phasors, f: f64) -> [[f64; 2]; 3] {
 }
 
 /// The slowly varying drift force from the envelope sums `z`:
-/// sign(Σ a²D)·|z|², the sign from the direction grid's means at j, j1
-/// interpolated at `f`; sway and yaw mirrored by `sign` (waves from port).
-fn drift_force(
-    e: &Environment,
-    z: [[f64; 2]; 3],
-    j: usize,
-    j1: usize,
-    f: f64,
-    sign: f64,
-) -> [f64; 3] {
+/// sign(Σ a²D)·|z|², the sign from the direction grid's means at d.j, d.j1
+/// interpolated at d.f; sway and yaw mirrored by d.sign (waves from port).
+fn drift_force(e: &Environment, z: [[f64; 2]; 3], d: &DirIndex) -> [f64; 3] {
+    let DirIndex { j, j1, f, sign } = *d;
     let (m0, m1) = (e.sea.drift_mean[j], e.sea.drift_mean[j1]);
     let mut out = [0.0; 3];
     for q in 0..3 {
