@@ -30,7 +30,6 @@ pub struct CsvRecorder {
     pending: String,
     pending_rows: u64,
     last_write: std::time::Instant,
-    line: String,
     signals: Vec<Signal>,
     /// Statistics of every signal over the recorded samples.
     pub stats: Vec<Stats>,
@@ -67,7 +66,6 @@ impl CsvRecorder {
             pending: String::new(),
             pending_rows: 0,
             last_write: std::time::Instant::now(),
-            line: String::new(),
         };
         rec.pending = format!("{}\n", header.join(","));
         rec.write_pending()?;
@@ -119,10 +117,10 @@ impl Observer for CsvRecorder {
         self.signals.clone()
     }
     fn sample(&mut self, _tick: u64, t: f64, values: &[f64]) -> Result<(), String> {
-        let mut line = std::mem::take(&mut self.line);
-        line.clear();
         // Shortest round-trip form (ryu), with an exponent where that is
         // shorter: 7e-331 stays short, and every reader gets the same bits.
+        // Written straight after the rows already waiting.
+        let line = &mut self.pending;
         let mut b = ryu::Buffer::new();
         line.push_str(b.format(t));
         for x in values {
@@ -130,8 +128,6 @@ impl Observer for CsvRecorder {
             line.push_str(b.format(*x));
         }
         line.push('\n');
-        self.pending.push_str(&line);
-        self.line = line;
         self.pending_rows += 1;
         self.rows += 1;
         for (x, st) in values.iter().zip(self.stats.iter_mut()) {
