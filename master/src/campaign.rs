@@ -71,24 +71,13 @@ pub fn file_digest(path: &Path) -> Result<String, String> {
         } else {
             h.update(rel.to_string_lossy().as_bytes());
             h.update([0u8]);
-            use std::io::Read;
-            let mut f = std::fs::File::open(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            let mut buf = vec![0u8; 1 << 16];
-            loop {
-                let n = f
-                    .read(&mut buf)
-                    .map_err(|e| format!("{}: {e}", p.display()))?;
-                if n == 0 {
-                    break;
-                }
-                h.update(&buf[..n]);
-            }
+            crate::util::sha256_file(h, p).map_err(|e| format!("{}: {e}", p.display()))?;
         }
         Ok(())
     }
     let mut h = Sha256::new();
     feed(&mut h, path, Path::new(""))?;
-    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    Ok(crate::util::hex(&h.finalize()))
 }
 
 /// The fingerprint of a scenario: its files and its instances' FMUs.

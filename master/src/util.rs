@@ -74,6 +74,26 @@ pub fn default_sigpipe() {
     }
 }
 
+/// Feed a file's bytes into a SHA-256, read in 64 kB blocks.
+pub fn sha256_file(h: &mut sha2::Sha256, path: &std::path::Path) -> std::io::Result<()> {
+    use sha2::Digest;
+    use std::io::Read;
+    let mut f = std::fs::File::open(path)?;
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        let n = f.read(&mut buf)?;
+        if n == 0 {
+            return Ok(());
+        }
+        h.update(&buf[..n]);
+    }
+}
+
+/// A digest as lower-case hex.
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::normalize;

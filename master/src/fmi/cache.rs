@@ -46,18 +46,9 @@ pub fn root() -> Option<PathBuf> {
 /// The SHA-256 of a file's bytes, in hex.
 fn digest(path: &Path) -> std::io::Result<String> {
     use sha2::{Digest, Sha256};
-    use std::io::Read;
-    let mut f = std::fs::File::open(path)?;
     let mut h = Sha256::new();
-    let mut buf = vec![0u8; 1 << 16];
-    loop {
-        let n = f.read(&mut buf)?;
-        if n == 0 {
-            break;
-        }
-        h.update(&buf[..n]);
-    }
-    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    crate::util::sha256_file(&mut h, path)?;
+    Ok(crate::util::hex(&h.finalize()))
 }
 
 /// The folder `archive` is unpacked in, from the cache: unpacked there by
