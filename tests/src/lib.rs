@@ -240,3 +240,33 @@ pub fn assert_in_log(log: &[dp_master::fmi::LogRecord], parts: &[&str]) {
         log.iter().map(|r| &r.message).collect::<Vec<_>>()
     );
 }
+
+/// An edit of an archive entry: new bytes, or `None` to drop it.
+pub type Edit<'a> = &'a dyn Fn(&str, Vec<u8>) -> Option<Vec<u8>>;
+
+/// Copy an FMU archive, changing entries: `edit(name, bytes)` returns the
+/// new bytes (or `None` to drop the entry); `extra` entries are appended.
+pub fn repack(src: &Path, dst: &Path, edit: Edit, extra: &[(&str, Vec<u8>)]) {
+    use std::io::{Read, Write};
+    let mut z = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut w = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    let o = zip::write::SimpleFileOptions::default();
+    for k in 0..z.len() {
+        let mut e = z.by_index(k).unwrap();
+        let name = e.name().to_string();
+        if e.is_dir() {
+            continue;
+        }
+        let mut b = Vec::new();
+        e.read_to_end(&mut b).unwrap();
+        if let Some(b) = edit(&name, b) {
+            w.start_file(name, o).unwrap();
+            w.write_all(&b).unwrap();
+        }
+    }
+    for (n, b) in extra {
+        w.start_file(*n, o).unwrap();
+        w.write_all(b).unwrap();
+    }
+    w.finish().unwrap();
+}

@@ -38,26 +38,9 @@ fn entries(cache: &Path) -> (Vec<String>, Vec<String>) {
 /// A copy of the oscillator FMU with one extra resource file: another
 /// archive, so another cache entry.
 fn variant(dir: &Path, k: usize) -> PathBuf {
-    use std::io::{Read, Write};
-    let src = fmu("oscillator");
     let dst = dir.join(format!("osc-{k}.fmu"));
-    let mut z = zip::ZipArchive::new(std::fs::File::open(&src).unwrap()).unwrap();
-    let mut w = zip::ZipWriter::new(std::fs::File::create(&dst).unwrap());
-    let o = zip::write::SimpleFileOptions::default();
-    for i in 0..z.len() {
-        let mut e = z.by_index(i).unwrap();
-        if e.is_dir() {
-            continue;
-        }
-        let name = e.name().to_string();
-        let mut b = vec![];
-        e.read_to_end(&mut b).unwrap();
-        w.start_file(name, o).unwrap();
-        w.write_all(&b).unwrap();
-    }
-    w.start_file("resources/variant.txt", o).unwrap();
-    w.write_all(format!("{k}").as_bytes()).unwrap();
-    w.finish().unwrap();
+    let extra = [("resources/variant.txt", format!("{k}").into_bytes())];
+    dp_tests::repack(&fmu("oscillator"), &dst, &|_, b| Some(b), &extra);
     dst
 }
 

@@ -2,7 +2,7 @@
 //! what must hold: nothing lost or silently wrong, every bad input refused
 //! before the first step with a message that names it.
 
-use dp_tests::{fmu, master_exe, scratch};
+use dp_tests::{fmu, master_exe, repack, scratch};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -535,36 +535,6 @@ set = {{ "controller.sensor.pos_y" = 1.0 }}
             "expected {expect:?}: {out}\n---\n{text}"
         );
     }
-}
-
-/// An edit of an archive entry: new bytes, or `None` to drop it.
-type Edit<'a> = &'a dyn Fn(&str, Vec<u8>) -> Option<Vec<u8>>;
-
-/// Copy an FMU archive, changing entries: `edit(name, bytes)` returns the
-/// new bytes (or `None` to drop the entry); `extra` entries are appended.
-fn repack(src: &Path, dst: &Path, edit: Edit, extra: &[(&str, Vec<u8>)]) {
-    use std::io::{Read, Write};
-    let mut z = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut w = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
-    let o = zip::write::SimpleFileOptions::default();
-    for k in 0..z.len() {
-        let mut e = z.by_index(k).unwrap();
-        let name = e.name().to_string();
-        if e.is_dir() {
-            continue;
-        }
-        let mut b = Vec::new();
-        e.read_to_end(&mut b).unwrap();
-        if let Some(b) = edit(&name, b) {
-            w.start_file(name, o).unwrap();
-            w.write_all(&b).unwrap();
-        }
-    }
-    for (n, b) in extra {
-        w.start_file(*n, o).unwrap();
-        w.write_all(b).unwrap();
-    }
-    w.finish().unwrap();
 }
 
 fn info(dir: &Path, fmu: &Path, env: &[(&str, &str)]) -> (bool, String) {
