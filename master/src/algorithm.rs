@@ -503,7 +503,7 @@ fn run_inner(
             // plant stepping every tick is read by a controller stepping
             // every fifth at that fifth tick only.
             for i in 0..n {
-                if due[i] && !cache.out[i].is_empty() {
+                if due[i] {
                     let r = &st.ratios;
                     publish_if(sys, &mut cache, i, |c| read_before_next(m, r[i], r[c.to]))?;
                 }
@@ -537,7 +537,7 @@ fn run_inner(
         match &st.method {
             Method::Jacobi => {
                 for &i in &order {
-                    if due[i] && !cache.inc[i].is_empty() {
+                    if due[i] {
                         feed(sys, &mut cache, i)?;
                     }
                 }
