@@ -68,7 +68,6 @@ pub fn unpacked(
     if let Some(ok) = reuse(&dir) {
         return ok.then_some(Ok(dir));
     }
-    sweep(&root, None);
     let partial = root.join(format!(
         ".partial-{}-{}-{}",
         std::process::id(),
@@ -99,7 +98,7 @@ pub fn unpacked(
             _ => None,
         };
     }
-    sweep(&root, Some(&dir));
+    sweep(&root, &dir);
     Some(Ok(dir))
 }
 
@@ -125,9 +124,10 @@ fn reuse(dir: &Path) -> Option<bool> {
     Some(true)
 }
 
-/// Remove half-made folders of processes that no longer run, and all but
-/// the [`KEEP`] most recently used entries (never `keep`).
-fn sweep(root: &Path, keep: Option<&Path>) {
+/// After adding `keep`: remove half-made folders of processes that no
+/// longer run, and all but the [`KEEP`] most recently used entries (never
+/// `keep`).
+fn sweep(root: &Path, keep: &Path) {
     let Ok(rd) = std::fs::read_dir(root) else {
         return;
     };
@@ -152,7 +152,7 @@ fn sweep(root: &Path, keep: Option<&Path>) {
     entries.sort();
     let excess = entries.len() - KEEP;
     for (_, p) in entries.into_iter().take(excess) {
-        if Some(p.as_path()) != keep {
+        if p != keep {
             let _ = std::fs::remove_dir_all(p);
         }
     }
