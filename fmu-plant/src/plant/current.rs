@@ -10,11 +10,27 @@ pub(super) const CURRENT_HARMONICS: usize = 30;
 /// The current variation's band in units of 1/τ (τ = `env.current_tau`).
 pub(super) const CURRENT_BAND: (f64, f64) = (0.1, 10.0);
 
-pub(super) struct CurrentTables {
-    pub(super) beta: Vec<f64>,
-    pub(super) cx: Vec<f64>,
-    pub(super) cy: Vec<f64>,
-    pub(super) cn: Vec<f64>,
+/// Three load coefficients (surge, sway, yaw) tabulated on one grid of
+/// angles: the current's against the drift angle β, the wind's against the
+/// relative wind angle γ (degrees, 0–180).
+pub(super) struct CoefTables {
+    pub(super) angle: dp_math::Grid,
+    pub(super) c: [Vec<f64>; 3],
+}
+
+impl CoefTables {
+    pub(super) fn new(angle_deg: &[f64], cx: &[f64], cy: &[f64], cn: &[f64]) -> CoefTables {
+        CoefTables {
+            angle: dp_math::Grid::new(angle_deg),
+            c: [cx.to_vec(), cy.to_vec(), cn.to_vec()],
+        }
+    }
+
+    /// The three coefficients at `deg`.
+    pub(super) fn at(&self, deg: f64) -> [f64; 3] {
+        let [x, y, n] = &self.c;
+        self.angle.interp_many([x, y, n], deg)
+    }
 }
 
 impl Plant {
@@ -46,8 +62,7 @@ impl Plant {
             let sg = beta.signum();
             let b = beta.abs();
             let q = 0.5 * rho * uu2;
-            let c = &self.cur;
-            let [cx, cy, cn] = interp_many(&c.beta, [&c.cx, &c.cy, &c.cn], b);
+            let [cx, cy, cn] = self.cur.at(b);
             f[0] += q * l * tt * cx;
             f[1] += q * l * tt * sg * cy;
             f[2] += q * l * l * tt * sg * cn;

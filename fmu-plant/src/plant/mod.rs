@@ -13,7 +13,7 @@
 
 use crate::data::{column, interp, Kind, Vessel};
 use crate::weather::*;
-use dp_math::{interp_many, wrap};
+use dp_math::wrap;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -132,9 +132,10 @@ pub struct Plant {
     minv: [[f64; 3]; 3],
     mu_grid: Vec<f64>,
     acoustic_every: u64,
-    cur: CurrentTables,
-    wind_tab: [Vec<f64>; 4],
-    thrust_tab: (Vec<f64>, Vec<f64>),
+    cur: CoefTables,
+    wind_tab: CoefTables,
+    /// Thrust fraction against |P/D| / (P/D)_max.
+    thrust_tab: (dp_math::Grid, Vec<f64>),
     /// Indices of the main propellers and of the stern tunnels, from the
     /// data set's layout (checked when it is read): the paper's
     /// propeller–stern-thruster interaction X_prop(…, T_s).
@@ -271,21 +272,11 @@ impl Plant {
             [0.0, -m[2][1] / det, m[1][1] / det],
         ];
         let c = &vessel.current_loads;
-        let cur = CurrentTables {
-            beta: c.beta_deg.clone(),
-            cx: c.cx.clone(),
-            cy: c.cy.clone(),
-            cn: c.cn.clone(),
-        };
+        let cur = CoefTables::new(&c.beta_deg, &c.cx, &c.cy, &c.cn);
         let w = &vessel.wind_loads;
-        let wind_tab = [
-            w.gamma_deg.clone(),
-            w.cx.clone(),
-            w.cy.clone(),
-            w.cn.clone(),
-        ];
+        let wind_tab = CoefTables::new(&w.gamma_deg, &w.cx, &w.cy, &w.cn);
         let thrust_tab = (
-            vessel.propulsion.pd.clone(),
+            dp_math::Grid::new(&vessel.propulsion.pd),
             vessel.propulsion.thrust_fraction.clone(),
         );
         let mu_grid = vessel.motion_rao.mu_deg.clone();

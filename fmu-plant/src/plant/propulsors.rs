@@ -21,7 +21,7 @@ pub(super) const MAX_AXIAL_THRUST_FACTOR: f64 = 1.5;
 
 impl Plant {
     pub(super) fn thrust_fraction(&self, pd: f64) -> f64 {
-        interp(&self.thrust_tab.0, &self.thrust_tab.1, pd)
+        self.thrust_tab.0.interp(&self.thrust_tab.1, pd)
     }
 
     pub(super) fn update_valves(&self, s: &mut State, p: &Params, cmd: &Commands) {

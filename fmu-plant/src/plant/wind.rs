@@ -104,8 +104,7 @@ impl Plant {
             let sg = gamma.signum();
             let g = gamma.abs();
             let q = 0.5 * sh.rho_air * vr2;
-            let w = &self.wind_tab;
-            let [cx, cy, cn] = interp_many(&w[0], [&w[1], &w[2], &w[3]], g);
+            let [cx, cy, cn] = self.wind_tab.at(g);
             f[0] = q * wl.frontal_area * cx;
             f[1] = q * wl.lateral_area * sg * cy;
             f[2] = q * wl.lateral_area * wl.length * sg * cn;
