@@ -108,10 +108,12 @@ pub struct State {
 /// current work on (each of their functions takes this, not the whole
 /// state): the sea (shared with snapshots, its tables rebuilt on restore),
 /// the gust field, the current's slow variation, the wave and gust
-/// phasors on the half-step grid and a cache of recent evaluations.
+/// phasors on the grid of the steps' midpoints and a cache of recent
+/// evaluations.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Environment {
-    /// Start of the half-step grid t0 + j·dt/2: the run's start time.
+    /// Start of the internal steps' grid t0 + k·dt (their midpoints are the
+    /// phasors' grid): the run's start time.
     t0: f64,
     /// Shared with the snapshots taken of this state (copied only when the
     /// current changes); in a serialized state only its key.
@@ -193,10 +195,12 @@ impl State {
             let n = self.env.sea.comps.len();
             let m = self.env.wind.u.amp.len() + self.env.wind.v.amp.len();
             let sizes = |x: &Phasors| [x.re.len(), x.im.len()];
-            if sizes(&g.wave) != [n; 2]
-                || sizes(&g.wave_rot) != [n; 2]
-                || sizes(&g.gust) != [m; 2]
-                || sizes(&g.gust_rot) != [m; 2]
+            if [&g.wave, &g.wave_rot, &g.wave_half]
+                .iter()
+                .any(|x| sizes(x) != [n; 2])
+                || [&g.gust, &g.gust_rot, &g.gust_half]
+                    .iter()
+                    .any(|x| sizes(x) != [m; 2])
             {
                 return Err(format!(
                     "phasors: {} wave and {} gust phasors for {n} wave components and {m} gust harmonics",
@@ -543,6 +547,54 @@ mod tests {
         assert_eq!(o.pos_lf[1], 0.0);
         assert!(o.pos_lf[2].abs() < 1e-15, "heading {}", o.pos_lf[2]);
         assert_eq!(plant.force_at_rest(&s, &p, 0.0, &zero, [0.0; 3]), [0.0; 3]);
+    }
+
+    /// An RK4 step takes the gusts at its midpoint and holds them over the
+    /// step (`rk4`). For the storm's wind (the default 45 kt, 300
+    /// harmonics up to 1 Hz) the impulse ∫ gust dt of each 0.1-s step by
+    /// the midpoint value differs from the exact integral of the harmonics
+    /// by (ωh)²/24 of each harmonic's: measured 0.20 % of the gusts' RMS
+    /// impulse over an hour (the gusts' σ is about an eighth of the mean
+    /// wind, so the wind load moves by about 0.05 % of its mean, far inside
+    /// the wind tables' uncertainty); the bound is 0.5 %. Holding the value
+    /// of the step's start instead, first order, is off by 6 %: the test
+    /// asks for a factor of 20 between the two.
+    #[test]
+    fn holding_the_gusts_over_a_step_changes_the_wind_impulse_little() {
+        let p = Params::default();
+        assert!(p.wind_gusts && p.wind_speed > 20.0);
+        let plant = Plant::new(vessel(), p.clone()).unwrap();
+        let s = plant.init(0.0);
+        let e = &s.env;
+        let h = p.dt;
+        let exact = |t0: f64, t1: f64| -> [f64; 2] {
+            [&e.wind.u, &e.wind.v].map(|hm| {
+                (0..hm.amp.len())
+                    .map(|i| {
+                        let (w, ph) = (hm.omega[i], hm.phase[i]);
+                        hm.amp[i] / w * ((w * t1 + ph).sin() - (w * t0 + ph).sin())
+                    })
+                    .sum()
+            })
+        };
+        let (mut sq, mut sq_mid, mut sq_start) = (0.0, 0.0, 0.0);
+        for k in 0..(3600.0 / h) as u64 {
+            let (t0, t1) = (k as f64 * h, (k + 1) as f64 * h);
+            let ex = exact(t0, t1);
+            let mid = plant.gust_at(e, &p, 0.5 * (t0 + t1));
+            let start = plant.gust_at(e, &p, t0);
+            for q in 0..2 {
+                sq += ex[q] * ex[q];
+                sq_mid += (mid[q] * h - ex[q]).powi(2);
+                sq_start += (start[q] * h - ex[q]).powi(2);
+            }
+        }
+        let (mid, start) = ((sq_mid / sq).sqrt(), (sq_start / sq).sqrt());
+        assert!(mid < 5e-3, "midpoint: {mid:e} of the impulses");
+        assert!(
+            start > 20.0 * mid,
+            "start {start:e} against midpoint {mid:e}"
+        );
     }
 
     /// The hull is symmetric about its centre plane: a current from

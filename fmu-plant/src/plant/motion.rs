@@ -127,46 +127,43 @@ impl Plant {
     }
 
     /// One RK4 step of length h from s.t. The environment of the stages:
-    /// the drift force once per step (at its midpoint, with the step's
-    /// starting heading: its fastest content turns by a few per cent of a
-    /// cycle in a step, so the midpoint value is the step's mean to second
-    /// order), the wind (with its gusts) at each stage's time, from the
-    /// phasors on the half-step grid (t, t + h/2, t + h), which the stages
-    /// share: stages 2 and 3 use the same environment, as RK4 evaluates
-    /// both at the midpoint.
+    /// the drift force and the wind's gusts once per step, at its midpoint
+    /// (the drift with the step's starting heading), held over the step.
+    /// Both are slowly varying against the step: the drift's fastest
+    /// content (difference frequencies up to ω_max − ω_min) and the gusts'
+    /// (up to 1 Hz, where the spectrum has little left) turn by a small part
+    /// of a cycle in a step, and the midpoint value is the step's mean to
+    /// second order (the midpoint rule; RK4's stages at t, t + h/2, t + h
+    /// would integrate them by Simpson's rule: the two differ by (ωh)²/24
+    /// of a harmonic's impulse, 0.0003 at 0.5 rad/s, 0.2 % of the storm's
+    /// gusts over all their harmonics: the test
+    /// `holding_the_gusts_over_a_step_changes_the_wind_impulse_little`).
+    /// The relative wind, the current and the propulsors follow each stage.
     pub(super) fn rk4(&self, s: &mut State, p: &Params, cmd: &Commands, h: f64) {
         let t = s.t;
         let tm = t + 0.5 * h;
         let te = t + h;
-        // The slowly varying drift once per step, at its midpoint with the
-        // heading of its start: its fastest content (difference frequencies
-        // up to ω_max − ω_min) turns by a few per cent of a cycle in a step,
-        // so the midpoint value is the step's mean to second order; the
-        // wind, with its gusts, is taken at each stage.
-        // (The phasors are asked for in time order, t before t + h/2: the
-        // half-step grid advances by rotation, and a restored state must
+        // (The phasors are asked for in time order, one midpoint after the
+        // other: the grid advances by rotation, and a restored state must
         // take the same path as an uninterrupted run, bit for bit.)
         let x0 = s.x;
-        let w1 = self.wind_at(&s.env, p, t);
         let drift = self.drift(&s.env, tm, x0[2], p);
+        let w1 = self.wind_at(&s.env, p, tm);
         s.drift_step = drift;
-        let env = |tt: f64, s: &State| (drift, self.wind_at(&s.env, p, tt));
         let (k1, _) = self.deriv(s, p, t, &x0, cmd, (drift, w1));
         let mut x = x0;
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k1[i];
         }
-        let (d2, w2) = env(tm, s);
-        let (k2, _) = self.deriv(s, p, tm, &x, cmd, (d2, w2));
+        let (k2, _) = self.deriv(s, p, tm, &x, cmd, (drift, w1));
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k2[i];
         }
-        let (k3, _) = self.deriv(s, p, tm, &x, cmd, (d2, w2));
+        let (k3, _) = self.deriv(s, p, tm, &x, cmd, (drift, w1));
         for i in 0..NX {
             x[i] = x0[i] + h * k3[i];
         }
-        let (d4, w4) = env(te, s);
-        let (k4, _) = self.deriv(s, p, te, &x, cmd, (d4, w4));
+        let (k4, _) = self.deriv(s, p, te, &x, cmd, (drift, w1));
         for i in 0..NX {
             s.x[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }

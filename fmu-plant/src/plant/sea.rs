@@ -1,7 +1,7 @@
 //! The sea: the random long-crested wave components, their encounter
-//! tables for the current, the phasors advanced on the half-step grid, the
-//! wave-frequency motions and the slowly varying drift (Newman's
-//! approximation).
+//! tables for the current, the phasors advanced from step midpoint to step
+//! midpoint, the wave-frequency motions and the slowly varying drift
+//! (Newman's approximation).
 
 use super::lanes::{dot, dot_interp, dot_interp2x3, rotate, rotate_dot};
 use super::*;
@@ -40,18 +40,18 @@ pub(super) struct Sea {
     pub(super) key: (f64, f64),
 }
 
-/// Entries of the environment cache: an RK4 step evaluates the gusts at
-/// three times (t, t + h/2, t + h) and the outputs at the step's end reuse
-/// the last; four hold a step and the next one's start without recomputing.
+/// Entries of the environment cache: an RK4 step takes the gusts at its
+/// midpoint, the outputs at its end; four hold two steps.
 pub(super) const ENV_CACHE_ENTRIES: usize = 4;
 
-/// Gust values at recently used times and the last drift and
-/// wave-frequency evaluations: the RK4 stage at t + h is the next step's
-/// start and the output time, and the acoustic fix and the outputs ask for
-/// the wave-frequency motions of the same instant, so each is evaluated once
-/// per time. A pure cache: the numbers are the same as recomputed ones, and
-/// it is not part of the saved FMU state. (The wave phasors themselves are
-/// read from the half-step grid, which holds them at its newest point.)
+/// Gust values at recently used times, the last drift and wave-frequency
+/// evaluations, and the phasors at the end of the newest step (made from
+/// its midpoint's when the outputs or an acoustic fix ask for that instant):
+/// the acoustic fix and the outputs ask for the wave-frequency motions of
+/// the same instant, so each is evaluated once per time. A pure cache: the
+/// numbers are the same as recomputed ones, and it is not part of the saved
+/// FMU state. (The phasors at the midpoints are the grid's, which holds them
+/// at its newest point.)
 #[derive(Clone, Debug, Default)]
 pub(super) struct EnvCache {
     /// (time's bits, gust values) in the order they were made.
@@ -64,6 +64,11 @@ pub(super) struct EnvCache {
     pub(super) drift: Option<([u64; 3], [f64; 3])>,
     /// The last wave-frequency motions and elevation, keyed the same way.
     pub(super) wave: Option<([u64; 3], WaveMotion)>,
+    /// The wave phasors half a step past the grid's midpoint `.0` (made at
+    /// most once per step, in place: no allocation).
+    pub(super) end_wave: (Option<u64>, Phasors),
+    /// Scratch for the gust phasors half a step past a midpoint.
+    pub(super) end_gust: Phasors,
 }
 
 impl EnvCache {
@@ -74,6 +79,7 @@ impl EnvCache {
         self.slice = None;
         self.drift = None;
         self.wave = None;
+        self.end_wave.0 = None;
     }
 
     fn gust(&self, t: f64) -> Option<[f64; 2]> {
@@ -158,22 +164,49 @@ impl Phasors {
     fn rotate(&mut self, by: &Phasors) {
         rotate(&mut self.re, &mut self.im, &by.re, &by.im);
     }
+
+    /// Become a copy of `from` (reusing this one's storage).
+    fn copy_from(&mut self, from: &Phasors) {
+        self.re.clear();
+        self.re.extend_from_slice(&from.re);
+        self.im.clear();
+        self.im.extend_from_slice(&from.im);
+    }
 }
 
-/// Wave and gust phasors on the half-step grid t0 + j·dt/2, advanced by
-/// rotation (one complex multiplication per harmonic and half step instead
-/// of a sine and a cosine). Part of the state: the numbers depend on the
-/// grid points passed, which are the same whatever the communication steps.
+/// Wave and gust phasors on the grid of the internal steps' midpoints
+/// t0 + (m + ½)·dt, advanced by rotation (one complex multiplication per
+/// harmonic and step instead of a sine and a cosine), where the drift and the
+/// gusts of an RK4 step are taken; a step's end (an output time) is half a
+/// step further, made on demand by the half-step rotation. Part of the
+/// state: the numbers depend on the grid points passed, which are the same
+/// whatever the communication steps.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(super) struct GridPhasors {
     pub(super) valid: bool,
-    pub(super) j: u64,
+    /// The midpoint the phasors are at.
+    pub(super) m: u64,
     /// e^{i(ω_e t + ε)} per wave component.
     pub(super) wave: Phasors,
+    /// e^{iω_e dt}, and e^{iω_e dt/2} for a step's end.
     pub(super) wave_rot: Phasors,
+    pub(super) wave_half: Phasors,
     /// e^{i(ω t + φ)} per gust harmonic, longitudinal then transverse.
     pub(super) gust: Phasors,
+    /// e^{iω dt}, and e^{iω dt/2} for a step's end.
     pub(super) gust_rot: Phasors,
+    pub(super) gust_half: Phasors,
+}
+
+/// Where a time lies on the midpoint grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum OnGrid {
+    /// At midpoint m.
+    Mid(u64),
+    /// At the end of the step whose midpoint is m (half a step later).
+    End(u64),
+    /// Elsewhere (a shorter step's times, the start).
+    Off,
 }
 
 impl Plant {
@@ -269,51 +302,72 @@ impl Plant {
         sea.key = (vc, dir_c);
     }
 
-    /// The half-step grid index of time t, if t is on the grid.
-    fn grid_index(e: &Environment, p: &Params, t: f64) -> Option<u64> {
-        let x = (t - e.t0) / (0.5 * p.dt);
-        let j = x.round();
-        (j >= 0.0 && (x - j).abs() < 1e-9).then_some(j as u64)
+    /// Where time t lies on the midpoint grid t0 + (m + ½)·dt.
+    fn on_grid(e: &Environment, p: &Params, t: f64) -> OnGrid {
+        let x = (t - e.t0) / p.dt;
+        let whole = |y: f64| {
+            let j = y.round();
+            (j >= 0.0 && (y - j).abs() < 1e-9).then_some(j as u64)
+        };
+        if let Some(m) = whole(x - 0.5) {
+            OnGrid::Mid(m)
+        } else if let Some(m) = whole(x - 1.0) {
+            OnGrid::End(m)
+        } else {
+            OnGrid::Off
+        }
     }
 
-    /// The grid's phasors at grid point j: advanced by rotation from an
+    /// The grid's phasors at midpoint m: advanced by rotation from an
     /// earlier point, made directly where the grid is invalid or already
-    /// past j (a pure restart: the numbers then follow from j alone).
+    /// past m (a pure restart: the numbers then follow from m alone).
     fn grid_at<'a>(
         &self,
         e: &'a Environment,
         p: &Params,
-        j: u64,
+        m: u64,
     ) -> std::cell::RefMut<'a, GridPhasors> {
-        self.grid_at_gusts(e, p, j).0
+        self.grid_at_gusts(e, p, m).0
     }
 
-    /// [`Plant::grid_at`], and the gust values at j when the last half step
-    /// to j was a rotation (the gust sums then come in the same pass, as
+    /// [`Plant::grid_at`], and the gust values at m when the last step to m
+    /// was a rotation (the gust sums then come in the same pass, as
     /// [`gust_sum`] would give them).
     fn grid_at_gusts<'a>(
         &self,
         e: &'a Environment,
         p: &Params,
-        j: u64,
+        m: u64,
     ) -> (std::cell::RefMut<'a, GridPhasors>, Option<[f64; 2]>) {
         let mut g = e.grid.borrow_mut();
         let mut sums = None;
-        if !g.valid || j < g.j {
-            let half = 0.5 * p.dt;
-            let t = e.t0 + j as f64 * half;
+        if !g.valid || g.m != m {
+            // The end-of-step phasors made from an earlier point are stale.
+            e.cache.borrow_mut().end_wave.0 = None;
+        }
+        if !g.valid || m < g.m {
+            let t = e.t0 + (m as f64 + 0.5) * p.dt;
             let w = &e.wind;
+            let rot = |scale: f64| {
+                (
+                    Phasors::of_angles(e.sea.comps.iter().map(|c| c.we * scale)),
+                    Phasors::of_angles(w.u.omega.iter().chain(&w.v.omega).map(|x| x * scale)),
+                )
+            };
+            let ((wave_rot, gust_rot), (wave_half, gust_half)) = (rot(p.dt), rot(0.5 * p.dt));
             *g = GridPhasors {
                 valid: true,
-                j,
+                m,
                 wave: direct_wave(e, t),
-                wave_rot: Phasors::of_angles(e.sea.comps.iter().map(|c| c.we * half)),
+                wave_rot,
+                wave_half,
                 gust: direct_gust(e, t),
-                gust_rot: Phasors::of_angles(w.u.omega.iter().chain(&w.v.omega).map(|x| x * half)),
+                gust_rot,
+                gust_half,
             };
         }
-        while g.j < j {
-            let last = g.j + 1 == j;
+        while g.m < m {
+            let last = g.m + 1 == m;
             let GridPhasors {
                 wave,
                 wave_rot,
@@ -323,42 +377,52 @@ impl Plant {
             } = &mut *g;
             wave.rotate(wave_rot);
             if last && p.wind_gusts {
-                let nu = e.wind.u.amp.len();
-                let (ur, vr) = gust.re.split_at_mut(nu);
-                let (ui, vi) = gust.im.split_at_mut(nu);
-                let (urr, vrr) = gust_rot.re.split_at(nu);
-                let (uri, vri) = gust_rot.im.split_at(nu);
-                sums = Some([
-                    rotate_dot(ur, ui, urr, uri, &e.wind.u.amp),
-                    rotate_dot(vr, vi, vrr, vri, &e.wind.v.amp),
-                ]);
+                sums = Some(rotate_gust_sums(e, gust, gust_rot));
             } else {
                 gust.rotate(gust_rot);
             }
-            g.j += 1;
+            g.m += 1;
         }
         (g, sums)
     }
 
     /// The gust values (longitudinal, transverse; m/s) at time t: cached,
-    /// from the half-step grid, or directly off it.
+    /// from the midpoint grid (at a midpoint, or half a step past the newest
+    /// one), or directly off it.
     pub(super) fn gust_at(&self, e: &Environment, p: &Params, t: f64) -> [f64; 2] {
         if let Some(g) = e.cache.borrow().gust(t) {
             return g;
         }
-        let g = match Self::grid_index(e, p, t) {
-            Some(j) => match self.grid_at_gusts(e, p, j) {
+        let g = match Self::on_grid(e, p, t) {
+            OnGrid::Mid(m) => match self.grid_at_gusts(e, p, m) {
                 (_, Some(sums)) => sums,
                 (g, None) => gust_sum(e, p, &g.gust),
             },
-            None => gust_sum(e, p, &direct_gust(e, t)),
+            OnGrid::End(m) if self.grid_is_at(e, m) => {
+                if p.wind_gusts {
+                    let g = e.grid.borrow();
+                    let mut c = e.cache.borrow_mut();
+                    c.end_gust.copy_from(&g.gust);
+                    rotate_gust_sums(e, &mut c.end_gust, &g.gust_half)
+                } else {
+                    [0.0, 0.0]
+                }
+            }
+            _ => gust_sum(e, p, &direct_gust(e, t)),
         };
         e.cache.borrow_mut().keep_gust(t, g);
         g
     }
 
-    /// `f` of the wave phasors (cos, sin) at time t: the grid's at its
-    /// point, made directly off the grid.
+    /// Whether the grid holds the phasors of midpoint m.
+    fn grid_is_at(&self, e: &Environment, m: u64) -> bool {
+        let g = e.grid.borrow();
+        g.valid && g.m == m
+    }
+
+    /// `f` of the wave phasors (cos, sin) at time t: the grid's at a
+    /// midpoint, half a step past the newest midpoint from it, made
+    /// directly elsewhere.
     fn with_waves<R>(
         &self,
         e: &Environment,
@@ -366,16 +430,28 @@ impl Plant {
         t: f64,
         f: impl FnOnce(&Phasors) -> R,
     ) -> R {
-        match Self::grid_index(e, p, t) {
-            Some(j) => {
+        match Self::on_grid(e, p, t) {
+            OnGrid::Mid(m) => {
                 // The gusts of this grid point first, as they are made
                 // together (a later request must find the same values).
                 if e.cache.borrow().gust(t).is_none() {
                     self.gust_at(e, p, t);
                 }
-                f(&self.grid_at(e, p, j).wave)
+                f(&self.grid_at(e, p, m).wave)
             }
-            None => f(&direct_wave(e, t)),
+            OnGrid::End(m) if self.grid_is_at(e, m) => {
+                {
+                    let mut c = e.cache.borrow_mut();
+                    if c.end_wave.0 != Some(m) {
+                        let g = e.grid.borrow();
+                        c.end_wave.1.copy_from(&g.wave);
+                        c.end_wave.1.rotate(&g.wave_half);
+                        c.end_wave.0 = Some(m);
+                    }
+                }
+                f(&e.cache.borrow().end_wave.1)
+            }
+            _ => f(&direct_wave(e, t)),
         }
     }
 
@@ -574,6 +650,20 @@ fn direct_gust(e: &Environment, t: f64) -> Phasors {
 /// The wave phasors e^{i(ω_e (t − t0) + ε)} at time t, computed directly.
 fn direct_wave(e: &Environment, t: f64) -> Phasors {
     Phasors::of_angles(e.sea.comps.iter().map(|w| w.we * (t - e.t0) + w.eps))
+}
+
+/// Rotate the gust phasors `g` by `rot` and give the gust values of the
+/// rotated ones (as [`gust_sum`] would), in one pass.
+fn rotate_gust_sums(e: &Environment, g: &mut Phasors, rot: &Phasors) -> [f64; 2] {
+    let nu = e.wind.u.amp.len();
+    let (ur, vr) = g.re.split_at_mut(nu);
+    let (ui, vi) = g.im.split_at_mut(nu);
+    let (urr, vrr) = rot.re.split_at(nu);
+    let (uri, vri) = rot.im.split_at(nu);
+    [
+        rotate_dot(ur, ui, urr, uri, &e.wind.u.amp),
+        rotate_dot(vr, vi, vrr, vri, &e.wind.v.amp),
+    ]
 }
 
 /// The gust values (longitudinal, transverse) of the phasors `g`: the
