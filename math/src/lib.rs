@@ -83,6 +83,7 @@ impl Grid {
 
     /// The last i with xs[i] ≤ x, for xs[0] < x < xs[n − 1] (the interval
     /// [`interp`]'s binary search finds).
+    #[inline]
     fn interval(&self, x: f64) -> usize {
         let xs = &self.xs;
         if self.inv_step == 0.0 {
@@ -100,12 +101,14 @@ impl Grid {
     }
 
     /// [`interp`] of the table `ys` on this grid at `x`.
+    #[inline]
     pub fn interp(&self, ys: &[f64], x: f64) -> f64 {
         let [y] = self.interp_many([ys], x);
         y
     }
 
     /// [`interp_many`] of the tables `ys` on this grid at `x`.
+    #[inline]
     pub fn interp_many<const N: usize>(&self, ys: [&[f64]; N], x: f64) -> [f64; N] {
         let xs = &self.xs;
         let n = xs.len();

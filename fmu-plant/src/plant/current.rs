@@ -45,6 +45,70 @@ impl Plant {
     }
 }
 
+/// The hull's cross-flow strips for the yaw-rate part of the current
+/// loads: n strips of length dx = L/n centred at x_i (ascending), and the
+/// sums of x_i⁰…x_i³ over the first j strips (j = 0…n), so that the strip
+/// sums over any run of strips cost four subtractions.
+pub(super) struct Strips {
+    pub(super) dx: f64,
+    xs: Vec<f64>,
+    prefix: Vec<[f64; 4]>,
+}
+
+impl Strips {
+    /// `n` strips over a hull of length `l` centred on the CoG.
+    pub(super) fn new(l: f64, n: usize) -> Strips {
+        let dx = l / n as f64;
+        let xs: Vec<f64> = (0..n).map(|i| -l / 2.0 + (i as f64 + 0.5) * dx).collect();
+        let mut prefix = vec![[0.0; 4]];
+        for x in &xs {
+            let last = prefix[prefix.len() - 1];
+            prefix.push([
+                last[0] + 1.0,
+                last[1] + x,
+                last[2] + x * x,
+                last[3] + x * x * x,
+            ]);
+        }
+        Strips { dx, xs, prefix }
+    }
+
+    /// The sums Σᵢ (wᵢ|wᵢ| − v|v|) and Σᵢ xᵢ·(wᵢ|wᵢ| − v|v|) over the
+    /// strips, wᵢ = v + xᵢ·r the local cross-flow velocity (the yaw rate's
+    /// part of the quadratic cross-flow drag: the force and moment less
+    /// those of the pure sway v). In closed form: with σ the sign of v, a
+    /// strip where wᵢ has σ's sign gives σ(wᵢ² − v²) = σ(2vr·xᵢ + r²xᵢ²),
+    /// one on the other side of the flow's zero crossing x = −v/r (a run of
+    /// strips at one end of the hull) σ(wᵢ² − v²) − 2σwᵢ²; so both sums are
+    /// polynomials in the strips' Σxᵖ over all strips and over that run.
+    /// The same sums as strip by strip, to round-off (tested).
+    pub(super) fn sums(&self, v: f64, r: f64) -> (f64, f64) {
+        let sigma = if v >= 0.0 { 1.0 } else { -1.0 };
+        let n = self.xs.len();
+        // Strips where σ·w < 0, i.e. x·σr < −|v|: a prefix when σr > 0, a
+        // suffix when σr < 0.
+        let sr = sigma * r;
+        let (a, b) = if sr > 0.0 {
+            let cut = -v.abs() / sr;
+            (0, self.xs.partition_point(|x| *x < cut))
+        } else if sr < 0.0 {
+            let cut = -v.abs() / sr;
+            (self.xs.partition_point(|x| *x <= cut), n)
+        } else {
+            (0, 0)
+        };
+        let all = self.prefix[n];
+        let (pa, pb) = (self.prefix[a], self.prefix[b]);
+        let o: [f64; 4] = std::array::from_fn(|q| pb[q] - pa[q]);
+        let (vr2, r2, v2) = (2.0 * v * r, r * r, v * v);
+        let y = sigma * (vr2 * all[1] + r2 * all[2])
+            - 2.0 * sigma * (v2 * o[0] + vr2 * o[1] + r2 * o[2]);
+        let nn = sigma * (vr2 * all[2] + r2 * all[3])
+            - 2.0 * sigma * (v2 * o[1] + vr2 * o[2] + r2 * o[3]);
+        (y, nn)
+    }
+}
+
 impl Plant {
     /// The hydrodynamic loads of the flow relative to the hull (surge,
     /// sway force, yaw moment; ship axes): the current tables X(U, β),
@@ -68,20 +132,10 @@ impl Plant {
             f[2] += q * l * l * tt * sg * cn;
         }
         if r != 0.0 {
-            let n = v.current_loads.strips;
-            let dx = l / n as f64;
-            let k = -0.5 * rho * tt * v.current_loads.cross_flow_cd * dx;
-            let base = vr.abs() * vr;
-            let (mut y, mut nn) = (0.0, 0.0);
-            for i in 0..n {
-                let xs = -l / 2.0 + (i as f64 + 0.5) * dx;
-                let w = vr + xs * r;
-                let dq = w.abs() * w - base;
-                y += k * dq;
-                nn += k * xs * dq;
-            }
-            f[1] += y;
-            f[2] += nn;
+            let k = -0.5 * rho * tt * v.current_loads.cross_flow_cd * self.strips.dx;
+            let (y, nn) = self.strips.sums(vr, r);
+            f[1] += k * y;
+            f[2] += k * nn;
         }
         let dm = &v.damping.linear;
         let fade = 1.0 / (1.0 + uu2 / (v.damping.fade_speed * v.damping.fade_speed));

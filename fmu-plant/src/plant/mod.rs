@@ -135,6 +135,7 @@ pub struct Plant {
     mu_grid: Vec<f64>,
     acoustic_every: u64,
     cur: CoefTables,
+    strips: Strips,
     wind_tab: CoefTables,
     /// Thrust fraction against |P/D| / (P/D)_max.
     thrust_tab: (dp_math::Grid, Vec<f64>),
@@ -277,6 +278,7 @@ impl Plant {
         ];
         let c = &vessel.current_loads;
         let cur = CoefTables::new(&c.beta_deg, &c.cx, &c.cy, &c.cn);
+        let strips = Strips::new(vessel.ship.length, c.strips);
         let w = &vessel.wind_loads;
         let wind_tab = CoefTables::new(&w.gamma_deg, &w.cx, &w.cy, &w.cn);
         let thrust_tab = (
@@ -296,6 +298,7 @@ impl Plant {
             minv,
             mu_grid,
             cur,
+            strips,
             wind_tab,
             thrust_tab,
             vessel,
@@ -595,6 +598,56 @@ mod tests {
             start > 20.0 * mid,
             "start {start:e} against midpoint {mid:e}"
         );
+    }
+
+    /// The strips' closed-form sums are the strip-by-strip sums: on both
+    /// sides of the zero crossing, with it outside the hull, on a strip
+    /// centre, and for either sign of v and r, to 1e-12 of the sum of the
+    /// terms' magnitudes (the loop's own round-off is of that order).
+    #[test]
+    fn the_cross_flow_strip_sums_in_closed_form_are_the_strip_by_strip_ones() {
+        let (l, n) = (100.0, 20);
+        let st = Strips::new(l, n);
+        let by_strip = |v: f64, r: f64| {
+            let dx = l / n as f64;
+            let (mut y, mut nn, mut mag) = (0.0, 0.0, 0.0);
+            for i in 0..n {
+                let xs = -l / 2.0 + (i as f64 + 0.5) * dx;
+                let w = v + xs * r;
+                let d = w.abs() * w - v.abs() * v;
+                y += d;
+                nn += xs * d;
+                mag += (w * w + v * v) * (1.0 + xs.abs());
+            }
+            (y, nn, mag)
+        };
+        let mut cases = vec![
+            (0.0, 0.01),
+            (0.0, -0.01),
+            (-0.0, 0.003),
+            (0.5, 0.0),
+            (0.2, 0.2 / 47.5),
+            (-0.2, 0.2 / 47.5),
+            (0.2, -0.2 / 22.5),
+        ];
+        for i in 0..400 {
+            let a = (i as f64 * 0.7548776662).fract() * 2.0 - 1.0;
+            let b = (i as f64 * 0.5698402910).fract() * 2.0 - 1.0;
+            cases.push((a, b * 0.04));
+            cases.push((a * 1e-3, b * 1e-4));
+        }
+        for (v, r) in cases {
+            let (y, nn, mag) = by_strip(v, r);
+            let (cy, cn) = st.sums(v, r);
+            assert!(
+                (cy - y).abs() <= 1e-12 * mag,
+                "v {v}, r {r}: {cy} against {y}"
+            );
+            assert!(
+                (cn - nn).abs() <= 1e-12 * mag,
+                "v {v}, r {r}: {cn} against {nn}"
+            );
+        }
     }
 
     /// The hull is symmetric about its centre plane: a current from
