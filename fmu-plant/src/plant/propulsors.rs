@@ -99,9 +99,18 @@ impl Plant {
         let units = &v.propulsor;
         let uref = pr.current_ref_speed;
         let mut nominal = [0.0; UNITS];
+        // Units of a group usually stand at the same pitch (the same
+        // command, the same servo): the previous unit's table value then
+        // serves (the same number).
+        let mut last: Option<(f64, f64)> = None;
         for (i, un) in units.iter().enumerate() {
             let pd = x[ix::pitch(i)];
-            let f = self.thrust_fraction(pd.abs() / un.pd_max);
+            let rel = pd.abs() / un.pd_max;
+            let f = match last {
+                Some((r, f)) if r.to_bits() == rel.to_bits() => f,
+                _ => self.thrust_fraction(rel),
+            };
+            last = Some((rel, f));
             let t_nom = un.max_thrust * f * if pd < 0.0 { -un.reverse_ratio } else { 1.0 };
             nominal[i] = if p.avail[i] { t_nom } else { 0.0 };
         }
