@@ -117,15 +117,15 @@ impl Observer for CsvRecorder {
         self.signals.clone()
     }
     fn sample(&mut self, _tick: u64, t: f64, values: &[f64]) -> Result<(), String> {
-        // Shortest round-trip form (ryu), with an exponent where that is
+        // Shortest round-trip form, with an exponent where that is
         // shorter: 7e-331 stays short, and every reader gets the same bits.
         // Written straight after the rows already waiting.
         let line = &mut self.pending;
-        let mut b = ryu::Buffer::new();
-        line.push_str(b.format(t));
+        let mut b = crate::util::Shortest::new();
+        b.push(line, t);
         for x in values {
             line.push(',');
-            line.push_str(b.format(*x));
+            b.push(line, *x);
         }
         line.push('\n');
         self.pending_rows += 1;

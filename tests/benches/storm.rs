@@ -348,6 +348,9 @@ fn main() {
     if baseline.is_none() {
         println!("baseline: set DP_BENCH_BASELINE to a checkout with target/release/dp-master and target/fmu");
     }
+    if only.as_deref() == Some("storm") {
+        return;
+    }
     println!("== 2. in-process, the same models and outputs");
     let inproc = in_process(hours, Params::default(), None, 0);
     let scratch = tempfile::tempdir().unwrap();

@@ -984,7 +984,7 @@ pub fn describe(md: &ModelDescription, platforms: &[String]) -> String {
     row(&mut s, "Capabilities", &md.capabilities.join(", "));
     s.push_str("\nDefault Experiment\n\n");
     let num = |x: Option<f64>| {
-        x.map(|v| ryu::Buffer::new().format(v).to_string())
+        x.map(|v| crate::util::Shortest::new().format(v))
             .unwrap_or_default()
     };
     row(&mut s, "Start Time", &num(md.default_start));
