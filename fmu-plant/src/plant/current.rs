@@ -33,7 +33,39 @@ impl CoefTables {
     }
 }
 
+/// The current at one time: its speed (m/s) and the sine and cosine of the
+/// direction it sets towards (earth axes).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Current {
+    pub(super) speed: f64,
+    pub(super) sin: f64,
+    pub(super) cos: f64,
+}
+
 impl Plant {
+    /// The current at time t ([`Plant::current_at`] with its direction's
+    /// sine and cosine).
+    pub(super) fn current(&self, e: &Environment, p: &Params, t: f64) -> Current {
+        let (speed, dir) = self.current_at(e, p, t);
+        let (sin, cos) = dir.sin_cos();
+        Current { speed, sin, cos }
+    }
+
+    /// The current at each of `times`: evaluated once when it does not
+    /// vary (no slow variation), else at each time.
+    pub(super) fn currents<const N: usize>(
+        &self,
+        e: &Environment,
+        p: &Params,
+        times: [f64; N],
+    ) -> [Current; N] {
+        if p.current_var > 0.0 {
+            times.map(|t| self.current(e, p, t))
+        } else {
+            [self.current(e, p, times[0]); N]
+        }
+    }
+
     pub(super) fn current_at(&self, e: &Environment, p: &Params, t: f64) -> (f64, f64) {
         if p.current_var > 0.0 {
             let sp = p.current_speed * (1.0 + p.current_var * e.current_var[0].value(t)).max(0.0);

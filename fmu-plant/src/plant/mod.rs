@@ -435,8 +435,8 @@ impl Plant {
         let t = s.t;
         let x = &s.x;
         // The drift force of the step that ended here (what moved the ship).
-        let (drift, wind_e) = (s.drift_step, self.wind_at(&s.env, p, t));
-        let (_, ld) = self.deriv(s, p, t, x, &[0.0; UNITS], (drift, wind_e));
+        let env = self.surroundings(s, p, s.drift_step);
+        let (_, ld) = self.deriv(s, p, x, &[0.0; UNITS], &env);
         let (wf, zeta) = self.wave_frequency(&s.env, p, t, x[ix::PSI]);
         let (sp, cp) = x[ix::PSI].sin_cos();
         let north = x[ix::NORTH] + cp * wf[0] - sp * wf[1];

@@ -5,6 +5,16 @@
 
 use super::*;
 
+/// What an evaluation of the equations takes from the surroundings besides
+/// the state: the slowly varying drift force (ship axes; N, N, N·m), the
+/// true wind at the ship (north, east; m/s) and the current.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Surroundings {
+    pub(super) drift: [f64; 3],
+    pub(super) wind: [f64; 2],
+    pub(super) current: Current,
+}
+
 /// Loads from one evaluation of the equations.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Loads {
@@ -55,20 +65,21 @@ impl Plant {
         &self,
         s: &State,
         p: &Params,
-        t: f64,
         x: &[f64; NX],
         cmd: &Commands,
-        (drift, wind_e): ([f64; 3], [f64; 2]),
+        env: &Surroundings,
     ) -> ([f64; NX], Loads) {
         let v = &self.vessel;
         let sh = &v.ship;
         let am = &v.added_mass;
         let (psi, u, vv, r) = (x[ix::PSI], x[ix::U], x[ix::V], x[ix::R]);
         let (sp, cp) = psi.sin_cos();
-        let (vc, dc) = self.current_at(&s.env, p, t);
-        let (sd, cd) = (dc - psi).sin_cos();
+        // The current's direction relative to the heading, dc − ψ.
+        let Current { speed: vc, sin: sc, cos: cc } = env.current;
+        let (sd, cd) = (sc * cp - cc * sp, cc * cp + sc * sp);
         let (uc, vcb) = (vc * cd, vc * sd);
         let (ur, vr) = (u - uc, vv - vcb);
+        let (drift, wind_e) = (env.drift, env.wind);
         let mut ld = Loads {
             drift,
             ..Default::default()
@@ -148,22 +159,28 @@ impl Plant {
         // take the same path as an uninterrupted run, bit for bit.)
         let x0 = s.x;
         let drift = self.drift(&s.env, tm, x0[2], p);
-        let w1 = self.wind_at(&s.env, p, tm);
+        let wind = self.wind_at(&s.env, p, tm);
         s.drift_step = drift;
-        let (k1, _) = self.deriv(s, p, t, &x0, cmd, (drift, w1));
+        let [c1, cm, ce] = self.currents(&s.env, p, [t, tm, te]);
+        let at = |current| Surroundings {
+            drift,
+            wind,
+            current,
+        };
+        let (k1, _) = self.deriv(s, p, &x0, cmd, &at(c1));
         let mut x = x0;
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k1[i];
         }
-        let (k2, _) = self.deriv(s, p, tm, &x, cmd, (drift, w1));
+        let (k2, _) = self.deriv(s, p, &x, cmd, &at(cm));
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k2[i];
         }
-        let (k3, _) = self.deriv(s, p, tm, &x, cmd, (drift, w1));
+        let (k3, _) = self.deriv(s, p, &x, cmd, &at(cm));
         for i in 0..NX {
             x[i] = x0[i] + h * k3[i];
         }
-        let (k4, _) = self.deriv(s, p, te, &x, cmd, (drift, w1));
+        let (k4, _) = self.deriv(s, p, &x, cmd, &at(ce));
         for i in 0..NX {
             s.x[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -198,6 +215,16 @@ impl Plant {
         s.last_fix = t;
     }
 
+    /// The surroundings at the state's time with the drift force `drift`:
+    /// the wind there (the mean wind when the gusts are off) and the current.
+    pub(super) fn surroundings(&self, s: &State, p: &Params, drift: [f64; 3]) -> Surroundings {
+        Surroundings {
+            drift,
+            wind: self.wind_at(&s.env, p, s.t),
+            current: self.current(&s.env, p, s.t),
+        }
+    }
+
     /// The state vector of the ship at rest at heading `psi` with the
     /// servos standing at `pitch`.
     pub(super) fn at_rest(s: &State, psi: f64, pitch: &Commands) -> [f64; NX] {
@@ -228,8 +255,8 @@ impl Plant {
         drift: [f64; 3],
     ) -> [f64; 3] {
         let x = Self::at_rest(s, psi, pitch);
-        let wind = self.wind_at(&s.env, p, s.t);
-        let (dx, _) = self.deriv(s, p, s.t, &x, pitch, (drift, wind));
+        let env = self.surroundings(s, p, drift);
+        let (dx, _) = self.deriv(s, p, &x, pitch, &env);
         let m = self.mass_matrix();
         let mut f = [0.0; 3];
         for (fi, row) in f.iter_mut().zip(m.iter()) {
@@ -253,16 +280,15 @@ impl Plant {
     /// surge, sway, yaw force; columns: u, v, r.
     pub fn damping_matrix(&self, s: &State, p: &Params, cmd: &Commands) -> [[f64; 3]; 3] {
         let m = self.mass_matrix();
-        let wind = self.wind_at(&s.env, p, s.t);
-        let env = ([0.0; 3], wind);
+        let env = self.surroundings(s, p, [0.0; 3]);
         let steps = [1e-3, 1e-3, 1e-5];
         let mut d = [[0.0; 3]; 3];
         for (j, h) in steps.iter().enumerate() {
             let (mut xp, mut xm) = (s.x, s.x);
             xp[ix::U + j] += h;
             xm[ix::U + j] -= h;
-            let (fp, _) = self.deriv(s, p, s.t, &xp, cmd, env);
-            let (fm, _) = self.deriv(s, p, s.t, &xm, cmd, env);
+            let (fp, _) = self.deriv(s, p, &xp, cmd, &env);
+            let (fm, _) = self.deriv(s, p, &xm, cmd, &env);
             for (i, row) in m.iter().enumerate() {
                 let dnu: f64 = (0..3)
                     .map(|k| row[k] * (fp[ix::U + k] - fm[ix::U + k]) / (2.0 * h))

@@ -70,8 +70,8 @@ impl Plant {
         pitch: &Commands,
     ) -> [f64; UNITS] {
         let x = Self::at_rest(s, psi, pitch);
-        let wind = self.wind_at(&s.env, p, s.t);
-        self.deriv(s, p, s.t, &x, pitch, ([0.0; 3], wind))
+        let env = self.surroundings(s, p, [0.0; 3]);
+        self.deriv(s, p, &x, pitch, &env)
             .1
             .unit_thrust
     }
