@@ -107,20 +107,53 @@ impl Grid {
         y
     }
 
-    /// [`interp_many`] of the tables `ys` on this grid at `x`.
+    /// Where `x` falls on the grid, for tables laid out in other ways than
+    /// one slice per quantity (a column of a matrix, say): a table's
+    /// [`interp`] value at `x` is [`Place::of`] its entries.
     #[inline]
-    pub fn interp_many<const N: usize>(&self, ys: [&[f64]; N], x: f64) -> [f64; N] {
+    pub fn place(&self, x: f64) -> Place {
         let xs = &self.xs;
         let n = xs.len();
         if x <= xs[0] {
-            return ys.map(|y| y[0]);
+            return Place::Held(0);
         }
         if x >= xs[n - 1] {
-            return ys.map(|y| y[n - 1]);
+            return Place::Held(n - 1);
         }
         let i = self.interval(x);
-        let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
-        ys.map(|y| y[i] + t * (y[i + 1] - y[i]))
+        Place::Between(i, (x - xs[i]) / (xs[i + 1] - xs[i]))
+    }
+
+    /// [`interp_many`] of the tables `ys` on this grid at `x`.
+    #[inline]
+    pub fn interp_many<const N: usize>(&self, ys: [&[f64]; N], x: f64) -> [f64; N] {
+        let at = self.place(x);
+        ys.map(|y| at.of(|i| y[i]))
+    }
+}
+
+/// Where a value falls on a [`Grid`]: held at an end (index 0 or n − 1), or
+/// between points i and i + 1 at fraction t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Place {
+    /// Outside the grid (or on its end): the end's value.
+    Held(usize),
+    /// Inside interval i, at fraction t of it.
+    Between(usize, f64),
+}
+
+impl Place {
+    /// The interpolated value of a table whose entry at grid point i is
+    /// `y(i)`: what [`interp`] gives, bit for bit.
+    #[inline]
+    pub fn of(self, y: impl Fn(usize) -> f64) -> f64 {
+        match self {
+            Place::Held(i) => y(i),
+            Place::Between(i, t) => {
+                let (a, b) = (y(i), y(i + 1));
+                a + t * (b - a)
+            }
+        }
     }
 }
 

@@ -95,16 +95,31 @@ pub(super) fn dot_interp2x3(
     std::array::from_fn(|q| portable::dot_interp2(a[q], b[q], f, y0, y1))
 }
 
-/// Σ (aₖ + f·bₖ)·yₖ by lanes (see [`dot_interp2x3`]).
-pub(super) fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
-    let n = a.len().min(b.len()).min(y.len());
-    let (a, b, y) = (&a[..n], &b[..n], &y[..n]);
+/// Σ (aᵗₖ + f·bᵗₖ)·y_{t mod 2, k} by lanes for T tables: the even tables
+/// against y0, the odd ones against y1 (the real and imaginary parts of the
+/// wave motions' a·H against the phasors' cosines and sines), each
+/// interpolated at fraction f between two directions, in one pass.
+pub(super) fn dot_interp_alternating<const T: usize>(
+    a: [&[f64]; T],
+    b: [&[f64]; T],
+    f: f64,
+    y0: &[f64],
+    y1: &[f64],
+) -> [f64; T] {
+    let n = a
+        .iter()
+        .chain(&b)
+        .map(|v| v.len())
+        .fold(y0.len().min(y1.len()), usize::min);
+    let a = a.map(|v| &v[..n]);
+    let b = b.map(|v| &v[..n]);
+    let (y0, y1) = (&y0[..n], &y1[..n]);
     #[cfg(target_arch = "x86_64")]
     if have_avx() {
         // SAFETY: as in `rotate`.
-        return unsafe { avx::dot_interp(a, b, f, y) };
+        return unsafe { avx::dot_interp_alternating(a, b, f, y0, y1) };
     }
-    portable::dot_interp(a, b, f, y)
+    portable::dot_interp_alternating(a, b, f, y0, y1)
 }
 
 /// The kernels in plain Rust; the slices have equal lengths.
@@ -127,12 +142,21 @@ mod portable {
         total(acc)
     }
 
-    pub(super) fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
-        let mut acc = [0.0f64; LANES];
-        for k in 0..a.len() {
-            acc[k % LANES] += (a[k] + f * b[k]) * y[k];
+    pub(super) fn dot_interp_alternating<const T: usize>(
+        a: [&[f64]; T],
+        b: [&[f64]; T],
+        f: f64,
+        y0: &[f64],
+        y1: &[f64],
+    ) -> [f64; T] {
+        let mut acc = [[0.0f64; LANES]; T];
+        for k in 0..y0.len() {
+            for (t, s) in acc.iter_mut().enumerate() {
+                let y = if t % 2 == 0 { y0[k] } else { y1[k] };
+                s[k % LANES] += (a[t][k] + f * b[t][k]) * y;
+            }
         }
-        total(acc)
+        acc.map(total)
     }
 
     pub(super) fn dot_interp2(a: &[f64], b: &[f64], f: f64, y0: &[f64], y1: &[f64]) -> [f64; 2] {
@@ -236,25 +260,42 @@ mod avx {
     }
 
     #[target_feature(enable = "avx")]
-    pub(super) unsafe fn dot_interp(a: &[f64], b: &[f64], f: f64, y: &[f64]) -> f64 {
-        let n = a.len();
+    pub(super) unsafe fn dot_interp_alternating<const T: usize>(
+        a: [&[f64]; T],
+        b: [&[f64]; T],
+        f: f64,
+        y0: &[f64],
+        y1: &[f64],
+    ) -> [f64; T] {
+        let n = y0.len();
         let full = n / LANES * LANES;
         let fv = _mm256_set1_pd(f);
-        let mut acc = _mm256_setzero_pd();
+        let mut s = [_mm256_setzero_pd(); T];
         let mut k = 0;
         while k < full {
-            let amp = _mm256_add_pd(
-                _mm256_loadu_pd(a.as_ptr().add(k)),
-                _mm256_mul_pd(fv, _mm256_loadu_pd(b.as_ptr().add(k))),
-            );
-            acc = _mm256_add_pd(acc, _mm256_mul_pd(amp, _mm256_loadu_pd(y.as_ptr().add(k))));
+            let y = [
+                _mm256_loadu_pd(y0.as_ptr().add(k)),
+                _mm256_loadu_pd(y1.as_ptr().add(k)),
+            ];
+            for t in 0..T {
+                let amp = _mm256_add_pd(
+                    _mm256_loadu_pd(a[t].as_ptr().add(k)),
+                    _mm256_mul_pd(fv, _mm256_loadu_pd(b[t].as_ptr().add(k))),
+                );
+                s[t] = _mm256_add_pd(s[t], _mm256_mul_pd(amp, y[t % 2]));
+            }
             k += LANES;
         }
-        let mut l = lanes(acc);
-        for k in full..n {
-            l[k - full] += (a[k] + f * b[k]) * y[k];
+        let mut out = [0.0; T];
+        for t in 0..T {
+            let mut l = lanes(s[t]);
+            let y = if t % 2 == 0 { y0 } else { y1 };
+            for k in full..n {
+                l[k - full] += (a[t][k] + f * b[t][k]) * y[k];
+            }
+            out[t] = total(l);
         }
-        total(l)
+        out
     }
 
     #[target_feature(enable = "avx")]
@@ -332,11 +373,22 @@ mod tests {
                         avx::dot(&a, &y0).to_bits(),
                         portable::dot(&a, &y0).to_bits()
                     );
-                    assert_eq!(
-                        avx::dot_interp(&a, &b, f, &y0).to_bits(),
-                        portable::dot_interp(&a, &b, f, &y0).to_bits()
-                    );
                     let (a2, b2, a3, b3) = (data(n, 5), data(n, 6), data(n, 7), data(n, 8));
+                    let (ts, us) = ([&a[..], &a2, &a3], [&b[..], &b2, &b3]);
+                    assert_eq!(
+                        avx::dot_interp_alternating(ts, us, f, &y0, &y1).map(f64::to_bits),
+                        portable::dot_interp_alternating(ts, us, f, &y0, &y1).map(f64::to_bits),
+                        "n = {n}"
+                    );
+                    // Table by table: the even ones against y0, the odd ones against y1.
+                    let single = |t: usize, y: &[f64]| {
+                        portable::dot_interp_alternating([ts[t]], [us[t]], f, y, y)[0]
+                    };
+                    assert_eq!(
+                        portable::dot_interp_alternating(ts, us, f, &y0, &y1).map(f64::to_bits),
+                        [single(0, &y0), single(1, &y1), single(2, &y0)].map(f64::to_bits),
+                        "n = {n}"
+                    );
                     let three = avx::dot_interp2x3([&a, &a2, &a3], [&b, &b2, &b3], f, &y0, &y1);
                     let one_by_one = [
                         portable::dot_interp2(&a, &b, f, &y0, &y1),
@@ -380,7 +432,10 @@ mod tests {
         assert_eq!(dot(&x, &ones), 7.0);
         let running: f64 = x.iter().sum();
         assert_ne!(running, 7.0, "a running sum loses the ones next to 1e16");
-        assert_eq!(dot_interp(&x, &ones, 0.0, &ones), 7.0);
+        assert_eq!(
+            dot_interp_alternating([&x, &ones], [&ones; 2], 0.0, &ones, &x),
+            [7.0; 2]
+        );
         let three = dot_interp2x3([&x; 3], [&ones; 3], 0.0, &ones, &x);
         assert_eq!(three, [[7.0, dot(&x, &x)]; 3]);
     }

@@ -11,7 +11,7 @@
 //! equations of motion, RK4, the acoustic fixes, the linearised and static
 //! views); this file holds the plant, its state, the step and the outputs.
 
-use crate::data::{column, interp, Kind, Vessel};
+use crate::data::{interp, Kind, Vessel};
 use crate::weather::*;
 use dp_math::wrap;
 use rand::{Rng, SeedableRng};
@@ -133,6 +133,7 @@ pub struct Plant {
     pub params: Params,
     minv: [[f64; 3]; 3],
     mu_grid: Vec<f64>,
+    encounter_tabs: EncounterTables,
     acoustic_every: u64,
     cur: CoefTables,
     strips: Strips,
@@ -286,6 +287,7 @@ impl Plant {
             vessel.propulsion.thrust_fraction.clone(),
         );
         let mu_grid = vessel.motion_rao.mu_deg.clone();
+        let encounter_tabs = EncounterTables::new(&vessel, &mu_grid);
         let group = |prefix: &str| -> Vec<usize> {
             (0..vessel.propulsor.len())
                 .filter(|&i| vessel.propulsor[i].name.starts_with(prefix))
@@ -297,6 +299,7 @@ impl Plant {
             acoustic_every: ratio.round() as u64,
             minv,
             mu_grid,
+            encounter_tabs,
             cur,
             strips,
             wind_tab,

@@ -75,7 +75,11 @@ impl Plant {
         let (psi, u, vv, r) = (x[ix::PSI], x[ix::U], x[ix::V], x[ix::R]);
         let (sp, cp) = psi.sin_cos();
         // The current's direction relative to the heading, dc − ψ.
-        let Current { speed: vc, sin: sc, cos: cc } = env.current;
+        let Current {
+            speed: vc,
+            sin: sc,
+            cos: cc,
+        } = env.current;
         let (sd, cd) = (sc * cp - cc * sp, cc * cp + sc * sp);
         let (uc, vcb) = (vc * cd, vc * sd);
         let (ur, vr) = (u - uc, vv - vcb);

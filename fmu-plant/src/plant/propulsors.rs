@@ -71,9 +71,7 @@ impl Plant {
     ) -> [f64; UNITS] {
         let x = Self::at_rest(s, psi, pitch);
         let env = self.surroundings(s, p, [0.0; 3]);
-        self.deriv(s, p, &x, pitch, &env)
-            .1
-            .unit_thrust
+        self.deriv(s, p, &x, pitch, &env).1.unit_thrust
     }
 }
 

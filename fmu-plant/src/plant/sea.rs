@@ -3,8 +3,36 @@
 //! midpoint, the wave-frequency motions and the slowly varying drift
 //! (Newman's approximation).
 
-use super::lanes::{dot, dot_interp, dot_interp2x3, rotate, rotate_dot};
+use super::lanes::{dot, dot_interp2x3, dot_interp_alternating, rotate, rotate_dot};
 use super::*;
+
+/// The vessel's tables as the encounter frequencies are looked up in them:
+/// the grids of the RAO and drift tables' frequencies, and the drift
+/// coefficients interpolated in direction onto the RAO tables' directions
+/// (`drift_on_mu[q][j][i]`: quantity q, RAO direction j, drift frequency i;
+/// the same for every wave component, so made once).
+pub(super) struct EncounterTables {
+    pub(super) rao_omega: dp_math::Grid,
+    pub(super) drift_omega: dp_math::Grid,
+    pub(super) drift_on_mu: [Vec<Vec<f64>>; 3],
+}
+
+impl EncounterTables {
+    pub(super) fn new(v: &Vessel, mu_grid: &[f64]) -> EncounterTables {
+        let d = &v.drift;
+        let on_mu = |tab: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+            mu_grid
+                .iter()
+                .map(|mu| tab.iter().map(|row| interp(&d.mu_deg, row, *mu)).collect())
+                .collect()
+        };
+        EncounterTables {
+            rao_omega: dp_math::Grid::new(&v.motion_rao.omega),
+            drift_omega: dp_math::Grid::new(&d.omega),
+            drift_on_mu: [on_mu(&d.surge), on_mu(&d.sway), on_mu(&d.yaw)],
+        }
+    }
+}
 
 /// One wave component with its tables on the direction grid.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -246,12 +274,15 @@ impl Plant {
     pub(super) fn encounter(&self, sea: &mut Sea, vc: f64, dir_c: f64, dir_w: f64) {
         let r = &self.vessel.motion_rao;
         let d = &self.vessel.drift;
+        let tabs = &self.encounter_tabs;
         let nmu = self.mu_grid.len();
         let mut mean = vec![[0.0f64; 3]; nmu];
         for c in sea.comps.iter_mut() {
             // The ship moves through the water at −V_c: ω_e = ω + k V_c cos(ψ_wa − ψ_c).
             c.we = c.w + c.k * vc * (dir_w - dir_c).cos();
             let we = c.we.max(1e-3);
+            // The frequency's place on each table's grid, once per component.
+            let at = tabs.rao_omega.place(we);
             c.rao = (0..nmu)
                 .map(|j| {
                     let mut o = [0.0; 6];
@@ -261,31 +292,27 @@ impl Plant {
                         (&r.yaw_amp, &r.yaw_phase_deg),
                     ];
                     for (q, (amp, ph)) in tabs.iter().enumerate() {
-                        let am = interp(&r.omega, &column(amp, j), we);
-                        let pr = interp(&r.omega, &column(ph, j), we).to_radians();
+                        let am = at.of(|i| amp[i][j]);
+                        let pr = at.of(|i| ph[i][j]).to_radians();
                         o[2 * q] = am * pr.cos();
                         o[2 * q + 1] = am * pr.sin();
                     }
                     o
                 })
                 .collect();
-            let coef: Vec<[f64; 3]> = self
-                .mu_grid
-                .iter()
-                .map(|mu| {
-                    let mut o = [0.0; 3];
-                    for (q, tab) in [&d.surge, &d.sway, &d.yaw].iter().enumerate() {
-                        // Interpolate the drift table in direction onto the RAO grid, then in frequency.
-                        let col: Vec<f64> =
-                            tab.iter().map(|row| interp(&d.mu_deg, row, *mu)).collect();
-                        let wmin = d.omega[0];
-                        o[q] = if we < wmin {
+            let at = tabs.drift_omega.place(we);
+            let wmin = d.omega[0];
+            let coef: Vec<[f64; 3]> = (0..nmu)
+                .map(|j| {
+                    std::array::from_fn(|q| {
+                        // The drift table in direction on the RAO grid, then in frequency.
+                        let col = &tabs.drift_on_mu[q][j];
+                        if we < wmin {
                             col[0] * (we / wmin).powi(4)
                         } else {
-                            interp(&d.omega, &col, we)
-                        };
-                    }
-                    o
+                            at.of(|i| col[i])
+                        }
+                    })
                 })
                 .collect();
             for (j, d) in coef.iter().enumerate() {
@@ -472,11 +499,10 @@ impl Plant {
         let d = self.dir_index(p, psi);
         let f = d.f;
         let (mut out, zeta) = self.over_components(e, p, t, &d, |sl, w| {
-            // Re{a H e^{i(ωt+ε)}} summed, a H interpolated in direction.
-            let motion = |q: usize| {
-                dot_interp(&sl.rao0[2 * q], &sl.drao[2 * q], f, &w.re)
-                    - dot_interp(&sl.rao0[2 * q + 1], &sl.drao[2 * q + 1], f, &w.im)
-            };
+            // Re{a H e^{i(ωt+ε)}} summed, a H interpolated in direction:
+            // Σ Re(aH)·cos − Σ Im(aH)·sin per motion, in one pass.
+            let s = dot_interp_alternating(slices(&sl.rao0), slices(&sl.drao), f, &w.re, &w.im);
+            let motion = |q: usize| s[2 * q] - s[2 * q + 1];
             ([motion(0), motion(1), motion(2)], dot(&sl.a, &w.re))
         });
         out[1] *= d.sign;
@@ -682,10 +708,12 @@ fn gust_sum(e: &Environment, p: &Params, g: &Phasors) -> [f64; 2] {
 /// Newman's envelope sums Σ aᵢ√|D_q,i| e^{iθᵢ} (surge, sway, yaw; re, im),
 /// the amplitudes interpolated at fraction `f` of the slice's interval.
 fn drift_sums(sl: &DirSlice, w: &Phasors, f: f64) -> [[f64; 2]; 3] {
-    fn t(v: &[Vec<f64>; 3]) -> [&[f64]; 3] {
-        [&v[0], &v[1], &v[2]]
-    }
-    dot_interp2x3(t(&sl.amp0), t(&sl.damp), f, &w.re, &w.im)
+    dot_interp2x3(slices(&sl.amp0), slices(&sl.damp), f, &w.re, &w.im)
+}
+
+/// The tables of a slice as slices.
+fn slices<const N: usize>(v: &[Vec<f64>; N]) -> [&[f64]; N] {
+    std::array::from_fn(|i| &v[i][..])
 }
 
 /// The slowly varying drift force from the envelope sums `z`:
