@@ -27,9 +27,11 @@ impl CoefTables {
     }
 
     /// The three coefficients at `deg`.
+    #[inline]
     pub(super) fn at(&self, deg: f64) -> [f64; 3] {
+        let at = self.angle.place(deg);
         let [x, y, n] = &self.c;
-        self.angle.interp_many([x, y, n], deg)
+        [at.of(|i| x[i]), at.of(|i| y[i]), at.of(|i| n[i])]
     }
 }
 
