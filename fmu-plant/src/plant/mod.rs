@@ -145,6 +145,9 @@ pub struct Plant {
     /// propeller–stern-thruster interaction X_prop(…, T_s).
     props: Vec<usize>,
     stern: Vec<usize>,
+    /// The noise generator seeded with the plant's seed, copied for each
+    /// draw ([`Plant::noise`]) instead of seeded anew.
+    noise_seeded: ChaCha8Rng,
 }
 
 /// M = M_RB + M_A of a vessel (surge, sway, yaw).
@@ -161,10 +164,26 @@ fn mass_matrix(v: &Vessel) -> [[f64; 3]; 3] {
 /// A standard normal number that depends only on (seed, channel, index):
 /// counter-based, so noise does not depend on the step pattern.
 pub fn noise(seed: u64, channel: u64, index: u64) -> f64 {
-    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    noise_of(ChaCha8Rng::seed_from_u64(seed), channel, index)
+}
+
+/// [`noise`] from a generator seeded with the seed (and not yet used).
+fn noise_of(mut r: ChaCha8Rng, channel: u64, index: u64) -> f64 {
     r.set_stream(channel);
     r.set_word_pos(index as u128 * 64);
     r.sample(StandardNormal)
+}
+
+impl Plant {
+    /// [`noise`] of `p`'s seed: the plant's seeded generator copied when
+    /// the seed is the plant's (the same numbers).
+    fn noise(&self, p: &Params, channel: u64, index: u64) -> f64 {
+        if p.seed == self.params.seed {
+            noise_of(self.noise_seeded.clone(), channel, index)
+        } else {
+            noise(p.seed, channel, index)
+        }
+    }
 }
 
 impl State {
@@ -294,6 +313,7 @@ impl Plant {
                 .collect()
         };
         Ok(Plant {
+            noise_seeded: ChaCha8Rng::seed_from_u64(p.seed),
             props: group("prop_"),
             stern: group("stern_"),
             acoustic_every: ratio.round() as u64,
@@ -484,11 +504,11 @@ impl Plant {
         o.power_total = o.power.iter().sum();
         let k = s.k;
         let wind_rel = relative_wind(ld.air_vel);
-        o.sensor_heading = wrap(heading + p.gyro_noise * noise(p.seed, stream::GYRO, k));
+        o.sensor_heading = wrap(heading + p.gyro_noise * self.noise(p, stream::GYRO, k));
         o.sensor_wind_speed =
-            (wind_rel[0] + p.wind_speed_noise * noise(p.seed, stream::WIND_SPEED, k)).max(0.0);
+            (wind_rel[0] + p.wind_speed_noise * self.noise(p, stream::WIND_SPEED, k)).max(0.0);
         o.sensor_wind_dir =
-            wrap(wind_rel[1] + p.wind_dir_noise * noise(p.seed, stream::WIND_DIR, k));
+            wrap(wind_rel[1] + p.wind_dir_noise * self.noise(p, stream::WIND_DIR, k));
         o
     }
 }

@@ -213,8 +213,8 @@ impl Plant {
         let (sp, cp) = psi.sin_cos();
         let idx = (s.k / self.acoustic_every) * 2;
         s.held_pos = [
-            cp * n + sp * e + p.acoustic_noise * noise(p.seed, stream::ACOUSTIC, idx),
-            -sp * n + cp * e + p.acoustic_noise * noise(p.seed, stream::ACOUSTIC, idx + 1),
+            cp * n + sp * e + p.acoustic_noise * self.noise(p, stream::ACOUSTIC, idx),
+            -sp * n + cp * e + p.acoustic_noise * self.noise(p, stream::ACOUSTIC, idx + 1),
         ];
         s.last_fix = t;
     }
