@@ -355,9 +355,56 @@ fn publish(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), Call
     publish_if(sys, cache, slave, |_| true)
 }
 
+/// Which of several periodic things (slaves stepping every r ticks, the
+/// sampling) are due at the current tick, kept by countdown: thing i is
+/// due at the ticks m ≡ 0 mod r_i, the first [`Countdown::tick`] being
+/// tick 0.
+struct Countdown {
+    ratios: Vec<u64>,
+    /// Ticks left until each is due again, as of the current tick.
+    until: Vec<u64>,
+    due: Vec<bool>,
+}
+
+impl Countdown {
+    fn new(ratios: impl Iterator<Item = u64>) -> Countdown {
+        let ratios: Vec<u64> = ratios.map(|r| r.max(1)).collect();
+        let n = ratios.len();
+        Countdown {
+            ratios,
+            until: vec![0; n],
+            due: vec![false; n],
+        }
+    }
+
+    /// Move to the next tick.
+    fn tick(&mut self) {
+        for ((due, until), r) in self.due.iter_mut().zip(&mut self.until).zip(&self.ratios) {
+            *due = *until == 0;
+            *until = if *due { r - 1 } else { *until - 1 };
+        }
+    }
+
+    /// Whether thing i is due at the current tick.
+    fn due(&self, i: usize) -> bool {
+        self.due[i]
+    }
+
+    /// Ticks from the current one to thing i's next due tick (0: now).
+    fn wait(&self, i: usize) -> u64 {
+        if self.due[i] {
+            0
+        } else {
+            self.until[i] + 1
+        }
+    }
+}
+
 /// Whether a value published at tick `m` by a slave stepping every
 /// `r_from` ticks is read before its next publication: its consumer,
-/// stepping every `r_to`, is due at some tick in [m, m + r_from).
+/// stepping every `r_to`, is due at some tick in [m, m + r_from). The
+/// rule the run loop keeps with [`Countdown::wait`] (tested against this).
+#[cfg(test)]
 fn read_before_next(m: u64, r_from: u64, r_to: u64) -> bool {
     m.div_ceil(r_to) * r_to < m + r_from
 }
@@ -467,10 +514,9 @@ fn run_inner(
         Method::GaussSeidel(o) => o.clone(),
     };
     // Per slave, whether it steps at this tick (m a multiple of its ratio),
-    // kept by countdown rather than a division per slave and tick.
-    let mut due = vec![true; n];
-    let mut until: Vec<u64> = vec![0; n];
-    let mut until_sample = 0u64;
+    // and whether this tick is sampled: kept by countdown rather than a
+    // division per slave and tick. Entry n is the sampling interval.
+    let mut clock = Countdown::new(st.ratios.iter().copied().chain([interval]));
     // The time of this tick and of the next (the end of a one-tick step),
     // each computed once.
     let mut t_next = st.time(0);
@@ -484,33 +530,24 @@ fn run_inner(
                 st.time(m + st.ratios[i])
             }
         };
-        for i in 0..n {
-            due[i] = until[i] == 0;
-            until[i] = if due[i] {
-                st.ratios[i].max(1) - 1
-            } else {
-                until[i] - 1
-            };
-        }
-        let sample = until_sample == 0;
-        until_sample = if sample {
-            interval - 1
-        } else {
-            until_sample - 1
-        };
+        clock.tick();
+        let due = |i: usize| clock.due(i);
+        let sample = clock.due(n);
         if m > 0 && matches!(st.method, Method::Jacobi) {
             // Only what a consumer reads before the next publication: a
             // plant stepping every tick is read by a controller stepping
             // every fifth at that fifth tick only.
+            // (Its consumer waits fewer ticks for its next step than the
+            // producer's ratio: read_before_next, without a division.)
             for i in 0..n {
-                if due[i] {
-                    let r = &st.ratios;
-                    publish_if(sys, &mut cache, i, |c| read_before_next(m, r[i], r[c.to]))?;
+                if due(i) {
+                    let r = st.ratios[i];
+                    publish_if(sys, &mut cache, i, |c| clock.wait(c.to) < r)?;
                 }
             }
         }
         if sample || m == st.ticks {
-            sampler.read(sys, |i| due[i])?;
+            sampler.read(sys, due)?;
             for (o, v) in observers.iter_mut().zip(&sampler.views) {
                 o.sample(m, t, v).map_err(RunError::Observer)?;
             }
@@ -537,12 +574,12 @@ fn run_inner(
         match &st.method {
             Method::Jacobi => {
                 for &i in &order {
-                    if due[i] {
+                    if due(i) {
                         feed(sys, &mut cache, i)?;
                     }
                 }
                 for &i in &order {
-                    if due[i] {
+                    if due(i) {
                         let h = end(i) - t;
                         step(sys, i, t, h, &mut outcome)?;
                     }
@@ -550,7 +587,7 @@ fn run_inner(
             }
             Method::GaussSeidel(_) => {
                 for &i in &order {
-                    if due[i] {
+                    if due(i) {
                         feed(sys, &mut cache, i)?;
                         let h = end(i) - t;
                         step(sys, i, t, h, &mut outcome)?;
@@ -1029,6 +1066,31 @@ mod tests {
         );
         let na: Vec<f64> = rec.0.iter().map(|r| r.2[1]).collect();
         assert_eq!(na, (0..=10).map(|k| k as f64).collect::<Vec<_>>());
+    }
+
+    /// The countdown is the division rule: due at multiples of the ratio,
+    /// and a consumer's wait below the producer's ratio exactly when
+    /// [`read_before_next`] says the value is read before the next
+    /// publication.
+    #[test]
+    fn the_countdown_keeps_the_division_rule() {
+        let ratios: Vec<u64> = (1..8).collect();
+        let mut c = Countdown::new(ratios.iter().copied());
+        for m in 0..120u64 {
+            c.tick();
+            for (i, &r_to) in ratios.iter().enumerate() {
+                assert_eq!(c.due(i), m % r_to == 0, "{m} {r_to}");
+                for &r_from in &ratios {
+                    if m % r_from == 0 {
+                        assert_eq!(
+                            c.wait(i) < r_from,
+                            read_before_next(m, r_from, r_to),
+                            "{m} {r_from} {r_to}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// The publication rule against brute force: a value published at m is
