@@ -218,7 +218,9 @@ fn oscillators(ticks: u64, trivial: bool) -> f64 {
         ticks as f64 * 0.01,
         ticks as f64 * 0.01
     );
-    timed(3, || {
+    // The fastest of five: the per-step figures are differences of two
+    // run lengths, and the machine's noise only ever adds.
+    timed_how(5, true, || {
         dp_tests::run_toml(&toml);
     }) / (2 * ticks) as f64
 }

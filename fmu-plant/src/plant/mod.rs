@@ -459,7 +459,8 @@ impl Plant {
         let x = &s.x;
         // The drift force of the step that ended here (what moved the ship).
         let env = self.surroundings(s, p, s.drift_step);
-        let (_, ld) = self.deriv(s, p, x, &[0.0; UNITS], &env);
+        let mut ld = motion::Loads::default();
+        self.deriv(s, p, x, &[0.0; UNITS], &env, &mut ld);
         let (wf, zeta) = self.wave_frequency(&s.env, p, t, x[ix::PSI]);
         let (sp, cp) = x[ix::PSI].sin_cos();
         let north = x[ix::NORTH] + cp * wf[0] - sp * wf[1];

@@ -68,7 +68,8 @@ impl Plant {
         x: &[f64; NX],
         cmd: &Commands,
         env: &Surroundings,
-    ) -> ([f64; NX], Loads) {
+        ld: &mut Loads,
+    ) -> [f64; NX] {
         let v = &self.vessel;
         let sh = &v.ship;
         let am = &v.added_mass;
@@ -83,11 +84,8 @@ impl Plant {
         let (sd, cd) = (sc * cp - cc * sp, cc * cp + sc * sp);
         let (uc, vcb) = (vc * cd, vc * sd);
         let (ur, vr) = (u - uc, vv - vcb);
-        let (drift, wind_e) = (env.drift, env.wind);
-        let mut ld = Loads {
-            drift,
-            ..Default::default()
-        };
+        let wind_e = env.wind;
+        ld.drift = env.drift;
 
         // Hydrodynamic current loads (current.rs).
         ld.current = self.current_loads(ur, vr, r);
@@ -138,7 +136,7 @@ impl Plant {
         dx[ix::NORTH] = u * cp - vv * sp;
         dx[ix::EAST] = u * sp + vv * cp;
         dx[ix::PSI] = r;
-        (dx, ld)
+        dx
     }
 
     /// One RK4 step of length h from s.t. The environment of the stages:
@@ -171,20 +169,22 @@ impl Plant {
             wind,
             current,
         };
-        let (k1, _) = self.deriv(s, p, &x0, cmd, &at(c1));
+        // The stages' loads are not kept: one scratch for all four.
+        let mut ld = Loads::default();
+        let k1 = self.deriv(s, p, &x0, cmd, &at(c1), &mut ld);
         let mut x = x0;
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k1[i];
         }
-        let (k2, _) = self.deriv(s, p, &x, cmd, &at(cm));
+        let k2 = self.deriv(s, p, &x, cmd, &at(cm), &mut ld);
         for i in 0..NX {
             x[i] = x0[i] + 0.5 * h * k2[i];
         }
-        let (k3, _) = self.deriv(s, p, &x, cmd, &at(cm));
+        let k3 = self.deriv(s, p, &x, cmd, &at(cm), &mut ld);
         for i in 0..NX {
             x[i] = x0[i] + h * k3[i];
         }
-        let (k4, _) = self.deriv(s, p, &x, cmd, &at(ce));
+        let k4 = self.deriv(s, p, &x, cmd, &at(ce), &mut ld);
         for i in 0..NX {
             s.x[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -260,7 +260,7 @@ impl Plant {
     ) -> [f64; 3] {
         let x = Self::at_rest(s, psi, pitch);
         let env = self.surroundings(s, p, drift);
-        let (dx, _) = self.deriv(s, p, &x, pitch, &env);
+        let dx = self.deriv(s, p, &x, pitch, &env, &mut Loads::default());
         let m = self.mass_matrix();
         let mut f = [0.0; 3];
         for (fi, row) in f.iter_mut().zip(m.iter()) {
@@ -291,8 +291,8 @@ impl Plant {
             let (mut xp, mut xm) = (s.x, s.x);
             xp[ix::U + j] += h;
             xm[ix::U + j] -= h;
-            let (fp, _) = self.deriv(s, p, &xp, cmd, &env);
-            let (fm, _) = self.deriv(s, p, &xm, cmd, &env);
+            let fp = self.deriv(s, p, &xp, cmd, &env, &mut Loads::default());
+            let fm = self.deriv(s, p, &xm, cmd, &env, &mut Loads::default());
             for (i, row) in m.iter().enumerate() {
                 let dnu: f64 = (0..3)
                     .map(|k| row[k] * (fp[ix::U + k] - fm[ix::U + k]) / (2.0 * h))

@@ -71,7 +71,9 @@ impl Plant {
     ) -> [f64; UNITS] {
         let x = Self::at_rest(s, psi, pitch);
         let env = self.surroundings(s, p, [0.0; 3]);
-        self.deriv(s, p, &x, pitch, &env).1.unit_thrust
+        let mut ld = super::motion::Loads::default();
+        self.deriv(s, p, &x, pitch, &env, &mut ld);
+        ld.unit_thrust
     }
 }
 
