@@ -19,12 +19,31 @@ pub struct Allocation {
     pub heading_priority: bool,
 }
 
-fn group_stats(units: &[Unit], avail: &[bool; UNITS], g: Group) -> (Vec<usize>, f64, f64, f64) {
-    let idx: Vec<usize> = (0..UNITS)
-        .filter(|i| units[*i].group == g && avail[*i])
-        .collect();
+/// The available units of a group (indices, in order), without a heap
+/// allocation per sample.
+struct Members {
+    idx: [usize; UNITS],
+    n: usize,
+}
+
+impl Members {
+    fn as_slice(&self) -> &[usize] {
+        &self.idx[..self.n]
+    }
+}
+
+fn group_stats(units: &[Unit], avail: &[bool; UNITS], g: Group) -> (Members, f64, f64, f64) {
+    let mut m = Members {
+        idx: [0; UNITS],
+        n: 0,
+    };
+    for i in (0..UNITS).filter(|i| units[*i].group == g && avail[*i]) {
+        m.idx[m.n] = i;
+        m.n += 1;
+    }
+    let idx = m.as_slice();
     if idx.is_empty() {
-        return (idx, 0.0, 0.0, 0.0);
+        return (m, 0.0, 0.0, 0.0);
     }
     let n = idx.len() as f64;
     let xbar = idx.iter().map(|i| units[*i].x).sum::<f64>() / n;
@@ -37,7 +56,7 @@ fn group_stats(units: &[Unit], avail: &[bool; UNITS], g: Group) -> (Vec<usize>, 
         .iter()
         .map(|i| units[*i].max_thrust * units[*i].reverse_ratio)
         .fold(f64::INFINITY, f64::min);
-    (idx, xbar, fwd, rev)
+    (m, xbar, fwd, rev)
 }
 
 /// Allocate (X, Y, N) demands to the seven units.
@@ -49,18 +68,20 @@ pub fn allocate(
 ) -> Allocation {
     let mut out = Allocation::default();
     // Propellers: even split, clipped.
-    let (pi, _, pf, pr) = group_stats(units, avail, Group::Main);
+    let (pm, _, pf, pr) = group_stats(units, avail, Group::Main);
+    let pi = pm.as_slice();
     let fx = demand[0].clamp(-pr, pf);
     out.saturated[0] = fx != demand[0];
     let mut prop_moment = 0.0;
-    for &i in &pi {
+    for &i in pi {
         let t = fx / pi.len() as f64;
         out.thrust[i] = t;
         prop_moment += -units[i].y * t;
     }
     // Bow and stern: F_b + F_s = Y, x_b F_b + x_s F_s = N − (propeller moment).
-    let (bi, xb, bf, br) = group_stats(units, avail, Group::Bow);
-    let (si, xs, sf, sr) = group_stats(units, avail, Group::Stern);
+    let (bm, xb, bf, br) = group_stats(units, avail, Group::Bow);
+    let (sm, xs, sf, sr) = group_stats(units, avail, Group::Stern);
+    let (bi, si) = (bm.as_slice(), sm.as_slice());
     let y = demand[1];
     let n = demand[2] - prop_moment;
     // With one tunnel group lost, the other gives either the lateral force
@@ -113,10 +134,10 @@ pub fn allocate(
     } else {
         (fb.clamp(-br, bf), fs.clamp(-sr, sf))
     };
-    for &i in &bi {
+    for &i in bi {
         out.thrust[i] = fb / bi.len() as f64;
     }
-    for &i in &si {
+    for &i in si {
         out.thrust[i] = fs / si.len() as f64;
     }
     for (i, u) in units.iter().enumerate() {

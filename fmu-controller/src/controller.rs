@@ -12,22 +12,20 @@ use serde::{Deserialize, Serialize};
 /// The units as the allocation sees them: rated thrust reduced by the
 /// group's loss allowance (a thrust t then needs the pitch that gives
 /// t / (1 − loss) nominally).
-fn effective_units(units: &[crate::data::Unit], loss: [f64; 3]) -> Vec<crate::data::Unit> {
+fn effective_units(units: &[crate::data::Unit], loss: [f64; 3]) -> [crate::data::Unit; UNITS] {
     use crate::data::Group;
-    units
-        .iter()
-        .map(|u| {
-            let l = match u.group {
-                Group::Main => loss[0],
-                Group::Bow => loss[1],
-                Group::Stern => loss[2],
-            };
-            crate::data::Unit {
-                max_thrust: u.max_thrust * (1.0 - l),
-                ..u.clone()
-            }
-        })
-        .collect()
+    std::array::from_fn(|i| {
+        let u = &units[i];
+        let l = match u.group {
+            Group::Main => loss[0],
+            Group::Bow => loss[1],
+            Group::Stern => loss[2],
+        };
+        crate::data::Unit {
+            max_thrust: u.max_thrust * (1.0 - l),
+            ..u.clone()
+        }
+    })
 }
 
 /// Tuning of one position channel with zones A, B, C.
@@ -190,6 +188,8 @@ pub struct Controller {
     pos_filter: ZFilter,
     head_filter: ZFilter,
     wind_filter: ZFilter,
+    /// The filter of `filter_bypass` (made once, not per sample).
+    identity: ZFilter,
 }
 
 pub use dp_math::wrap;
@@ -201,6 +201,7 @@ impl Controller {
             pos_filter: data.filter("position"),
             head_filter: data.filter("heading"),
             wind_filter: data.filter("wind"),
+            identity: ZFilter::identity(),
             data,
         }
     }
@@ -256,10 +257,9 @@ impl Controller {
         let t = p.period;
         let err = self.errors(p, i);
         let mut ef = [0.0; 3];
-        let identity = ZFilter::identity();
         for k in 0..3 {
             let f = if p.filter_bypass {
-                &identity
+                &self.identity
             } else if k < 2 {
                 &self.pos_filter
             } else {

@@ -61,8 +61,10 @@ pub enum Group {
 /// A propulsor as the controller knows it.
 #[derive(Clone, Debug, Deserialize)]
 pub struct Unit {
-    /// Unit name as the plant names it (prop_1, bow_2, ...).
-    pub name: String,
+    /// Unit name as the plant names it (prop_1, bow_2, ...): shared, so
+    /// that copying a unit (the allocation's loss-reduced units, made each
+    /// sample) copies no text.
+    pub name: std::sync::Arc<str>,
     /// The allocation group it belongs to (propellers, bow or stern tunnels).
     pub group: Group,
     /// Position x, m.
@@ -101,7 +103,7 @@ impl ControllerData {
         let f = path.display().to_string();
         let text = fmi2_export::read_data_file(path, "controller data")?;
         let d: ControllerData = toml::from_str(&text).map_err(|e| format!("{f}: {e}"))?;
-        let names: Vec<&str> = d.unit.iter().map(|u| u.name.as_str()).collect();
+        let names: Vec<&str> = d.unit.iter().map(|u| &*u.name).collect();
         if names != UNIT_NAMES {
             return Err(format!(
                 "{f}: [[unit]] names are {names:?}; expected {UNIT_NAMES:?} in that order (the units this FMU was built with: its model description has their variables)"

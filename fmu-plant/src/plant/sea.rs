@@ -555,7 +555,9 @@ impl Plant {
         })
     }
 
-    /// Make sure the cache holds the direction slice for grid interval j.
+    /// Make sure the cache holds the direction slice for grid interval j
+    /// (refilled in place when the ship turns into another interval: no
+    /// allocation once made).
     fn ensure_slice(&self, e: &Environment, j: usize) {
         let mut c = e.cache.borrow_mut();
         if c.slice.as_ref().is_some_and(|d| d.j == j) {
@@ -563,20 +565,28 @@ impl Plant {
         }
         let j1 = (j + 1).min(self.mu_grid.len() - 1);
         let comps = &e.sea.comps;
-        let rao = |f: &dyn Fn(&WaveComp, usize) -> f64| -> [Vec<f64>; 6] {
-            std::array::from_fn(|q| comps.iter().map(|w| f(w, q)).collect())
-        };
-        let amp = |f: &dyn Fn(&WaveComp, usize) -> f64| -> [Vec<f64>; 3] {
-            std::array::from_fn(|q| comps.iter().map(|w| f(w, q)).collect())
-        };
-        c.slice = Some(DirSlice {
+        let sl = c.slice.get_or_insert_with(|| DirSlice {
             j,
-            a: comps.iter().map(|w| w.a).collect(),
-            rao0: rao(&|w, q| w.a * w.rao[j][q]),
-            drao: rao(&|w, q| w.a * (w.rao[j1][q] - w.rao[j][q])),
-            amp0: amp(&|w, q| w.drift_amp[j][q]),
-            damp: amp(&|w, q| w.drift_amp[j1][q] - w.drift_amp[j][q]),
+            a: vec![],
+            rao0: Default::default(),
+            drao: Default::default(),
+            amp0: Default::default(),
+            damp: Default::default(),
         });
+        sl.j = j;
+        let fill = |v: &mut Vec<f64>, f: &dyn Fn(&WaveComp) -> f64| {
+            v.clear();
+            v.extend(comps.iter().map(f));
+        };
+        fill(&mut sl.a, &|w| w.a);
+        for q in 0..6 {
+            fill(&mut sl.rao0[q], &|w| w.a * w.rao[j][q]);
+            fill(&mut sl.drao[q], &|w| w.a * (w.rao[j1][q] - w.rao[j][q]));
+        }
+        for q in 0..3 {
+            fill(&mut sl.amp0[q], &|w| w.drift_amp[j][q]);
+            fill(&mut sl.damp[q], &|w| w.drift_amp[j1][q] - w.drift_amp[j][q]);
+        }
     }
 
     /// Slowly varying drift (Newman's approximation, O(N) envelope form):
