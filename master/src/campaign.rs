@@ -52,8 +52,9 @@ pub struct Case {
     pub fingerprint: BTreeMap<String, String>,
 }
 
-/// SHA-256 of a file (of a folder: of its files' names and contents, in
-/// name order), as hex.
+/// SHA-256 of a file, as hex: what `sha256sum` prints for it. Of a folder
+/// (an unpacked FMU): of its files' relative names and contents, in name
+/// order.
 pub fn file_digest(path: &Path) -> Result<String, String> {
     use sha2::{Digest, Sha256};
     fn feed(h: &mut Sha256, p: &Path, rel: &Path) -> Result<(), String> {
@@ -76,7 +77,14 @@ pub fn file_digest(path: &Path) -> Result<String, String> {
         Ok(())
     }
     let mut h = Sha256::new();
-    feed(&mut h, path, Path::new(""))?;
+    if std::fs::metadata(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .is_dir()
+    {
+        feed(&mut h, path, Path::new(""))?;
+    } else {
+        crate::util::sha256_file(&mut h, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     Ok(crate::util::hex(&h.finalize()))
 }
 

@@ -125,7 +125,12 @@ pub fn provenance(b: &crate::scenario::Built) -> Provenance {
                     .to_string(),
                 model_identifier: f.md.model_identifier.clone(),
                 guid: f.md.guid.clone(),
-                sha256: crate::campaign::file_digest(&f.source).unwrap_or_default(),
+                // The digest loading computed, else made now (an unpacked
+                // folder, the cache off).
+                sha256: f
+                    .sha256
+                    .clone()
+                    .unwrap_or_else(|| crate::campaign::file_digest(&f.source).unwrap_or_default()),
             })
             .collect(),
         set,

@@ -6,11 +6,14 @@
 //!    second; and the same with a baseline build's binary and FMUs if
 //!    `DP_BENCH_BASELINE` names its checkout (both as child processes, so
 //!    the ratio compares like with like);
-//! 2. the same models in-process, computing the same outputs: once without
-//!    a record, once writing the same record (every output of both models
-//!    every second, with the master's own CSV writer) — the second is the
-//!    same job as the master's, so their ratio is the cost of the FMI
-//!    boundary and the master;
+//! 2. the same models in-process on the same scenario (the storm file's
+//!    values resolved as the master resolves them, the controller's output
+//!    applied one sample later as a Jacobi master applies it), computing
+//!    the same outputs: once without a record, once writing the same record
+//!    (every output of both models every second, with the master's own CSV
+//!    writer) — the second is the master's job, checked by its record
+//!    being byte-identical to the master's results.csv, so their ratio is
+//!    the cost of the FMI boundary and the master;
 //! 3. the master's cost per FMU step with trivial FMUs (two oscillators that
 //!    hold their state, one sub-step: the step does nothing but the FMI
 //!    bookkeeping), at the margin between two run lengths, against a Python
@@ -24,8 +27,6 @@
 //!
 //! Prints the figures, the ratios and each target's verdict.
 
-use dp_controller::controller::State as CState;
-use dp_plant::plant::Params;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -123,15 +124,20 @@ fn child_run_with(root: &Path, hours: f64, reps: usize, plots: bool, extra: &str
     })
 }
 
-/// The storm in-process: the same models and the same work per step as
-/// through the FMUs (the plant's outputs when they are read: every fifth
-/// plant step, for the controller, whose samples also serve the recording).
+/// The storm in-process: the same models, the same scenario values (the
+/// storm file `dp-master run` runs, resolved as the master resolves it:
+/// heading, warm start, reference) and the same work per step as through
+/// the FMUs (the plant's outputs when they are read: every fifth plant
+/// step, for the controller, whose samples also serve the recording).
 /// With `record`, every output of both models is written every second into
 /// a CSV by the master's own writer, as `dp-master run` records the storm.
-/// The models are built from their data sets inside the timing.
-fn in_process(hours: f64, p: Params, record: Option<&Path>, reps: usize) -> f64 {
+/// The models are built from the scenario and their data sets inside the
+/// timing. `extra`: more plant start values, as for the child runs.
+fn in_process(root: &Path, hours: f64, extra: &str, record: Option<&Path>, reps: usize) -> f64 {
     use dp_master::record::{CsvRecorder, Signal};
     use dp_master::slave::VarInfo;
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = storm_file_with(root, hours, dir.path(), false, extra);
     let outputs = |vars: &'static [fmi2_export::Var]| -> Vec<usize> {
         (0..vars.len())
             .filter(|&i| vars[i].causality == fmi2_export::Causality::Output)
@@ -160,12 +166,18 @@ fn in_process(hours: f64, p: Params, record: Option<&Path>, reps: usize) -> f64 
     // reps = 0: the fastest of five (the machine's noise only ever adds).
     let (n, fastest) = if reps == 0 { (5, true) } else { (reps, false) };
     timed_how(n, fastest, || {
-        // The models are built from their data sets inside the timing, as
-        // an FMU instance builds them.
-        let (plant, ctrl, cp) = dp_tests::models(p.clone());
+        // The models are built from the scenario and their data sets inside
+        // the timing, as the master and the FMU instances build them.
+        let m = dp_tests::scenario_models(&scenario, &[], "plant", "controller");
+        let (plant, p, ctrl, cp) = (
+            &m.plant,
+            &m.plant_params,
+            &m.controller,
+            &m.controller_params,
+        );
         let mut s = plant.init(0.0);
-        let mut cs = CState::default();
-        let mut o = plant.outputs(&s, &p);
+        let mut cs = m.controller_state.clone();
+        let mut o = plant.outputs(&s, p);
         let mut rec = record.map(|f| CsvRecorder::create(f, signals()).unwrap());
         let (mut pv, mut cv) = (
             fmi2_export::Values::from_table(pvars),
@@ -174,7 +186,11 @@ fn in_process(hours: f64, p: Params, record: Option<&Path>, reps: usize) -> f64 
         let mut row = Vec::with_capacity(pout.len() + cout.len());
         let n = (hours * 3600.0 / 0.5).round() as u64;
         for k in 0..=n {
-            ctrl.sample(&mut cs, &cp, &dp_tests::sensor_inputs(&o));
+            // As a Jacobi master steps the FMUs: at each 0.5 s the plant
+            // steps with the commands the controller published then (its
+            // sample of 0.5 s before: one sample of delay; none yet at the
+            // start), while the controller samples the plant's outputs of
+            // now; the record holds both as they are published.
             if let Some(r) = rec.as_mut().filter(|_| k % 2 == 0) {
                 use dp_master::algorithm::Observer;
                 dp_plant::fmu::write_outputs(&o, &mut pv);
@@ -188,13 +204,18 @@ fn in_process(hours: f64, p: Params, record: Option<&Path>, reps: usize) -> f64 
                 break;
             }
             let cmd = cs.out.pitch;
+            let inputs = dp_controller::controller::Inputs {
+                reference: m.reference,
+                ..dp_tests::sensor_inputs(&o)
+            };
+            ctrl.sample(&mut cs, cp, &inputs);
             for j in 1..=5 {
-                plant.step(&mut s, &p, &cmd, (k * 5 + j) as f64 * 0.1);
+                plant.step(&mut s, p, &cmd, (k * 5 + j) as f64 * 0.1);
             }
             // The outputs where the FMU path computes them: when they are
             // read (the controller's sample every 0.5 s; the recording
             // every 1 s falls on the same steps).
-            o = plant.outputs(&s, &p);
+            o = plant.outputs(&s, p);
         }
         if let Some(r) = rec.as_mut() {
             use dp_master::algorithm::Observer;
@@ -202,6 +223,43 @@ fn in_process(hours: f64, p: Params, record: Option<&Path>, reps: usize) -> f64 
         }
         std::hint::black_box(&o);
     })
+}
+
+/// Whether the in-process loop's record `rec` is the master's: the same
+/// storm through `dp-master run` (no plots), its results.csv compared with
+/// `rec` byte for byte.
+fn same_job(root: &Path, hours: f64, rec: &Path) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = storm_file(root, hours, dir.path(), false);
+    let out = dir.path().join("out");
+    let st = Command::new(root.join("target/release/dp-master"))
+        .arg("run")
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let (a, b) = (
+        std::fs::read(out.join("results.csv")).unwrap(),
+        std::fs::read(rec).unwrap(),
+    );
+    if a == b {
+        format!(
+            "the same job: the in-process record equals the master's results.csv ({} bytes)",
+            a.len()
+        )
+    } else {
+        let line = a
+            .split(|c| *c == b'\n')
+            .zip(b.split(|c| *c == b'\n'))
+            .position(|(x, y)| x != y);
+        format!("NOT the same job: the in-process record differs from the master's results.csv (first at line {line:?}; {} and {} bytes)", b.len(), a.len())
+    }
 }
 
 /// Seconds per FMU step of two oscillators through the master; `trivial`:
@@ -291,9 +349,21 @@ fn main() {
         let scratch = tempfile::tempdir().unwrap();
         let rec = scratch.path().join("results.csv");
         for _ in 0..4 {
-            let a = in_process(hours, Params::default(), None, 1);
-            let b = in_process(hours, Params::default(), Some(&rec), 1);
+            let a = in_process(&root, hours, "", None, 1);
+            let b = in_process(&root, hours, "", Some(&rec), 1);
             println!("in-process without the record {a:.3} s, with it {b:.3} s");
+        }
+        println!("{}", same_job(&root, hours, &rec));
+        return;
+    }
+    if only.as_deref() == Some("record") {
+        // The in-process job with its record alone, five times (to profile
+        // beside `dp-master run` of the same storm).
+        let scratch = tempfile::tempdir().unwrap();
+        let rec = scratch.path().join("results.csv");
+        for _ in 0..5 {
+            let b = in_process(&root, hours, "", Some(&rec), 1);
+            println!("in-process with the record {b:.3} s");
         }
         return;
     }
@@ -304,7 +374,7 @@ fn main() {
         let mut ratios = vec![];
         for _ in 0..7 {
             let m = child_run(&root, hours, 1, false);
-            let i = in_process(hours, Params::default(), Some(&rec), 1);
+            let i = in_process(&root, hours, "", Some(&rec), 1);
             println!(
                 "master without plots {m:.3} s, in-process with the record {i:.3} s: {:.3}",
                 m / i
@@ -354,7 +424,7 @@ fn main() {
         return;
     }
     println!("== 2. in-process, the same models and outputs");
-    let inproc = in_process(hours, Params::default(), None, 0);
+    let inproc = in_process(&root, hours, "", None, 0);
     let scratch = tempfile::tempdir().unwrap();
     // The same job both ways, run in turn nine times (the machine's speed
     // drifts: each pair shares its moment), the median of the pairs' ratios.
@@ -363,7 +433,7 @@ fn main() {
         .map(|_| {
             (
                 child_run(&root, hours, 1, false),
-                in_process(hours, Params::default(), Some(&rec), 1),
+                in_process(&root, hours, "", Some(&rec), 1),
             )
         })
         .collect();
@@ -371,6 +441,7 @@ fn main() {
     let inproc_rec = median(pairs.iter().map(|p| p.1).collect());
     let boundary = median(pairs.iter().map(|p| p.0 / p.1).collect());
     println!("in-process, no record:                      {inproc:.3} s (fastest of 5)");
+    println!("{}", same_job(&root, hours, &rec));
     println!("in-process, the same record as the master:  {inproc_rec:.3} s");
     println!("dp-master run, the same without its plots:  {master_np:.3} s");
     println!(
@@ -429,11 +500,9 @@ fn main() {
     let mut per_n = vec![];
     for n in [50usize, 100, 200, 400] {
         let t = in_process(
+            &root,
             1.0,
-            Params {
-                wave_components: n,
-                ..Params::default()
-            },
+            &format!("\"env.wave_components\" = {n}\n"),
             None,
             0,
         );

@@ -1582,7 +1582,10 @@ variables = ["p.ship.radial_error"]
 
 /// Issue 12, item 10: summary.json says where the result came from: the
 /// master's version, the command line, start and stop, each FMU's file,
-/// GUID and SHA-256, every value set and every parameter's default.
+/// GUID and SHA-256, every value set and every parameter's default. The
+/// SHA-256 is the file's, as `sha256sum` prints it, computed here on its
+/// own (it was a digest of the file's name and bytes, which no one could
+/// check), with the unpack cache on and off.
 #[test]
 fn the_summary_carries_provenance() {
     let d = scratch("provenance");
@@ -1624,10 +1627,35 @@ fn the_summary_carries_provenance() {
     let f = &p["fmus"][0];
     let file = std::path::PathBuf::from(f["file"].as_str().unwrap());
     assert!(file.is_absolute(), "{file:?}");
+    let sha = {
+        use sha2::Digest;
+        let bytes = std::fs::read(fmu("oscillator")).unwrap();
+        sha2::Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect::<String>()
+    };
+    assert_eq!(f["sha256"], sha.as_str());
     assert_eq!(
-        f["sha256"],
-        dp_master::campaign::file_digest(&fmu("oscillator")).unwrap()
+        dp_master::campaign::file_digest(&fmu("oscillator")).unwrap(),
+        sha
     );
+    // The cache off: the digest is made for the summary, the same.
+    let off = Command::new(master_exe())
+        .args(["run", sc.to_str().unwrap(), "--out"])
+        .arg(d.join("off"))
+        .env("DP_MASTER_CACHE", "off")
+        .output()
+        .unwrap();
+    assert!(
+        off.status.success(),
+        "{}",
+        String::from_utf8_lossy(&off.stderr)
+    );
+    let j2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("off/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(j2["provenance"]["fmus"][0]["sha256"], sha.as_str());
     let fm = dp_master::fmi::Fmu::load(fmu("oscillator")).unwrap();
     assert_eq!(f["guid"], fm.md.guid);
     assert_eq!(p["set"]["o.k"], 2.5);

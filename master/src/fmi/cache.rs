@@ -51,7 +51,8 @@ fn digest(path: &Path) -> std::io::Result<String> {
     Ok(crate::util::hex(&h.finalize()))
 }
 
-/// The folder `archive` is unpacked in, from the cache: unpacked there by
+/// The folder `archive` is unpacked in, and the archive's SHA-256 (the
+/// cache's key), from the cache: unpacked there by
 /// `unpack` (which returns the entries and bytes it wrote) if it is not yet.
 /// `None`: no cache to use (switched off, not writable, or an entry larger
 /// than the limits in force): the caller unpacks into a temporary folder,
@@ -60,13 +61,13 @@ fn digest(path: &Path) -> std::io::Result<String> {
 pub fn unpacked(
     archive: &Path,
     unpack: impl Fn(&Path) -> Result<(usize, u64), String>,
-) -> Option<Result<PathBuf, String>> {
+) -> Option<Result<(PathBuf, String), String>> {
     let root = root()?;
     std::fs::create_dir_all(&root).ok()?;
     let key = digest(archive).ok()?;
     let dir = root.join(&key);
     if let Some(ok) = reuse(&dir) {
-        return ok.then_some(Ok(dir));
+        return ok.then_some(Ok((dir, key)));
     }
     let partial = root.join(format!(
         ".partial-{}-{}-{}",
@@ -94,12 +95,12 @@ pub fn unpacked(
         // Another process put it in place first (or the disk is full).
         let _ = std::fs::remove_dir_all(&partial);
         return match reuse(&dir) {
-            Some(true) => Some(Ok(dir)),
+            Some(true) => Some(Ok((dir, key))),
             _ => None,
         };
     }
     sweep(&root, &dir);
-    Some(Ok(dir))
+    Some(Ok((dir, key)))
 }
 
 /// Whether a complete entry can be reused under the limits in force

@@ -95,6 +95,8 @@ pub struct Inspected {
     pub dir: PathBuf,
     /// The temporary folder, if unpacked here (removed when dropped).
     pub tmp: Option<tempfile::TempDir>,
+    /// The archive's SHA-256 when the unpack cache computed it (its key).
+    pub sha256: Option<String>,
 }
 
 /// A loaded FMU: unpacked files, model description and binary.
@@ -106,6 +108,9 @@ pub struct Fmu {
     _tmp: Option<tempfile::TempDir>,
     /// The model description.
     pub md: ModelDescription,
+    /// The archive's SHA-256 (hex), when loading computed it (the unpack
+    /// cache's key).
+    pub sha256: Option<String>,
     api: Arc<Api>,
 }
 
@@ -331,12 +336,12 @@ impl Fmu {
             .file_name()
             .map(|f| f.to_string_lossy().to_string())
             .unwrap_or_default();
-        let (dir, tmp) = if path.is_dir() {
+        let (dir, tmp, sha256) = if path.is_dir() {
             // Absolute, so that the resource URI is a real file: URI (a
             // relative folder gave file://unz/..., which no FMU can open).
             let abs = std::fs::canonicalize(path)
                 .map_err(|e| archive_err(path, format!("cannot resolve the folder: {e}")))?;
-            (abs, None)
+            (abs, None, None)
         } else {
             let unpack_err = |e: String| {
                 archive_err(
@@ -350,7 +355,7 @@ impl Fmu {
             };
             sweep_stale_unpack_folders();
             match cache::unpacked(path, |d| unpack(path, d)) {
-                Some(Ok(dir)) => (dir, None),
+                Some(Ok((dir, key))) => (dir, None, Some(key)),
                 Some(Err(e)) => return Err(unpack_err(e)),
                 None => {
                     let tmp = tempfile::Builder::new()
@@ -360,7 +365,7 @@ impl Fmu {
                             archive_err(path, format!("cannot create a folder to unpack into: {e}"))
                         })?;
                     unpack(path, tmp.path()).map_err(unpack_err)?;
-                    (tmp.path().to_path_buf(), Some(tmp))
+                    (tmp.path().to_path_buf(), Some(tmp), None)
                 }
             }
         };
@@ -384,6 +389,7 @@ impl Fmu {
             platforms,
             dir,
             tmp,
+            sha256,
         })
     }
 
@@ -403,6 +409,7 @@ impl Fmu {
             platforms,
             dir,
             tmp,
+            sha256,
         } = Self::inspect(path)?;
         let rel = format!("binaries/linux64/{}.so", md.model_identifier);
         let so = dir.join(&rel);
@@ -429,6 +436,7 @@ impl Fmu {
             dir,
             _tmp: tmp,
             md,
+            sha256,
             api: Arc::new(api),
         })
     }
