@@ -403,19 +403,30 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    #[inline]
     fn lookup(&mut self, vr: u32, ty: VarType, what: &str) -> CallResult<usize> {
         let i = vr as usize;
         match self.info.variables.get(i) {
             Some(v) if v.ty == ty => Ok(i),
-            Some(v) => Err(self.fail(&format!(
+            _ => Err(self.lookup_failed(vr, ty, what)),
+        }
+    }
+
+    /// The error of a failed [`Self::lookup`] (out of line: the lookups of
+    /// every get and set are on the hot path, their failures are not).
+    #[cold]
+    #[inline(never)]
+    fn lookup_failed(&mut self, vr: u32, ty: VarType, what: &str) -> Status {
+        match self.info.variables.get(vr as usize) {
+            Some(v) => self.fail(&format!(
                 "{what}: value reference {vr} is the {:?} variable {}, not a {:?}",
                 v.ty, v.name, ty
-            ))),
-            None => Err(self.fail(&format!(
+            )),
+            None => self.fail(&format!(
                 "{what}: value reference {vr} does not exist ({} has {} variables)",
                 self.info.model_identifier,
                 self.info.variables.len()
-            ))),
+            )),
         }
     }
 

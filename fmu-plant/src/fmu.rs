@@ -51,8 +51,10 @@ fn read_tunables(p: &mut Params, v: &Values) {
     p.current_dir = v.get(V::CurrentDir);
     p.wind_speed = v.get(V::WindSpeed);
     p.wind_dir = v.get(V::WindDir);
-    p.avail = AVAIL.map(|a| v.get_bool(a));
-    p.limit = LIMIT.map(|a| v.get(a));
+    for i in 0..UNITS {
+        p.avail[i] = v.get_bool(AVAIL[i]);
+        p.limit[i] = v.get(LIMIT[i]);
+    }
 }
 
 /// Read the parameters from FMI values (an unknown gust spectrum name
@@ -229,7 +231,10 @@ impl Model for PlantFmu {
         // Tunable parameters are read anew each step; the fixed ones stay.
         let mut p = plant.params.clone();
         read_tunables(&mut p, v);
-        let cmd = CMD.map(|c| v.get(c));
+        let mut cmd = [0.0; UNITS];
+        for (c, &k) in cmd.iter_mut().zip(&CMD) {
+            *c = v.get(k);
+        }
         if (s.t - t).abs() > 1e-9 * t.abs().max(1.0) {
             // A restored FMU state carries its own time; the layer checks
             // communication points, so this only guards model bugs.

@@ -155,6 +155,8 @@ struct Sampler {
     other: Vec<usize>,
     /// The latest values of `signals` (NaN: never read).
     row: Vec<f64>,
+    /// Per slave, whether its signals have been read at least once.
+    seen: Vec<bool>,
     /// Per observer, its values at this tick.
     views: Vec<Vec<f64>>,
     buf: Vec<f64>,
@@ -195,6 +197,7 @@ impl Sampler {
         let views = of.iter().map(|v| vec![f64::NAN; v.len()]).collect();
         Sampler {
             row: vec![f64::NAN; signals.len()],
+            seen: vec![false; slaves],
             signals,
             of,
             real,
@@ -208,9 +211,10 @@ impl Sampler {
     /// of any other slave not read yet.
     fn read(&mut self, sys: &mut System, fresh: impl Fn(usize) -> bool) -> Result<(), CallError> {
         for (slave, (idx, vrs)) in self.real.iter().enumerate() {
-            if idx.is_empty() || !(fresh(slave) || idx.iter().any(|&k| self.row[k].is_nan())) {
+            if idx.is_empty() || !(fresh(slave) || !self.seen[slave]) {
                 continue;
             }
+            self.seen[slave] = true;
             self.buf.resize(vrs.len(), 0.0);
             sys.slaves[slave].get_real(vrs, &mut self.buf)?;
             for (&k, v) in idx.iter().zip(&self.buf) {

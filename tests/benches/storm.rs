@@ -361,7 +361,11 @@ fn main() {
         // beside `dp-master run` of the same storm).
         let scratch = tempfile::tempdir().unwrap();
         let rec = scratch.path().join("results.csv");
-        for _ in 0..5 {
+        let reps = std::env::var("DP_BENCH_REPS")
+            .ok()
+            .and_then(|r| r.parse().ok())
+            .unwrap_or(5);
+        for _ in 0..reps {
             let b = in_process(&root, hours, "", Some(&rec), 1);
             println!("in-process with the record {b:.3} s");
         }
