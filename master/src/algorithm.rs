@@ -211,7 +211,7 @@ impl Sampler {
     /// of any other slave not read yet.
     fn read(&mut self, sys: &mut System, fresh: impl Fn(usize) -> bool) -> Result<(), CallError> {
         for (slave, (idx, vrs)) in self.real.iter().enumerate() {
-            if idx.is_empty() || !(fresh(slave) || !self.seen[slave]) {
+            if idx.is_empty() || (self.seen[slave] && !fresh(slave)) {
                 continue;
             }
             self.seen[slave] = true;
