@@ -131,9 +131,18 @@ fn child_run_with(root: &Path, hours: f64, reps: usize, plots: bool, extra: &str
 /// step, for the controller, whose samples also serve the recording).
 /// With `record`, every output of both models is written every second into
 /// a CSV by the master's own writer, as `dp-master run` records the storm.
-/// The models are built from the scenario and their data sets inside the
-/// timing. `extra`: more plant start values, as for the child runs.
-fn in_process(root: &Path, hours: f64, extra: &str, record: Option<&Path>, reps: usize) -> f64 {
+/// With `setup` the models are built from the scenario and their data sets
+/// inside the timing (the master's job), else only the simulation is timed
+/// (for the cost against components and time). `extra`: more plant start
+/// values, as for the child runs.
+fn in_process(
+    root: &Path,
+    hours: f64,
+    extra: &str,
+    setup: bool,
+    record: Option<&Path>,
+    reps: usize,
+) -> f64 {
     use dp_master::record::{CsvRecorder, Signal};
     use dp_master::slave::VarInfo;
     let dir = tempfile::tempdir().unwrap();
@@ -165,64 +174,75 @@ fn in_process(root: &Path, hours: f64, extra: &str, record: Option<&Path>, reps:
     };
     // reps = 0: the fastest of five (the machine's noise only ever adds).
     let (n, fastest) = if reps == 0 { (5, true) } else { (reps, false) };
-    timed_how(n, fastest, || {
-        // The models are built from the scenario and their data sets inside
-        // the timing, as the master and the FMU instances build them.
-        let m = dp_tests::scenario_models(&scenario, &[], "plant", "controller");
-        let (plant, p, ctrl, cp) = (
-            &m.plant,
-            &m.plant_params,
-            &m.controller,
-            &m.controller_params,
-        );
-        let mut s = plant.init(0.0);
-        let mut cs = m.controller_state.clone();
-        let mut o = plant.outputs(&s, p);
-        let mut rec = record.map(|f| CsvRecorder::create(f, signals()).unwrap());
-        let (mut pv, mut cv) = (
-            fmi2_export::Values::from_table(pvars),
-            fmi2_export::Values::from_table(cvars),
-        );
-        let mut row = Vec::with_capacity(pout.len() + cout.len());
-        let n = (hours * 3600.0 / 0.5).round() as u64;
-        for k in 0..=n {
-            // As a Jacobi master steps the FMUs: at each 0.5 s the plant
-            // steps with the commands the controller published then (its
-            // sample of 0.5 s before: one sample of delay; none yet at the
-            // start), while the controller samples the plant's outputs of
-            // now; the record holds both as they are published.
-            if let Some(r) = rec.as_mut().filter(|_| k % 2 == 0) {
+    let times: Vec<f64> = (0..n)
+        .map(|_| {
+            // With `setup`, the models are built from the scenario and their
+            // data sets inside the timing, as the master and the FMU instances
+            // build them; without, only the simulation is timed.
+            let t_setup = Instant::now();
+            let m = dp_tests::scenario_models(&scenario, &[], "plant", "controller");
+            let t0 = if setup { t_setup } else { Instant::now() };
+            let (plant, p, ctrl, cp) = (
+                &m.plant,
+                &m.plant_params,
+                &m.controller,
+                &m.controller_params,
+            );
+            let mut s = plant.init(0.0);
+            let mut cs = m.controller_state.clone();
+            let mut o = plant.outputs(&s, p);
+            let mut rec = record.map(|f| CsvRecorder::create(f, signals()).unwrap());
+            let (mut pv, mut cv) = (
+                fmi2_export::Values::from_table(pvars),
+                fmi2_export::Values::from_table(cvars),
+            );
+            let mut row = Vec::with_capacity(pout.len() + cout.len());
+            let n = (hours * 3600.0 / 0.5).round() as u64;
+            for k in 0..=n {
+                // As a Jacobi master steps the FMUs: at each 0.5 s the plant
+                // steps with the commands the controller published then (its
+                // sample of 0.5 s before: one sample of delay; none yet at the
+                // start), while the controller samples the plant's outputs of
+                // now; the record holds both as they are published.
+                if let Some(r) = rec.as_mut().filter(|_| k % 2 == 0) {
+                    use dp_master::algorithm::Observer;
+                    dp_plant::fmu::write_outputs(&o, &mut pv);
+                    dp_controller::fmu::write_outputs(&cs, &mut cv);
+                    row.clear();
+                    row.extend(pout.iter().map(|&i| pv.num[i]));
+                    row.extend(cout.iter().map(|&i| cv.num[i]));
+                    r.sample(k, k as f64 * 0.5, &row).unwrap();
+                }
+                if k == n {
+                    break;
+                }
+                let cmd = cs.out.pitch;
+                let inputs = dp_controller::controller::Inputs {
+                    reference: m.reference,
+                    ..dp_tests::sensor_inputs(&o)
+                };
+                ctrl.sample(&mut cs, cp, &inputs);
+                for j in 1..=5 {
+                    plant.step(&mut s, p, &cmd, (k * 5 + j) as f64 * 0.1);
+                }
+                // The outputs where the FMU path computes them: when they are
+                // read (the controller's sample every 0.5 s; the recording
+                // every 1 s falls on the same steps).
+                o = plant.outputs(&s, p);
+            }
+            if let Some(r) = rec.as_mut() {
                 use dp_master::algorithm::Observer;
-                dp_plant::fmu::write_outputs(&o, &mut pv);
-                dp_controller::fmu::write_outputs(&cs, &mut cv);
-                row.clear();
-                row.extend(pout.iter().map(|&i| pv.num[i]));
-                row.extend(cout.iter().map(|&i| cv.num[i]));
-                r.sample(k, k as f64 * 0.5, &row).unwrap();
+                r.finish().unwrap();
             }
-            if k == n {
-                break;
-            }
-            let cmd = cs.out.pitch;
-            let inputs = dp_controller::controller::Inputs {
-                reference: m.reference,
-                ..dp_tests::sensor_inputs(&o)
-            };
-            ctrl.sample(&mut cs, cp, &inputs);
-            for j in 1..=5 {
-                plant.step(&mut s, p, &cmd, (k * 5 + j) as f64 * 0.1);
-            }
-            // The outputs where the FMU path computes them: when they are
-            // read (the controller's sample every 0.5 s; the recording
-            // every 1 s falls on the same steps).
-            o = plant.outputs(&s, p);
-        }
-        if let Some(r) = rec.as_mut() {
-            use dp_master::algorithm::Observer;
-            r.finish().unwrap();
-        }
-        std::hint::black_box(&o);
-    })
+            std::hint::black_box(&o);
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    if fastest {
+        times.iter().copied().fold(f64::INFINITY, f64::min)
+    } else {
+        median(times)
+    }
 }
 
 /// Whether the in-process loop's record `rec` is the master's: the same
@@ -349,8 +369,8 @@ fn main() {
         let scratch = tempfile::tempdir().unwrap();
         let rec = scratch.path().join("results.csv");
         for _ in 0..4 {
-            let a = in_process(&root, hours, "", None, 1);
-            let b = in_process(&root, hours, "", Some(&rec), 1);
+            let a = in_process(&root, hours, "", true, None, 1);
+            let b = in_process(&root, hours, "", true, Some(&rec), 1);
             println!("in-process without the record {a:.3} s, with it {b:.3} s");
         }
         println!("{}", same_job(&root, hours, &rec));
@@ -366,7 +386,7 @@ fn main() {
             .and_then(|r| r.parse().ok())
             .unwrap_or(5);
         for _ in 0..reps {
-            let b = in_process(&root, hours, "", Some(&rec), 1);
+            let b = in_process(&root, hours, "", true, Some(&rec), 1);
             println!("in-process with the record {b:.3} s");
         }
         return;
@@ -378,7 +398,7 @@ fn main() {
         let mut ratios = vec![];
         for _ in 0..7 {
             let m = child_run(&root, hours, 1, false);
-            let i = in_process(&root, hours, "", Some(&rec), 1);
+            let i = in_process(&root, hours, "", true, Some(&rec), 1);
             println!(
                 "master without plots {m:.3} s, in-process with the record {i:.3} s: {:.3}",
                 m / i
@@ -428,7 +448,7 @@ fn main() {
         return;
     }
     println!("== 2. in-process, the same models and outputs");
-    let inproc = in_process(&root, hours, "", None, 0);
+    let inproc = in_process(&root, hours, "", true, None, 0);
     let scratch = tempfile::tempdir().unwrap();
     // The same job both ways, run in turn nine times (the machine's speed
     // drifts: each pair shares its moment), the median of the pairs' ratios.
@@ -437,7 +457,7 @@ fn main() {
         .map(|_| {
             (
                 child_run(&root, hours, 1, false),
-                in_process(&root, hours, "", Some(&rec), 1),
+                in_process(&root, hours, "", true, Some(&rec), 1),
             )
         })
         .collect();
@@ -500,13 +520,14 @@ fn main() {
         Some((f, c)) => println!("trivial steps: fmpy loop {f:.3} µs per step ({:.0}x the master); libcosim {c:.3} µs per FMU step ({:.0}x)", f / (early * 1e6), c / (early * 1e6)),
         None => println!("fmpy/libcosim: not measured (needs {} from scripts/test.sh)", py.display()),
     }
-    println!("== 4. cost against wave components and simulated time (in-process)");
+    println!("== 4. cost against wave components and simulated time (in-process, the simulation alone: the models' set-up is a fixed cost, outside these timings)");
     let mut per_n = vec![];
     for n in [50usize, 100, 200, 400] {
         let t = in_process(
             &root,
             1.0,
             &format!("\"env.wave_components\" = {n}\n"),
+            false,
             None,
             0,
         );
@@ -525,9 +546,10 @@ fn main() {
         100.0 * dev
     );
     let one = per_n[3].1;
+    let three = in_process(&root, hours, "", false, None, 0);
     println!(
-        "1 h in-process {one:.3} s, 3 h {inproc:.3} s (fastest of 5 each): ratio {:.2} (3.00 is linear)",
-        inproc / one
+        "1 h in-process {one:.3} s, 3 h {three:.3} s (fastest of 5 each): ratio {:.2} (3.00 is linear)",
+        three / one
     );
     println!("== 5. a campaign of 8 one-hour storms");
     // 1 and 2 workers in turn, three pairs, the median of the ratios.
@@ -583,8 +605,8 @@ fn main() {
     );
     println!(
         "4. linear in simulated time (3 h / 1 h within 10 % of 3): {:.2}, {}",
-        inproc / one,
-        verdict((inproc / one / 3.0 - 1.0).abs() <= 0.1)
+        three / one,
+        verdict((three / one / 3.0 - 1.0).abs() <= 0.1)
     );
     println!(
         "4. campaign on 2 workers at least 1.8x: {:.2}x, {}",
