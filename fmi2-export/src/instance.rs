@@ -165,6 +165,9 @@ pub struct Instance<M: Model> {
     terminated: bool,
     /// Strings handed out by fmi2GetString, valid until the next call.
     pub(crate) string_cache: Vec<std::ffi::CString>,
+    /// Each variable's type by value reference, compact: what every get
+    /// and set checks first.
+    types: Vec<VarType>,
 }
 
 impl<M: Model> Instance<M> {
@@ -184,6 +187,7 @@ impl<M: Model> Instance<M> {
             mode: Mode::Instantiated,
             model,
             values: Values::from_table(info.variables),
+            types: info.variables.iter().map(|v| v.ty).collect(),
             state: None,
             clock: Clock::new(0.0),
             setup: Setup {
@@ -406,8 +410,8 @@ impl<M: Model> Instance<M> {
     #[inline]
     fn lookup(&mut self, vr: u32, ty: VarType, what: &str) -> CallResult<usize> {
         let i = vr as usize;
-        match self.info.variables.get(i) {
-            Some(v) if v.ty == ty => Ok(i),
+        match self.types.get(i) {
+            Some(&t) if t == ty => Ok(i),
             _ => Err(self.lookup_failed(vr, ty, what)),
         }
     }

@@ -284,6 +284,11 @@ struct Cache {
     out: Vec<Vec<usize>>,
     /// Per slave, its incoming connections (indices).
     inc: Vec<Vec<usize>>,
+    /// Per slave, the slaves its outputs go to (each once).
+    consumers: Vec<Vec<usize>>,
+    /// Per slave, whether any of its incoming connections is fresh (a
+    /// feed with none has nothing to set).
+    inputs_fresh: Vec<bool>,
     /// Scratch for one slave's Real outputs.
     vrs: Vec<u32>,
     reals: Vec<f64>,
@@ -294,13 +299,19 @@ impl Cache {
     fn new(sys: &System) -> Cache {
         let mut out = vec![Vec::new(); sys.slaves.len()];
         let mut inc = vec![Vec::new(); sys.slaves.len()];
+        let mut consumers = vec![Vec::new(); sys.slaves.len()];
         for (k, c) in sys.connections.iter().enumerate() {
             out[c.from].push(k);
             inc[c.to].push(k);
+            if !consumers[c.from].contains(&c.to) {
+                consumers[c.from].push(c.to);
+            }
         }
         Cache {
             values: vec![Value::Real(0.0); sys.connections.len()],
             fresh: vec![true; sys.connections.len()],
+            inputs_fresh: vec![true; sys.slaves.len()],
+            consumers,
             out,
             inc,
             vrs: Vec::new(),
@@ -315,6 +326,7 @@ impl Cache {
         for &k in &self.inc[slave] {
             self.fresh[k] = true;
         }
+        self.inputs_fresh[slave] = true;
     }
 }
 
@@ -339,17 +351,20 @@ fn publish_if(
         } else {
             cache.values[k] = sys.slaves[slave].get_value(&c.from_var)?;
             cache.fresh[k] = true;
+            cache.inputs_fresh[c.to] = true;
         }
     }
     if !cache.vrs.is_empty() {
         cache.reals.resize(cache.vrs.len(), 0.0);
         sys.slaves[slave].get_real(&cache.vrs, &mut cache.reals)?;
         for (&k, &x) in cache.picked.iter().zip(&cache.reals) {
-            cache.values[k] = Value::Real(match sys.connections[k].convert {
+            let c = &sys.connections[k];
+            cache.values[k] = Value::Real(match c.convert {
                 Some((a, b)) => a * x + b,
                 None => x,
             });
             cache.fresh[k] = true;
+            cache.inputs_fresh[c.to] = true;
         }
     }
     Ok(())
@@ -416,6 +431,10 @@ fn read_before_next(m: u64, r_from: u64, r_to: u64) -> bool {
 /// Set the inputs of `slave` whose connections were published since they
 /// were last fed: the Real ones with one fmi2SetReal, the others one by one.
 fn feed(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), CallError> {
+    if !cache.inputs_fresh[slave] {
+        return Ok(());
+    }
+    cache.inputs_fresh[slave] = false;
     cache.vrs.clear();
     cache.reals.clear();
     for &k in &cache.inc[slave] {
@@ -544,8 +563,8 @@ fn run_inner(
             // (Its consumer waits fewer ticks for its next step than the
             // producer's ratio: read_before_next, without a division.)
             for i in 0..n {
-                if due(i) {
-                    let r = st.ratios[i];
+                let r = st.ratios[i];
+                if due(i) && cache.consumers[i].iter().any(|&c| clock.wait(c) < r) {
                     publish_if(sys, &mut cache, i, |c| clock.wait(c.to) < r)?;
                 }
             }
