@@ -21,6 +21,12 @@ pub struct Models {
     pub controller: dp_controller::controller::Controller,
     /// The controller's parameters from the scenario.
     pub controller_params: dp_controller::controller::Params,
+    /// Its state at the start: the warm start's integral terms, as the
+    /// controller FMU sets them at instantiation.
+    pub controller_state: dp_controller::controller::State,
+    /// The position and heading reference the scenario sets (north, east,
+    /// heading: the controller's `ref.*` inputs).
+    pub reference: [f64; 3],
 }
 
 fn values_of(r: &dp_master::scenario::Resolved, inst: usize, vars: &[fmi2_export::Var]) -> Values {
@@ -82,15 +88,28 @@ pub fn from_scenario(
     let p = dp_plant::plant::Plant::new(vessel, pp).map_err(|e| format!("{f}: {plant}: {e}"))?;
     let plant_state = p.init(sc.system.start);
     // The controller.
+    use dp_controller::fmu::V as C;
     let cv = values_of(&r, ci, dp_controller::fmu::VARS);
     let cp = dp_controller::fmu::params(&cv);
-    let data_file = resources(ci).join(cv.get_str(dp_controller::fmu::V::Data));
+    let data_file = resources(ci).join(cv.get_str(C::Data));
     let data = dp_controller::data::ControllerData::load(&data_file)
         .map_err(|e| format!("{}: {e}", data_file.display()))?;
+    let mut controller_state = dp_controller::controller::State::default();
+    controller_state.warm_start([
+        cv.get(C::InitIntegralX),
+        cv.get(C::InitIntegralY),
+        cv.get(C::InitIntegralPsi),
+    ]);
     Ok(Models {
         plant: p,
         plant_state,
         controller: dp_controller::controller::Controller::new(data),
         controller_params: cp,
+        controller_state,
+        reference: [
+            cv.get(C::RefNorth),
+            cv.get(C::RefEast),
+            cv.get(C::RefHeading),
+        ],
     })
 }

@@ -109,17 +109,12 @@ fn child_run_with(root: &Path, hours: f64, reps: usize, plots: bool, extra: &str
     let sc = storm_file_with(root, hours, dir.path(), plots, extra);
     let bin = root.join("target/release/dp-master");
     timed(reps, || {
-        let st = Command::new(&bin)
-            .args(["run"])
-            .arg(&sc)
-            .arg("--out")
-            .arg(dir.path().join("out"))
-            .output()
-            .unwrap();
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
+        dp_tests::succeeded(
+            Command::new(&bin)
+                .arg("run")
+                .arg(&sc)
+                .arg("--out")
+                .arg(dir.path().join("out")),
         );
     })
 }
@@ -180,11 +175,12 @@ fn in_process(
             // data sets inside the timing, as the master and the FMU instances
             // build them; without, only the simulation is timed.
             let t_setup = Instant::now();
-            let m = dp_tests::scenario_models(&scenario, &[], "plant", "controller");
+            let m =
+                dp_studies::models::from_scenario(&scenario, &[], "plant", "controller").unwrap();
             let t0 = if setup { t_setup } else { Instant::now() };
             let (plant, p, ctrl, cp) = (
                 &m.plant,
-                &m.plant_params,
+                &m.plant.params,
                 &m.controller,
                 &m.controller_params,
             );
@@ -252,17 +248,12 @@ fn same_job(root: &Path, hours: f64, rec: &Path) -> String {
     let dir = tempfile::tempdir().unwrap();
     let sc = storm_file(root, hours, dir.path(), false);
     let out = dir.path().join("out");
-    let st = Command::new(root.join("target/release/dp-master"))
-        .arg("run")
-        .arg(&sc)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
+    dp_tests::succeeded(
+        Command::new(root.join("target/release/dp-master"))
+            .arg("run")
+            .arg(&sc)
+            .arg("--out")
+            .arg(&out),
     );
     let (a, b) = (
         std::fs::read(out.join("results.csv")).unwrap(),
@@ -338,16 +329,11 @@ fn campaign(root: &Path, jobs: usize) -> f64 {
     )
     .unwrap();
     timed(1, || {
-        let st = Command::new(root.join("target/release/dp-master"))
-            .args(["campaign", "run"])
-            .arg(&file)
-            .args(["--fresh", "--jobs", &jobs.to_string()])
-            .output()
-            .unwrap();
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
+        dp_tests::succeeded(
+            Command::new(root.join("target/release/dp-master"))
+                .args(["campaign", "run"])
+                .arg(&file)
+                .args(["--fresh", "--jobs", &jobs.to_string()]),
         );
     })
 }

@@ -59,6 +59,19 @@ pub fn master_output(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> (bool, 
     )
 }
 
+/// Run `cmd` to its end and assert that it succeeded (the panic shows its
+/// standard error); its output.
+#[track_caller]
+pub fn succeeded(cmd: &mut std::process::Command) -> std::process::Output {
+    let o = cmd.output().expect("start the command");
+    assert!(
+        o.status.success(),
+        "{cmd:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
 /// Run the master with arguments; returns (success, stdout, stderr).
 pub fn master(args: &[&str], dir: &std::path::Path) -> (bool, String, String) {
     let o = std::process::Command::new(master_exe())
@@ -204,87 +217,6 @@ pub fn models(
     .unwrap();
     let cp = dp_controller::fmu::params(&fmi2_export::Values::from_table(dp_controller::fmu::VARS));
     (plant, dp_controller::controller::Controller::new(data), cp)
-}
-
-/// A scenario's plant and controller in-process, with its start values
-/// resolved as the master resolves them (units, the warm start, the
-/// reference): the job `dp-master run` does, without FMI.
-pub struct ScenarioModels {
-    /// The plant with the scenario's parameters.
-    pub plant: dp_plant::plant::Plant,
-    /// Those parameters.
-    pub plant_params: dp_plant::plant::Params,
-    /// The controller with its data set.
-    pub controller: dp_controller::controller::Controller,
-    /// Its parameters.
-    pub controller_params: dp_controller::controller::Params,
-    /// Its state at the start (the warm start's integral terms).
-    pub controller_state: dp_controller::controller::State,
-    /// The position and heading reference (north, east, heading).
-    pub reference: [f64; 3],
-}
-
-/// [`ScenarioModels`] of the instances `plant` and `controller` of the
-/// scenario at `path`, with `overrides` applied; the data sets are the
-/// packaged FMUs' resources, as an FMU instance reads them.
-pub fn scenario_models(
-    path: &Path,
-    overrides: &[(String, dp_master::scenario::ValueSpec)],
-    plant: &str,
-    controller: &str,
-) -> ScenarioModels {
-    use dp_controller::fmu::V as C;
-    use dp_master::slave::Value;
-    let sc = dp_master::scenario::Scenario::load(path).unwrap();
-    let fmus = dp_master::scenario::load_fmus(&sc).unwrap();
-    let r = dp_master::scenario::resolve(&sc, overrides, &fmus).unwrap();
-    let index = |name: &str| r.names.iter().position(|n| n == name).unwrap();
-    let values = |inst: usize, vars: &'static [fmi2_export::Var]| {
-        let mut v = fmi2_export::Values::from_table(vars);
-        for (_, info, val) in r.start_values.iter().filter(|x| x.0 == inst) {
-            let k = info.vr as usize;
-            match val {
-                Value::Real(x) => v.num[k] = *x,
-                Value::Integer(x) => v.num[k] = *x as f64,
-                Value::Boolean(b) => v.num[k] = if *b { 1.0 } else { 0.0 },
-                Value::String(s) => v.strings[k] = s.clone(),
-            }
-        }
-        v
-    };
-    let (pi, ci) = (index(plant), index(controller));
-    let pv = values(pi, dp_plant::fmu::VARS);
-    let plant_params = dp_plant::fmu::params(&pv).unwrap();
-    let vessel = dp_plant::data::Vessel::load(
-        &fmus[pi]
-            .dir
-            .join("resources")
-            .join(pv.get_str(dp_plant::fmu::V::VesselData)),
-    )
-    .unwrap();
-    let cv = values(ci, dp_controller::fmu::VARS);
-    let data = dp_controller::data::ControllerData::load(
-        &fmus[ci].dir.join("resources").join(cv.get_str(C::Data)),
-    )
-    .unwrap();
-    let mut controller_state = dp_controller::controller::State::default();
-    controller_state.warm_start([
-        cv.get(C::InitIntegralX),
-        cv.get(C::InitIntegralY),
-        cv.get(C::InitIntegralPsi),
-    ]);
-    ScenarioModels {
-        plant: dp_plant::plant::Plant::new(vessel, plant_params.clone()).unwrap(),
-        plant_params,
-        controller: dp_controller::controller::Controller::new(data),
-        controller_params: dp_controller::fmu::params(&cv),
-        controller_state,
-        reference: [
-            cv.get(C::RefNorth),
-            cv.get(C::RefEast),
-            cv.get(C::RefHeading),
-        ],
-    }
 }
 
 /// The controller's inputs from the plant's outputs, as the connections by

@@ -103,17 +103,12 @@ system = "OspSystemStructure.xml"
     )
     .unwrap();
     for (s, out) in [(sc.as_path(), "a"), (storm().as_path(), "b")] {
-        let st = std::process::Command::new(&exe)
-            .arg("run")
-            .arg(s)
-            .args(["--duration", "600", "--out"])
-            .arg(dir.join(out))
-            .output()
-            .unwrap();
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
+        dp_tests::succeeded(
+            std::process::Command::new(&exe)
+                .arg("run")
+                .arg(s)
+                .args(["--duration", "600", "--out"])
+                .arg(dir.join(out)),
         );
     }
     let ra = std::fs::read(dir.join("a/results.csv")).unwrap();

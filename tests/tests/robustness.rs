@@ -1641,16 +1641,11 @@ fn the_summary_carries_provenance() {
         sha
     );
     // The cache off: the digest is made for the summary, the same.
-    let off = Command::new(master_exe())
-        .args(["run", sc.to_str().unwrap(), "--out"])
-        .arg(d.join("off"))
-        .env("DP_MASTER_CACHE", "off")
-        .output()
-        .unwrap();
-    assert!(
-        off.status.success(),
-        "{}",
-        String::from_utf8_lossy(&off.stderr)
+    dp_tests::succeeded(
+        Command::new(master_exe())
+            .args(["run", sc.to_str().unwrap(), "--out"])
+            .arg(d.join("off"))
+            .env("DP_MASTER_CACHE", "off"),
     );
     let j2: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("off/summary.json")).unwrap())

@@ -68,6 +68,23 @@ pub(super) fn dot(x: &[f64], y: &[f64]) -> f64 {
     portable::dot(x, y)
 }
 
+/// Tables `a`, `b` and phasor parts `y0`, `y1` cut to their common length
+/// (the kernels index them all up to it).
+#[allow(clippy::type_complexity)]
+fn common_length<'s, const T: usize>(
+    a: [&'s [f64]; T],
+    b: [&'s [f64]; T],
+    y0: &'s [f64],
+    y1: &'s [f64],
+) -> ([&'s [f64]; T], [&'s [f64]; T], &'s [f64], &'s [f64]) {
+    let n = a
+        .iter()
+        .chain(&b)
+        .map(|v| v.len())
+        .fold(y0.len().min(y1.len()), usize::min);
+    (a.map(|v| &v[..n]), b.map(|v| &v[..n]), &y0[..n], &y1[..n])
+}
+
 /// Σ (aᵠₖ + f·bᵠₖ)·yₖ by lanes for three tables q = 0, 1, 2 and two y at
 /// once: tables interpolated at fraction f between two directions (each
 /// computed once per element), summed against both parts of the phasors,
@@ -79,14 +96,7 @@ pub(super) fn dot_interp2x3(
     y0: &[f64],
     y1: &[f64],
 ) -> [[f64; 2]; 3] {
-    let n = a
-        .iter()
-        .chain(&b)
-        .map(|v| v.len())
-        .fold(y0.len().min(y1.len()), usize::min);
-    let a = a.map(|v| &v[..n]);
-    let b = b.map(|v| &v[..n]);
-    let (y0, y1) = (&y0[..n], &y1[..n]);
+    let (a, b, y0, y1) = common_length(a, b, y0, y1);
     #[cfg(target_arch = "x86_64")]
     if have_avx() {
         // SAFETY: as in `rotate`.
@@ -106,14 +116,7 @@ pub(super) fn dot_interp_alternating<const T: usize>(
     y0: &[f64],
     y1: &[f64],
 ) -> [f64; T] {
-    let n = a
-        .iter()
-        .chain(&b)
-        .map(|v| v.len())
-        .fold(y0.len().min(y1.len()), usize::min);
-    let a = a.map(|v| &v[..n]);
-    let b = b.map(|v| &v[..n]);
-    let (y0, y1) = (&y0[..n], &y1[..n]);
+    let (a, b, y0, y1) = common_length(a, b, y0, y1);
     #[cfg(target_arch = "x86_64")]
     if have_avx() {
         // SAFETY: as in `rotate`.
