@@ -148,7 +148,7 @@ impl Plant {
     /// of a cycle in a step, and the midpoint value is the step's mean to
     /// second order (the midpoint rule; RK4's stages at t, t + h/2, t + h
     /// would integrate them by Simpson's rule: the two differ by (ωh)²/24
-    /// of a harmonic's impulse, 0.0003 at 0.5 rad/s, 0.2 % of the storm's
+    /// of a harmonic's impulse, 0.0001 at 0.5 rad/s, 0.2 % of the storm's
     /// gusts over all their harmonics: the test
     /// `holding_the_gusts_over_a_step_changes_the_wind_impulse_little`).
     /// The relative wind, the current and the propulsors follow each stage.

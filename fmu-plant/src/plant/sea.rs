@@ -274,7 +274,7 @@ impl Plant {
     pub(super) fn encounter(&self, sea: &mut Sea, vc: f64, dir_c: f64, dir_w: f64) {
         let r = &self.vessel.motion_rao;
         let d = &self.vessel.drift;
-        let tabs = &self.encounter_tabs;
+        let enc = &self.encounter_tabs;
         let nmu = self.mu_grid.len();
         let mut mean = vec![[0.0f64; 3]; nmu];
         for c in sea.comps.iter_mut() {
@@ -282,7 +282,7 @@ impl Plant {
             c.we = c.w + c.k * vc * (dir_w - dir_c).cos();
             let we = c.we.max(1e-3);
             // The frequency's place on each table's grid, once per component.
-            let at = tabs.rao_omega.place(we);
+            let at = enc.rao_omega.place(we);
             c.rao = (0..nmu)
                 .map(|j| {
                     let mut o = [0.0; 6];
@@ -300,13 +300,13 @@ impl Plant {
                     o
                 })
                 .collect();
-            let at = tabs.drift_omega.place(we);
+            let at = enc.drift_omega.place(we);
             let wmin = d.omega[0];
             let coef: Vec<[f64; 3]> = (0..nmu)
                 .map(|j| {
                     std::array::from_fn(|q| {
                         // The drift table in direction on the RAO grid, then in frequency.
-                        let col = &tabs.drift_on_mu[q][j];
+                        let col = &enc.drift_on_mu[q][j];
                         if we < wmin {
                             col[0] * (we / wmin).powi(4)
                         } else {
