@@ -144,15 +144,14 @@ pub trait Observer {
 
 /// Reads the observers' signals once per sampling tick.
 struct Sampler {
-    /// The union of the observers' signals (each variable once).
-    signals: Vec<Signal>,
     /// Per observer, the index in `signals` of each of its signals.
     of: Vec<Vec<usize>>,
     /// Per slave: indices in `signals` of its Real signals and their value
     /// references, read with one fmi2GetReal.
     real: Vec<(Vec<usize>, Vec<u32>)>,
-    /// Indices of the other signals (read one by one).
-    other: Vec<usize>,
+    /// The other signals, by slave and type: their indices in `signals`
+    /// and their variables, read with one call per group.
+    other: Vec<(usize, Vec<usize>, Vec<VarInfo>)>,
     /// The latest values of `signals` (NaN: never read).
     row: Vec<f64>,
     /// Per slave, whether its signals have been read at least once.
@@ -185,20 +184,28 @@ impl Sampler {
             of.push(mine);
         }
         let mut real = vec![(Vec::new(), Vec::new()); slaves];
-        let mut other = Vec::new();
+        let mut other: Vec<(usize, Vec<usize>, Vec<VarInfo>)> = Vec::new();
         for (k, s) in signals.iter().enumerate() {
             if s.var.ty == crate::fmi::VarType::Real {
                 real[s.slave].0.push(k);
                 real[s.slave].1.push(s.var.vr);
             } else {
-                other.push(k);
+                match other
+                    .iter_mut()
+                    .find(|g| g.0 == s.slave && g.2[0].ty == s.var.ty)
+                {
+                    Some(g) => {
+                        g.1.push(k);
+                        g.2.push(s.var.clone());
+                    }
+                    None => other.push((s.slave, vec![k], vec![s.var.clone()])),
+                }
             }
         }
         let views = of.iter().map(|v| vec![f64::NAN; v.len()]).collect();
         Sampler {
             row: vec![f64::NAN; signals.len()],
             seen: vec![false; slaves],
-            signals,
             of,
             real,
             other,
@@ -221,10 +228,13 @@ impl Sampler {
                 self.row[k] = *v;
             }
         }
-        for &k in &self.other {
-            let s = &self.signals[k];
-            if fresh(s.slave) || self.row[k].is_nan() {
-                self.row[k] = sys.slaves[s.slave].get_value(&s.var)?.as_f64();
+        for (slave, idx, vars) in &self.other {
+            if fresh(*slave) || idx.iter().any(|&k| self.row[k].is_nan()) {
+                self.buf.resize(vars.len(), 0.0);
+                sys.slaves[*slave].get_numbers(vars, &mut self.buf)?;
+                for (&k, v) in idx.iter().zip(&self.buf) {
+                    self.row[k] = *v;
+                }
             }
         }
         for (view, idx) in self.views.iter_mut().zip(&self.of) {
@@ -979,6 +989,105 @@ mod tests {
         run(&mut sys, &st, &ev, &mut [&mut rec], 1).unwrap();
         let yb: Vec<f64> = rec.0.iter().map(|r| r.2[2]).collect();
         assert_eq!(yb, vec![6.0, 6.0, 60.0, 60.0, 60.0]);
+    }
+
+    /// Recorded Integer and Boolean signals are read in groups of one slave
+    /// and one type, one `get_numbers` call per group and sample (for an FMU
+    /// one fmi2GetInteger or fmi2GetBoolean), with the values of that tick.
+    #[test]
+    fn non_real_signals_are_read_in_groups_per_slave_and_type() {
+        use std::sync::{Arc, Mutex};
+        struct Grouped(MockSlave, Arc<Mutex<Vec<(VarType, usize)>>>);
+        impl Slave for Grouped {
+            fn name(&self) -> &str {
+                self.0.name()
+            }
+            fn variables(&self) -> &[VarInfo] {
+                self.0.variables()
+            }
+            fn setup(&mut self, t: f64, s: Option<f64>) -> Result<(), CallError> {
+                self.0.setup(t, s)
+            }
+            fn enter_init(&mut self) -> Result<(), CallError> {
+                self.0.enter_init()
+            }
+            fn exit_init(&mut self) -> Result<(), CallError> {
+                self.0.exit_init()
+            }
+            fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
+                self.0.set_real(vr, v)
+            }
+            fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
+                self.0.get_real(vr, v)
+            }
+            fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
+                self.0.set_value(var, v)
+            }
+            fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
+                self.0.get_value(var)
+            }
+            fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
+                self.1.lock().unwrap().push((vars[0].ty, vars.len()));
+                for (v, o) in vars.iter().zip(out) {
+                    *o = self.0.get_value(v)?.as_f64();
+                }
+                Ok(())
+            }
+            fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+                self.0.do_step(t, h)
+            }
+            fn terminate(&mut self) -> Result<(), CallError> {
+                self.0.terminate()
+            }
+        }
+        // The step count n (vr 2) seen as two Integer signals and one
+        // Boolean (any of its bits would do: the mock returns the number).
+        struct Typed(Vec<Vec<f64>>);
+        impl Observer for Typed {
+            fn signals(&self) -> Vec<Signal> {
+                let n = MockSlave::new("m", 1.0).variables()[2].clone();
+                let sig = |name: &str, vr: u32, ty: VarType| Signal {
+                    slave: 0,
+                    var: VarInfo {
+                        name: name.into(),
+                        vr,
+                        ty,
+                        ..n.clone()
+                    },
+                    column: name.into(),
+                };
+                vec![
+                    sig("n_int", 2, VarType::Integer),
+                    sig("gain_int", 3, VarType::Integer),
+                    sig("n_bool", 2, VarType::Boolean),
+                ]
+            }
+            fn sample(&mut self, _tick: u64, _t: f64, v: &[f64]) -> Result<(), String> {
+                self.0.push(v.to_vec());
+                Ok(())
+            }
+        }
+        let calls = Arc::new(Mutex::new(vec![]));
+        let mut sys = System {
+            slaves: vec![Box::new(Grouped(MockSlave::new("a", 2.0), calls.clone()))],
+            connections: vec![],
+            start_values: vec![],
+        };
+        let st = stepping(0.0, 3, vec![1], Method::Jacobi);
+        let mut obs = Typed(vec![]);
+        run(&mut sys, &st, &[], &mut [&mut obs], 1).unwrap();
+        assert_eq!(
+            obs.0,
+            (0..=3)
+                .map(|k| vec![k as f64, 2.0, k as f64])
+                .collect::<Vec<_>>()
+        );
+        // Four samples, two groups each: (Integer, 2 signals), (Boolean, 1).
+        let c = calls.lock().unwrap();
+        assert_eq!(c.len(), 8, "{c:?}");
+        assert!(c
+            .chunks(2)
+            .all(|p| p == [(VarType::Integer, 2), (VarType::Boolean, 1)]));
     }
 
     #[test]

@@ -81,6 +81,15 @@ pub trait Slave: Send {
     fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError>;
     /// Get any value.
     fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError>;
+    /// The values of `vars`, all of one type, as numbers (a Boolean as 0 or
+    /// 1): with one call where the slave can (an FMU: one fmi2GetInteger or
+    /// fmi2GetBoolean for all), by default one by one.
+    fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
+        for (v, o) in vars.iter().zip(out) {
+            *o = self.get_value(v)?.as_f64();
+        }
+        Ok(())
+    }
     /// One communication step from t by h. An error carries the FMI
     /// status: fmi2Discard (a step the slave refused: with rollback the
     /// FmuSlave has already retried it in halves from the saved state;
@@ -179,6 +188,32 @@ impl Slave for FmuSlave {
     }
     fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
         self.inst.get_real(vr, v)
+    }
+    fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
+        let vrs: Vec<u32> = vars.iter().map(|v| v.vr).collect();
+        let as_num = |b: bool| if b { 1.0 } else { 0.0 };
+        match vars.first().map(|v| v.ty) {
+            None => Ok(()),
+            Some(VarType::Real) => self.inst.get_real(&vrs, out),
+            Some(VarType::Integer | VarType::Enumeration) => {
+                let mut x = vec![0; vrs.len()];
+                self.inst.get_integer(&vrs, &mut x)?;
+                out.iter_mut().zip(x).for_each(|(o, i)| *o = i as f64);
+                Ok(())
+            }
+            Some(VarType::Boolean) => {
+                let mut x = vec![false; vrs.len()];
+                self.inst.get_boolean(&vrs, &mut x)?;
+                out.iter_mut().zip(x).for_each(|(o, b)| *o = as_num(b));
+                Ok(())
+            }
+            Some(VarType::String) => {
+                for (v, o) in vars.iter().zip(out) {
+                    *o = self.get_value(v)?.as_f64();
+                }
+                Ok(())
+            }
+        }
     }
     fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
         match (var.ty, v) {
