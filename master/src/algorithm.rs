@@ -152,10 +152,12 @@ struct Sampler {
     /// The other signals, by slave and type: their indices in `signals`
     /// and their variables, read with one call per group.
     other: Vec<(usize, Vec<usize>, Vec<VarInfo>)>,
-    /// The latest values of `signals` (NaN: never read).
+    /// The latest values of the signals (NaN until read).
     row: Vec<f64>,
-    /// Per slave, whether its signals have been read at least once.
+    /// Whether each slave's Real signals, and each group of `other`, have
+    /// been read at least once.
     seen: Vec<bool>,
+    other_seen: Vec<bool>,
     /// Per observer, its values at this tick.
     views: Vec<Vec<f64>>,
     buf: Vec<f64>,
@@ -206,6 +208,7 @@ impl Sampler {
         Sampler {
             row: vec![f64::NAN; signals.len()],
             seen: vec![false; slaves],
+            other_seen: vec![false; other.len()],
             of,
             real,
             other,
@@ -228,13 +231,15 @@ impl Sampler {
                 self.row[k] = *v;
             }
         }
-        for (slave, idx, vars) in &self.other {
-            if fresh(*slave) || idx.iter().any(|&k| self.row[k].is_nan()) {
-                self.buf.resize(vars.len(), 0.0);
-                sys.slaves[*slave].get_numbers(vars, &mut self.buf)?;
-                for (&k, v) in idx.iter().zip(&self.buf) {
-                    self.row[k] = *v;
-                }
+        for ((slave, idx, vars), seen) in self.other.iter().zip(&mut self.other_seen) {
+            if *seen && !fresh(*slave) {
+                continue;
+            }
+            *seen = true;
+            self.buf.resize(vars.len(), 0.0);
+            sys.slaves[*slave].get_numbers(vars, &mut self.buf)?;
+            for (&k, v) in idx.iter().zip(&self.buf) {
+                self.row[k] = *v;
             }
         }
         for (view, idx) in self.views.iter_mut().zip(&self.of) {
@@ -880,6 +885,11 @@ mod tests {
             self.0.lock().unwrap().push(format!("get_value {}", var.vr));
             self.1.get_value(var)
         }
+        fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
+            let what = format!("get_numbers {:?} {}", vars[0].ty, vars.len());
+            self.0.lock().unwrap().push(what);
+            crate::slave::numbers_one_by_one(&mut self.1, vars, out)
+        }
         fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
             self.0.lock().unwrap().push(format!("do_step {t}"));
             self.1.do_step(t, h)
@@ -996,50 +1006,6 @@ mod tests {
     /// one fmi2GetInteger or fmi2GetBoolean), with the values of that tick.
     #[test]
     fn non_real_signals_are_read_in_groups_per_slave_and_type() {
-        use std::sync::{Arc, Mutex};
-        struct Grouped(MockSlave, Arc<Mutex<Vec<(VarType, usize)>>>);
-        impl Slave for Grouped {
-            fn name(&self) -> &str {
-                self.0.name()
-            }
-            fn variables(&self) -> &[VarInfo] {
-                self.0.variables()
-            }
-            fn setup(&mut self, t: f64, s: Option<f64>) -> Result<(), CallError> {
-                self.0.setup(t, s)
-            }
-            fn enter_init(&mut self) -> Result<(), CallError> {
-                self.0.enter_init()
-            }
-            fn exit_init(&mut self) -> Result<(), CallError> {
-                self.0.exit_init()
-            }
-            fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
-                self.0.set_real(vr, v)
-            }
-            fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), CallError> {
-                self.0.get_real(vr, v)
-            }
-            fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {
-                self.0.set_value(var, v)
-            }
-            fn get_value(&mut self, var: &VarInfo) -> Result<Value, CallError> {
-                self.0.get_value(var)
-            }
-            fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
-                self.1.lock().unwrap().push((vars[0].ty, vars.len()));
-                for (v, o) in vars.iter().zip(out) {
-                    *o = self.0.get_value(v)?.as_f64();
-                }
-                Ok(())
-            }
-            fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
-                self.0.do_step(t, h)
-            }
-            fn terminate(&mut self) -> Result<(), CallError> {
-                self.0.terminate()
-            }
-        }
         // The step count n (vr 2) seen as two Integer signals and one
         // Boolean (any of its bits would do: the mock returns the number).
         struct Typed(Vec<Vec<f64>>);
@@ -1067,9 +1033,9 @@ mod tests {
                 Ok(())
             }
         }
-        let calls = Arc::new(Mutex::new(vec![]));
+        let log = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
         let mut sys = System {
-            slaves: vec![Box::new(Grouped(MockSlave::new("a", 2.0), calls.clone()))],
+            slaves: vec![Box::new(Logged(log.clone(), MockSlave::new("a", 2.0)))],
             connections: vec![],
             start_values: vec![],
         };
@@ -1082,12 +1048,15 @@ mod tests {
                 .map(|k| vec![k as f64, 2.0, k as f64])
                 .collect::<Vec<_>>()
         );
-        // Four samples, two groups each: (Integer, 2 signals), (Boolean, 1).
-        let c = calls.lock().unwrap();
-        assert_eq!(c.len(), 8, "{c:?}");
-        assert!(c
-            .chunks(2)
-            .all(|p| p == [(VarType::Integer, 2), (VarType::Boolean, 1)]));
+        // Four samples, two groups each: (Integer, 2 signals), (Boolean, 1),
+        // and no value read one by one.
+        let log = log.lock().unwrap();
+        let reads: Vec<&String> = log.iter().filter(|c| c.starts_with("get_")).collect();
+        assert_eq!(
+            reads,
+            ["get_numbers Integer 2", "get_numbers Boolean 1"].repeat(4),
+            "{log:?}"
+        );
     }
 
     #[test]

@@ -76,15 +76,14 @@ pub fn file_digest(path: &Path) -> Result<String, String> {
         }
         Ok(())
     }
-    let mut h = Sha256::new();
-    if std::fs::metadata(path)
+    if !std::fs::metadata(path)
         .map_err(|e| format!("{}: {e}", path.display()))?
         .is_dir()
     {
-        feed(&mut h, path, Path::new(""))?;
-    } else {
-        crate::util::sha256_file(&mut h, path).map_err(|e| format!("{}: {e}", path.display()))?;
+        return crate::util::sha256_hex(path).map_err(|e| format!("{}: {e}", path.display()));
     }
+    let mut h = Sha256::new();
+    feed(&mut h, path, Path::new(""))?;
     Ok(crate::util::hex(&h.finalize()))
 }
 

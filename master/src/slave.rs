@@ -85,10 +85,7 @@ pub trait Slave: Send {
     /// 1): with one call where the slave can (an FMU: one fmi2GetInteger or
     /// fmi2GetBoolean for all), by default one by one.
     fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
-        for (v, o) in vars.iter().zip(out) {
-            *o = self.get_value(v)?.as_f64();
-        }
-        Ok(())
+        numbers_one_by_one(self, vars, out)
     }
     /// One communication step from t by h. An error carries the FMI
     /// status: fmi2Discard (a step the slave refused: with rollback the
@@ -103,6 +100,18 @@ pub trait Slave: Send {
     fn terminated(&mut self) -> bool {
         false
     }
+}
+
+/// [`Slave::get_numbers`] one value at a time, through [`Slave::get_value`].
+pub(crate) fn numbers_one_by_one<S: Slave + ?Sized>(
+    s: &mut S,
+    vars: &[VarInfo],
+    out: &mut [f64],
+) -> Result<(), CallError> {
+    for (v, o) in vars.iter().zip(out) {
+        *o = s.get_value(v)?.as_f64();
+    }
+    Ok(())
 }
 
 /// An FMU instance as a slave, with optional rollback on fmi2Discard.
@@ -191,10 +200,7 @@ impl Slave for FmuSlave {
     }
     fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
         let vrs: Vec<u32> = vars.iter().map(|v| v.vr).collect();
-        let as_num = |b: bool| if b { 1.0 } else { 0.0 };
         match vars.first().map(|v| v.ty) {
-            None => Ok(()),
-            Some(VarType::Real) => self.inst.get_real(&vrs, out),
             Some(VarType::Integer | VarType::Enumeration) => {
                 let mut x = vec![0; vrs.len()];
                 self.inst.get_integer(&vrs, &mut x)?;
@@ -204,15 +210,12 @@ impl Slave for FmuSlave {
             Some(VarType::Boolean) => {
                 let mut x = vec![false; vrs.len()];
                 self.inst.get_boolean(&vrs, &mut x)?;
-                out.iter_mut().zip(x).for_each(|(o, b)| *o = as_num(b));
+                out.iter_mut()
+                    .zip(x)
+                    .for_each(|(o, b)| *o = if b { 1.0 } else { 0.0 });
                 Ok(())
             }
-            Some(VarType::String) => {
-                for (v, o) in vars.iter().zip(out) {
-                    *o = self.get_value(v)?.as_f64();
-                }
-                Ok(())
-            }
+            _ => numbers_one_by_one(self, vars, out),
         }
     }
     fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {

@@ -89,6 +89,14 @@ pub fn sha256_file(h: &mut sha2::Sha256, path: &std::path::Path) -> std::io::Res
     }
 }
 
+/// A file's SHA-256 as lower-case hex (what `sha256sum` prints).
+pub fn sha256_hex(path: &std::path::Path) -> std::io::Result<String> {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    sha256_file(&mut h, path)?;
+    Ok(hex(&h.finalize()))
+}
+
 /// A digest as lower-case hex.
 pub fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()

@@ -78,13 +78,12 @@ fn an_fmu_is_unpacked_once_and_reused() {
     // Switched off: unpacked into a temporary folder (removed after), the
     // cache untouched.
     let off = d.join("cache-off");
-    let o = Command::new(master_exe())
-        .args(["info", osc.to_str().unwrap()])
-        .env("DP_MASTER_CACHE", "off")
-        .env("XDG_CACHE_HOME", &off)
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    dp_tests::succeeded(
+        Command::new(master_exe())
+            .args(["info", osc.to_str().unwrap()])
+            .env("DP_MASTER_CACHE", "off")
+            .env("XDG_CACHE_HOME", &off),
+    );
     assert!(!off.exists(), "DP_MASTER_CACHE=off writes no cache");
 }
 

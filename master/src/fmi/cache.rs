@@ -43,14 +43,6 @@ pub fn root() -> Option<PathBuf> {
     }
 }
 
-/// The SHA-256 of a file's bytes, in hex.
-fn digest(path: &Path) -> std::io::Result<String> {
-    use sha2::{Digest, Sha256};
-    let mut h = Sha256::new();
-    crate::util::sha256_file(&mut h, path)?;
-    Ok(crate::util::hex(&h.finalize()))
-}
-
 /// The folder `archive` is unpacked in, and the archive's SHA-256 (the
 /// cache's key), from the cache: unpacked there by
 /// `unpack` (which returns the entries and bytes it wrote) if it is not yet.
@@ -64,7 +56,7 @@ pub fn unpacked(
 ) -> Option<Result<(PathBuf, String), String>> {
     let root = root()?;
     std::fs::create_dir_all(&root).ok()?;
-    let key = digest(archive).ok()?;
+    let key = crate::util::sha256_hex(archive).ok()?;
     let dir = root.join(&key);
     if let Some(ok) = reuse(&dir) {
         return ok.then_some(Ok((dir, key)));
