@@ -45,10 +45,16 @@ pub(super) struct Current {
 }
 
 impl Plant {
-    /// The current at time t ([`Plant::current_at`] with its direction's
-    /// sine and cosine).
+    /// The current at time t: the set speed and direction, with their slow
+    /// variation when it is on.
     pub(super) fn current(&self, e: &Environment, p: &Params, t: f64) -> Current {
-        let (speed, dir) = self.current_at(e, p, t);
+        let (speed, dir) = if p.current_var > 0.0 {
+            let sp = p.current_speed * (1.0 + p.current_var * e.current_var[0].value(t)).max(0.0);
+            let dir = p.current_dir + p.current_var * e.current_var[1].value(t);
+            (sp, dir)
+        } else {
+            (p.current_speed, p.current_dir)
+        };
         let (sin, cos) = dir.sin_cos();
         Current { speed, sin, cos }
     }
@@ -65,16 +71,6 @@ impl Plant {
             times.map(|t| self.current(e, p, t))
         } else {
             [self.current(e, p, times[0]); N]
-        }
-    }
-
-    pub(super) fn current_at(&self, e: &Environment, p: &Params, t: f64) -> (f64, f64) {
-        if p.current_var > 0.0 {
-            let sp = p.current_speed * (1.0 + p.current_var * e.current_var[0].value(t)).max(0.0);
-            let dir = p.current_dir + p.current_var * e.current_var[1].value(t);
-            (sp, dir)
-        } else {
-            (p.current_speed, p.current_dir)
         }
     }
 }

@@ -417,25 +417,24 @@ impl Plant {
     /// from the midpoint grid (at a midpoint, or half a step past the newest
     /// one), or directly off it.
     pub(super) fn gust_at(&self, e: &Environment, p: &Params, t: f64) -> [f64; 2] {
+        if !p.wind_gusts {
+            return [0.0, 0.0];
+        }
         if let Some(g) = e.cache.borrow().gust(t) {
             return g;
         }
         let g = match Self::on_grid(e, p, t) {
             OnGrid::Mid(m) => match self.grid_at_gusts(e, p, m) {
                 (_, Some(sums)) => sums,
-                (g, None) => gust_sum(e, p, &g.gust),
+                (g, None) => gust_sum(e, &g.gust),
             },
             OnGrid::End(m) if self.grid_is_at(e, m) => {
-                if p.wind_gusts {
-                    let g = e.grid.borrow();
-                    let mut c = e.cache.borrow_mut();
-                    c.end_gust.copy_from(&g.gust);
-                    rotate_gust_sums(e, &mut c.end_gust, &g.gust_half)
-                } else {
-                    [0.0, 0.0]
-                }
+                let g = e.grid.borrow();
+                let mut c = e.cache.borrow_mut();
+                c.end_gust.copy_from(&g.gust);
+                rotate_gust_sums(e, &mut c.end_gust, &g.gust_half)
             }
-            _ => gust_sum(e, p, &direct_gust(e, t)),
+            _ => gust_sum(e, &direct_gust(e, t)),
         };
         e.cache.borrow_mut().keep_gust(t, g);
         g
@@ -704,10 +703,7 @@ fn rotate_gust_sums(e: &Environment, g: &mut Phasors, rot: &Phasors) -> [f64; 2]
 
 /// The gust values (longitudinal, transverse) of the phasors `g`: the
 /// harmonics' real parts times their amplitudes, summed by lanes.
-fn gust_sum(e: &Environment, p: &Params, g: &Phasors) -> [f64; 2] {
-    if !p.wind_gusts {
-        return [0.0, 0.0];
-    }
+fn gust_sum(e: &Environment, g: &Phasors) -> [f64; 2] {
     let nu = e.wind.u.amp.len();
     [
         dot(&e.wind.u.amp, &g.re[..nu]),
