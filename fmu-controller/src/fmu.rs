@@ -82,7 +82,9 @@ pub fn params(v: &Values) -> Params {
     }
 }
 
-fn inputs(v: &Values) -> Inputs {
+/// The controller's inputs from their FMI variables (public so that an
+/// in-process loop takes the same reference).
+pub fn inputs(v: &Values) -> Inputs {
     Inputs {
         pos: [v.get(V::PosX), v.get(V::PosY)],
         heading: v.get(V::HeadingIn),
@@ -90,6 +92,18 @@ fn inputs(v: &Values) -> Inputs {
         wind_dir: v.get(V::WindDirIn),
         reference: [v.get(V::RefNorth), v.get(V::RefEast), v.get(V::RefHeading)],
     }
+}
+
+/// The controller's state at the start: the warm start's integral terms
+/// from their parameters (public so that an in-process model starts alike).
+pub fn start_state(v: &Values) -> controller::State {
+    let mut ctrl = controller::State::default();
+    ctrl.warm_start([
+        v.get(V::InitIntegralX),
+        v.get(V::InitIntegralY),
+        v.get(V::InitIntegralPsi),
+    ]);
+    ctrl
 }
 
 /// The controller's held outputs into their FMI variables (what an
@@ -179,12 +193,7 @@ impl Model for ControllerFmu {
             }
         }
         self.ctrl = Some(Controller::new(data));
-        let mut ctrl = controller::State::default();
-        ctrl.warm_start([
-            v.get(V::InitIntegralX),
-            v.get(V::InitIntegralY),
-            v.get(V::InitIntegralPsi),
-        ]);
+        let ctrl = start_state(v);
         let s = State {
             ctrl,
             next: 0,

@@ -88,28 +88,17 @@ pub fn from_scenario(
     let p = dp_plant::plant::Plant::new(vessel, pp).map_err(|e| format!("{f}: {plant}: {e}"))?;
     let plant_state = p.init(sc.system.start);
     // The controller.
-    use dp_controller::fmu::V as C;
     let cv = values_of(&r, ci, dp_controller::fmu::VARS);
     let cp = dp_controller::fmu::params(&cv);
-    let data_file = resources(ci).join(cv.get_str(C::Data));
+    let data_file = resources(ci).join(cv.get_str(dp_controller::fmu::V::Data));
     let data = dp_controller::data::ControllerData::load(&data_file)
         .map_err(|e| format!("{}: {e}", data_file.display()))?;
-    let mut controller_state = dp_controller::controller::State::default();
-    controller_state.warm_start([
-        cv.get(C::InitIntegralX),
-        cv.get(C::InitIntegralY),
-        cv.get(C::InitIntegralPsi),
-    ]);
     Ok(Models {
         plant: p,
         plant_state,
         controller: dp_controller::controller::Controller::new(data),
         controller_params: cp,
-        controller_state,
-        reference: [
-            cv.get(C::RefNorth),
-            cv.get(C::RefEast),
-            cv.get(C::RefHeading),
-        ],
+        controller_state: dp_controller::fmu::start_state(&cv),
+        reference: dp_controller::fmu::inputs(&cv).reference,
     })
 }
