@@ -49,10 +49,16 @@ fn timed_how(reps: usize, fastest: bool, mut f: impl FnMut()) -> f64 {
             t0.elapsed().as_secs_f64()
         })
         .collect();
+    summary(v, fastest)
+}
+
+/// The median of `times`, or with `fastest` their minimum.
+fn summary(times: Vec<f64>, fastest: bool) -> f64 {
     if fastest {
-        return v.iter().copied().fold(f64::INFINITY, f64::min);
+        times.iter().copied().fold(f64::INFINITY, f64::min)
+    } else {
+        median(times)
     }
-    median(v)
 }
 
 /// The storm scenario of a checkout at `root`, `hours` long, recording
@@ -234,11 +240,7 @@ fn in_process(
             t0.elapsed().as_secs_f64()
         })
         .collect();
-    if fastest {
-        times.iter().copied().fold(f64::INFINITY, f64::min)
-    } else {
-        median(times)
-    }
+    summary(times, fastest)
 }
 
 /// Whether the in-process loop's record `rec` is the master's: the same
