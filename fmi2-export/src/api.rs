@@ -301,7 +301,14 @@ pub unsafe fn get_real<M: Model>(
     n: usize,
     v: *mut fmi2Real,
 ) -> fmi2Status {
-    get_numeric::<M, f64>(c, "fmi2GetReal", VarType::Real, vr, n, v, |x| x)
+    // Reals are the instance's own type: read straight into the caller's
+    // array (no conversion buffer).
+    with::<M>(c, "fmi2GetReal", |i| {
+        let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(v, n)) else {
+            return Err(null_arg(i, "fmi2GetReal"));
+        };
+        i.get_num(VarType::Real, vrs, out)
+    })
 }
 /// fmi2GetInteger.
 pub unsafe fn get_integer<M: Model>(
@@ -332,7 +339,12 @@ pub unsafe fn set_real<M: Model>(
     n: usize,
     v: *const fmi2Real,
 ) -> fmi2Status {
-    set_numeric::<M, f64>(c, "fmi2SetReal", VarType::Real, vr, n, v, |x| x)
+    with::<M>(c, "fmi2SetReal", |i| {
+        let (Some(vrs), Some(vals)) = (slice(vr, n), slice(v, n)) else {
+            return Err(null_arg(i, "fmi2SetReal"));
+        };
+        i.set_num(VarType::Real, vrs, vals)
+    })
 }
 /// fmi2SetInteger.
 pub unsafe fn set_integer<M: Model>(

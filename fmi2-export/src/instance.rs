@@ -1,7 +1,7 @@
 //! One FMU instance: the FMI 2.0 Co-Simulation state machine, written once.
 
 use crate::log::{Category, Logger};
-use crate::vars::{Causality, Values, VarType};
+use crate::vars::{Causality, Values, Var, VarType};
 use crate::{Context, ErrorKind, Model, ModelError, ModelInfo};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -168,6 +168,50 @@ pub struct Instance<M: Model> {
     /// Each variable's type by value reference, compact: what every get
     /// and set checks first.
     types: Vec<VarType>,
+    /// Each variable's set rule, derived once from the table: what every
+    /// set checks, without reading the variable's full entry.
+    rules: Vec<SetRule>,
+    /// A parameter was set (or the values replaced) since the model last
+    /// heard of it: [`Model::parameters_changed`] is called before its
+    /// next step or output.
+    params_changed: bool,
+}
+
+/// What a set of one variable checks and implies, from the table (see
+/// [`Var::settable_before_init`], [`Var::settable_while_stepping`],
+/// [`Var::check_value`]).
+#[derive(Clone, Copy, Debug)]
+struct SetRule {
+    /// Settable in the instantiated state and in initialization mode.
+    before_init: bool,
+    /// Settable between steps.
+    stepping: bool,
+    /// A set writes the outputs of the last step first (not an input, or
+    /// a model with direct feedthrough: the new value could change them).
+    refresh: bool,
+    /// A parameter: the model may keep it between steps.
+    parameter: bool,
+    /// The allowed range (infinite where the table gives none).
+    lo: f64,
+    hi: f64,
+}
+
+impl SetRule {
+    fn of(v: &Var, direct_feedthrough: bool) -> SetRule {
+        SetRule {
+            before_init: v.settable_before_init(),
+            stepping: v.settable_while_stepping(),
+            refresh: direct_feedthrough || v.causality != Causality::Input,
+            parameter: v.causality == Causality::Parameter,
+            lo: v.min.unwrap_or(f64::NEG_INFINITY),
+            hi: v.max.unwrap_or(f64::INFINITY),
+        }
+    }
+    /// Whether `x` passes [`Var::check_value`] (finite, within the range).
+    #[inline]
+    fn admits(&self, x: f64) -> bool {
+        x.is_finite() && x >= self.lo && x <= self.hi
+    }
 }
 
 impl<M: Model> Instance<M> {
@@ -188,6 +232,12 @@ impl<M: Model> Instance<M> {
             model,
             values: Values::from_table(info.variables),
             types: info.variables.iter().map(|v| v.ty).collect(),
+            rules: info
+                .variables
+                .iter()
+                .map(|v| SetRule::of(v, info.direct_feedthrough))
+                .collect(),
+            params_changed: true,
             state: None,
             clock: Clock::new(0.0),
             setup: Setup {
@@ -349,6 +399,7 @@ impl<M: Model> Instance<M> {
             Ok(s) => {
                 self.state = Some(s);
                 self.init_dirty = false;
+                self.params_changed = true;
                 Ok(())
             }
             Err(e) => Err(self.fail(&format!(
@@ -401,6 +452,7 @@ impl<M: Model> Instance<M> {
         self.clock = Clock::new(0.0);
         self.init_dirty = true;
         self.outputs_stale = false;
+        self.params_changed = true;
         self.mode = Mode::Instantiated;
         self.last_status = 0;
         self.terminated = false;
@@ -449,6 +501,7 @@ impl<M: Model> Instance<M> {
             return;
         }
         self.outputs_stale = false;
+        self.sync_parameters();
         if let Some(state) = self.state.as_ref() {
             let ctx = Context {
                 resources: self.resources.as_deref(),
@@ -458,14 +511,21 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Tell the model of parameters set since it last heard
+    /// ([`Model::parameters_changed`]), before it steps or writes outputs.
+    #[inline]
+    fn sync_parameters(&mut self) {
+        if self.params_changed && self.state.is_some() {
+            self.params_changed = false;
+            self.model.parameters_changed(&self.values);
+        }
+    }
+
     /// Before a set: the outputs of the last step are written first when
     /// the new value could change them (a parameter, or any variable of a
     /// model with direct feedthrough).
     fn before_set(&mut self, i: usize) {
-        if self.outputs_stale
-            && (self.info.direct_feedthrough
-                || self.info.variables[i].causality != crate::Causality::Input)
-        {
+        if self.outputs_stale && self.rules[i].refresh {
             self.refresh_outputs();
         }
     }
@@ -473,9 +533,9 @@ impl<M: Model> Instance<M> {
     /// fmi2GetReal / Integer / Boolean (numeric values as f64).
     pub fn get_num(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> CallResult<()> {
         self.prepare_get(ty, vrs)?;
-        for (k, &vr) in vrs.iter().enumerate() {
+        for (o, &vr) in out.iter_mut().zip(vrs) {
             let i = self.lookup(vr, ty, "fmi2Get")?;
-            out[k] = self.values.num[i];
+            *o = self.values.num[i];
         }
         Ok(())
     }
@@ -521,19 +581,43 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The error of a set refused by its variable's rule: not settable
+    /// now, or a value out of range (out of line, as [`Self::lookup_failed`]).
+    #[cold]
+    #[inline(never)]
+    fn set_refused(&mut self, i: usize, x: f64) -> Status {
+        if let Err(s) = self.check_settable(i) {
+            return s;
+        }
+        match self.info.variables[i].check_value(x) {
+            Err(e) => self.fail(&format!("{}: {e}", self.info.model_identifier)),
+            Ok(()) => self.fail(&format!(
+                "fmi2Set: {} = {x} refused (internal: the set rule and the table disagree)",
+                self.info.variables[i].name
+            )),
+        }
+    }
+
     /// fmi2SetReal / Integer / Boolean (numeric values as f64).
     pub fn set_num(&mut self, ty: VarType, vrs: &[u32], vals: &[f64]) -> CallResult<()> {
         self.check_with(Call::Set, || {
             format!("{ty:?}: vr = {vrs:?}, values = {vals:?}")
         })?;
-        for (k, &vr) in vrs.iter().enumerate() {
+        let stepping = !matches!(self.mode, Mode::Instantiated | Mode::InitializationMode);
+        for (&vr, &x) in vrs.iter().zip(vals) {
             let i = self.lookup(vr, ty, "fmi2Set")?;
-            self.check_settable(i)?;
-            self.before_set(i);
-            if let Err(e) = self.info.variables[i].check_value(vals[k]) {
-                return Err(self.fail(&format!("{}: {e}", self.info.model_identifier)));
+            let rule = self.rules[i];
+            let settable = if stepping {
+                rule.stepping
+            } else {
+                rule.before_init
+            };
+            if !settable || !rule.admits(x) {
+                return Err(self.set_refused(i, x));
             }
-            self.values.num[i] = vals[k];
+            self.before_set(i);
+            self.values.num[i] = x;
+            self.params_changed |= rule.parameter;
         }
         if self.mode != Mode::StepComplete {
             self.init_dirty = true;
@@ -551,6 +635,7 @@ impl<M: Model> Instance<M> {
             self.check_settable(i)?;
             self.before_set(i);
             self.values.strings[i] = vals[k].clone();
+            self.params_changed |= self.rules[i].parameter;
         }
         if self.mode != Mode::StepComplete {
             self.init_dirty = true;
@@ -599,6 +684,10 @@ impl<M: Model> Instance<M> {
         // The outputs of the previous step, if nobody read them, are not
         // needed any more: the step writes (or defers) its own.
         self.outputs_stale = false;
+        if self.params_changed {
+            self.params_changed = false;
+            self.model.parameters_changed(&self.values);
+        }
         match self.model.step(state, &mut self.values, now, h, &ctx) {
             Ok(()) => {
                 self.outputs_stale = true;
@@ -702,6 +791,7 @@ impl<M: Model> Instance<M> {
         self.setup = s.setup;
         self.init_dirty = s.init_dirty;
         self.outputs_stale = false;
+        self.params_changed = true;
         self.last_status = s.last_status;
         Ok(())
     }

@@ -245,6 +245,14 @@ pub trait Model: Sized + Send + 'static {
     /// change the outputs. The outputs must depend on the state and the
     /// parameters only. Default: nothing (`step` writes them).
     fn write_outputs(&self, _state: &Self::State, _values: &mut Values, _ctx: &Context) {}
+    /// Parameters in `values` may have changed since the model last heard
+    /// (after its initialization, a set of a parameter, a restored FMU
+    /// state, a reset): re-read what it keeps of them. The layer calls it
+    /// before the next `step` or `write_outputs`, and only then, so that a
+    /// model keeps its parameters between steps instead of reading them
+    /// in every one. Default: nothing (a model that reads its parameters
+    /// from `values` where it uses them).
+    fn parameters_changed(&mut self, _values: &Values) {}
 
     /// Complete a state just restored (fmi2SetFMUstate, also after
     /// fmi2DeSerializeFMUstate): rebuild derived data the state does not

@@ -167,6 +167,9 @@ pub struct State {
 #[derive(Default)]
 pub struct ControllerFmu {
     ctrl: Option<Controller>,
+    /// The parameters in force, re-read only when one changes
+    /// ([`Model::parameters_changed`]).
+    params: Option<Params>,
 }
 
 impl Model for ControllerFmu {
@@ -212,12 +215,11 @@ impl Model for ControllerFmu {
         h: f64,
         ctx: &Context,
     ) -> Result<(), ModelError> {
-        let Some(ctrl) = self.ctrl.as_ref() else {
+        let (Some(ctrl), Some(p)) = (self.ctrl.as_ref(), self.params.as_ref()) else {
             return Err(ModelError::error(
                 "dp_controller: step before initialization",
             ));
         };
-        let p = params(v);
         let period = p.period;
         let eps = 1e-9 * period;
         let tj = s.t0 + s.next as f64 * period;
@@ -228,12 +230,16 @@ impl Model for ControllerFmu {
                 ));
                 s.degraded_logged = true;
             }
-            ctrl.sample(&mut s.ctrl, &p, &inputs(v));
+            ctrl.sample(&mut s.ctrl, p, &inputs(v));
             // Next instant strictly after t.
             s.next = (((t - s.t0) / period + 1e-9).floor() as u64) + 1;
         }
         // A step that ends before the next instant holds the outputs.
         write_outputs(&s.ctrl, v);
         Ok(())
+    }
+
+    fn parameters_changed(&mut self, v: &Values) {
+        self.params = Some(params(v));
     }
 }

@@ -158,6 +158,10 @@ pub fn write_outputs(o: &plant::Outputs, v: &mut Values) {
 #[derive(Default)]
 pub struct PlantFmu {
     plant: Option<Plant>,
+    /// The parameters in force: the plant's own (fixed at initialization)
+    /// with the tunables as last set, re-read only when a parameter
+    /// changes ([`Model::parameters_changed`]).
+    params: Params,
 }
 
 impl PlantFmu {
@@ -228,9 +232,9 @@ impl Model for PlantFmu {
         let Some(plant) = self.plant.as_ref() else {
             return Err(ModelError::error("dp_plant: step before initialization"));
         };
-        // Tunable parameters are read anew each step; the fixed ones stay.
-        let mut p = plant.params.clone();
-        read_tunables(&mut p, v);
+        // The tunables as last set (the layer re-reads them after a set);
+        // the fixed parameters stay.
+        let p = &self.params;
         let mut cmd = [0.0; UNITS];
         for (c, &k) in cmd.iter_mut().zip(&CMD) {
             *c = v.get(k);
@@ -243,7 +247,7 @@ impl Model for PlantFmu {
                 s.t
             )));
         }
-        plant.step(s, &p, &cmd, t + h);
+        plant.step(s, p, &cmd, t + h);
         // The outputs (a second evaluation of the loads among them) are
         // written when the importer reads them: `write_outputs` below.
         Ok(())
@@ -251,11 +255,16 @@ impl Model for PlantFmu {
 
     fn write_outputs(&self, s: &plant::State, v: &mut Values, _ctx: &Context) {
         if let Some(plant) = self.plant.as_ref() {
-            // The tunables in force: nothing was set since the step (a set
-            // of a parameter writes the outputs first).
-            let mut p = plant.params.clone();
-            read_tunables(&mut p, v);
-            write_outputs(&plant.outputs(s, &p), v);
+            // The tunables in force at the step: nothing was set since (a
+            // set of a parameter writes the outputs first).
+            write_outputs(&plant.outputs(s, &self.params), v);
+        }
+    }
+
+    fn parameters_changed(&mut self, v: &Values) {
+        if let Some(plant) = self.plant.as_ref() {
+            self.params.clone_from(&plant.params);
+            read_tunables(&mut self.params, v);
         }
     }
 }

@@ -160,7 +160,23 @@ struct Sampler {
     other_seen: Vec<bool>,
     /// Per observer, its values at this tick.
     views: Vec<Vec<f64>>,
+    /// Per observer, the range of `row` that is its values when its
+    /// signals lie there in order (then `views` is not filled: the
+    /// observer reads `row` itself).
+    spans: Vec<Option<std::ops::Range<usize>>>,
+    /// Per slave, the range of `row` its Real signals fill when they lie
+    /// there in order (read in place, else through `buf`).
+    real_spans: Vec<Option<std::ops::Range<usize>>>,
     buf: Vec<f64>,
+}
+
+/// The range `a..a + n` when `idx` is `a, a + 1, …` (empty: none).
+fn contiguous(idx: &[usize]) -> Option<std::ops::Range<usize>> {
+    let a = *idx.first()?;
+    idx.iter()
+        .enumerate()
+        .all(|(j, &k)| k == a + j)
+        .then(|| a..a + idx.len())
 }
 
 impl Sampler {
@@ -204,7 +220,16 @@ impl Sampler {
                 }
             }
         }
-        let views = of.iter().map(|v| vec![f64::NAN; v.len()]).collect();
+        let spans: Vec<_> = of.iter().map(|v| contiguous(v)).collect();
+        let real_spans = real.iter().map(|(idx, _)| contiguous(idx)).collect();
+        let views = of
+            .iter()
+            .zip(&spans)
+            .map(|(v, span)| match span {
+                Some(_) => Vec::new(),
+                None => vec![f64::NAN; v.len()],
+            })
+            .collect();
         Sampler {
             row: vec![f64::NAN; signals.len()],
             seen: vec![false; slaves],
@@ -213,7 +238,17 @@ impl Sampler {
             real,
             other,
             views,
+            spans,
+            real_spans,
             buf: Vec::new(),
+        }
+    }
+
+    /// Observer `o`'s values as last read.
+    fn view(&self, o: usize) -> &[f64] {
+        match &self.spans[o] {
+            Some(r) => &self.row[r.clone()],
+            None => &self.views[o],
         }
     }
 
@@ -225,6 +260,11 @@ impl Sampler {
                 continue;
             }
             self.seen[slave] = true;
+            if let Some(r) = &self.real_spans[slave] {
+                // In place when the signals lie in order in the row.
+                sys.slaves[slave].get_real(vrs, &mut self.row[r.clone()])?;
+                continue;
+            }
             self.buf.resize(vrs.len(), 0.0);
             sys.slaves[slave].get_real(vrs, &mut self.buf)?;
             for (&k, v) in idx.iter().zip(&self.buf) {
@@ -242,9 +282,11 @@ impl Sampler {
                 self.row[k] = *v;
             }
         }
-        for (view, idx) in self.views.iter_mut().zip(&self.of) {
-            for (x, &k) in view.iter_mut().zip(idx) {
-                *x = self.row[k];
+        for ((view, idx), span) in self.views.iter_mut().zip(&self.of).zip(&self.spans) {
+            if span.is_none() {
+                for (x, &k) in view.iter_mut().zip(idx) {
+                    *x = self.row[k];
+                }
             }
         }
         Ok(())
@@ -290,47 +332,90 @@ pub enum RunError {
 }
 
 struct Cache {
-    /// Per connection, the latest published value.
+    /// Per connection between two Real variables, its latest published
+    /// value (after its unit conversion).
+    reals: Vec<f64>,
+    /// Per other connection, its latest published value.
     values: Vec<Value>,
     /// Per connection, whether it was published since it was last fed:
     /// an FMU input keeps its value until set again, so only these are set.
     fresh: Vec<bool>,
-    /// Per slave, its outgoing connections (indices).
-    out: Vec<Vec<usize>>,
-    /// Per slave, its incoming connections (indices).
-    inc: Vec<Vec<usize>>,
+    /// Per slave, its outgoing connections grouped by consumer.
+    out: Vec<Vec<OutGroup>>,
+    /// Per slave, its incoming Real-to-Real connections with the value
+    /// reference each sets, and its other incoming connections.
+    inc_real: Vec<Vec<(usize, u32)>>,
+    inc_other: Vec<Vec<usize>>,
     /// Per slave, the slaves its outputs go to (each once).
     consumers: Vec<Vec<usize>>,
     /// Per slave, whether any of its incoming connections is fresh (a
     /// feed with none has nothing to set).
     inputs_fresh: Vec<bool>,
-    /// Scratch for one slave's Real outputs.
+    /// Scratch for one call's value references and Real values.
     vrs: Vec<u32>,
-    reals: Vec<f64>,
+    buf: Vec<f64>,
     picked: Vec<usize>,
+}
+
+/// One slave's outgoing connections to one consumer: the Real-to-Real
+/// ones (read with one fmi2GetReal per publication, with the other
+/// groups that are due) and the others (one by one).
+struct OutGroup {
+    to: usize,
+    real: Vec<usize>,
+    real_vrs: Vec<u32>,
+    other: Vec<usize>,
+}
+
+/// Whether a connection goes the Real path (Real output to Real input).
+fn real_to_real(c: &Connection) -> bool {
+    c.from_var.ty == crate::fmi::VarType::Real && c.to_var.ty == crate::fmi::VarType::Real
 }
 
 impl Cache {
     fn new(sys: &System) -> Cache {
-        let mut out = vec![Vec::new(); sys.slaves.len()];
-        let mut inc = vec![Vec::new(); sys.slaves.len()];
-        let mut consumers = vec![Vec::new(); sys.slaves.len()];
+        let n = sys.slaves.len();
+        let mut out: Vec<Vec<OutGroup>> = (0..n).map(|_| Vec::new()).collect();
+        let mut inc_real = vec![Vec::new(); n];
+        let mut inc_other = vec![Vec::new(); n];
         for (k, c) in sys.connections.iter().enumerate() {
-            out[c.from].push(k);
-            inc[c.to].push(k);
-            if !consumers[c.from].contains(&c.to) {
-                consumers[c.from].push(c.to);
+            let groups = &mut out[c.from];
+            let g = match groups.iter().position(|g| g.to == c.to) {
+                Some(g) => g,
+                None => {
+                    groups.push(OutGroup {
+                        to: c.to,
+                        real: Vec::new(),
+                        real_vrs: Vec::new(),
+                        other: Vec::new(),
+                    });
+                    groups.len() - 1
+                }
+            };
+            if real_to_real(c) {
+                groups[g].real.push(k);
+                groups[g].real_vrs.push(c.from_var.vr);
+                inc_real[c.to].push((k, c.to_var.vr));
+            } else {
+                groups[g].other.push(k);
+                inc_other[c.to].push(k);
             }
         }
+        let consumers = out
+            .iter()
+            .map(|gs| gs.iter().map(|g| g.to).collect())
+            .collect();
         Cache {
+            reals: vec![0.0; sys.connections.len()],
             values: vec![Value::Real(0.0); sys.connections.len()],
             fresh: vec![true; sys.connections.len()],
-            inputs_fresh: vec![true; sys.slaves.len()],
+            inputs_fresh: vec![true; n],
             consumers,
             out,
-            inc,
+            inc_real,
+            inc_other,
             vrs: Vec::new(),
-            reals: Vec::new(),
+            buf: Vec::new(),
             picked: Vec::new(),
         }
     }
@@ -338,48 +423,52 @@ impl Cache {
     /// Set `slave`'s connected inputs again at its next feed, published or
     /// not (something else may have set them: an event, an input source).
     fn refresh_inputs_of(&mut self, slave: usize) {
-        for &k in &self.inc[slave] {
+        for &(k, _) in &self.inc_real[slave] {
+            self.fresh[k] = true;
+        }
+        for &k in &self.inc_other[slave] {
             self.fresh[k] = true;
         }
         self.inputs_fresh[slave] = true;
     }
 }
 
-/// Publish the outputs of `slave` on its connections that `wanted` picks:
+/// Publish the outputs of `slave` to the consumers that `wanted` picks:
 /// the Real ones with one fmi2GetReal, the others one by one.
 fn publish_if(
     sys: &mut System,
     cache: &mut Cache,
     slave: usize,
-    wanted: impl Fn(&Connection) -> bool,
+    wanted: impl Fn(usize) -> bool,
 ) -> Result<(), CallError> {
     cache.picked.clear();
     cache.vrs.clear();
-    for &k in &cache.out[slave] {
-        let c = &sys.connections[k];
-        if !wanted(c) {
+    for g in &cache.out[slave] {
+        if !wanted(g.to) {
             continue;
         }
-        if c.from_var.ty == crate::fmi::VarType::Real {
-            cache.picked.push(k);
-            cache.vrs.push(c.from_var.vr);
-        } else {
-            cache.values[k] = sys.slaves[slave].get_value(&c.from_var)?;
+        cache.inputs_fresh[g.to] = true;
+        cache.picked.extend_from_slice(&g.real);
+        cache.vrs.extend_from_slice(&g.real_vrs);
+        for &k in &g.other {
+            let c = &sys.connections[k];
+            let v = sys.slaves[slave].get_value(&c.from_var)?;
+            cache.values[k] = match (v, c.convert) {
+                (Value::Real(x), Some((a, b))) => Value::Real(a * x + b),
+                (v, _) => v,
+            };
             cache.fresh[k] = true;
-            cache.inputs_fresh[c.to] = true;
         }
     }
     if !cache.vrs.is_empty() {
-        cache.reals.resize(cache.vrs.len(), 0.0);
-        sys.slaves[slave].get_real(&cache.vrs, &mut cache.reals)?;
-        for (&k, &x) in cache.picked.iter().zip(&cache.reals) {
-            let c = &sys.connections[k];
-            cache.values[k] = Value::Real(match c.convert {
+        cache.buf.resize(cache.vrs.len(), 0.0);
+        sys.slaves[slave].get_real(&cache.vrs, &mut cache.buf)?;
+        for (&k, &x) in cache.picked.iter().zip(&cache.buf) {
+            cache.reals[k] = match sys.connections[k].convert {
                 Some((a, b)) => a * x + b,
                 None => x,
-            });
+            };
             cache.fresh[k] = true;
-            cache.inputs_fresh[c.to] = true;
         }
     }
     Ok(())
@@ -451,23 +540,22 @@ fn feed(sys: &mut System, cache: &mut Cache, slave: usize) -> Result<(), CallErr
     }
     cache.inputs_fresh[slave] = false;
     cache.vrs.clear();
-    cache.reals.clear();
-    for &k in &cache.inc[slave] {
-        if !cache.fresh[k] {
-            continue;
+    cache.buf.clear();
+    for &(k, vr) in &cache.inc_real[slave] {
+        if cache.fresh[k] {
+            cache.fresh[k] = false;
+            cache.vrs.push(vr);
+            cache.buf.push(cache.reals[k]);
         }
-        cache.fresh[k] = false;
-        let c = &sys.connections[k];
-        match &cache.values[k] {
-            Value::Real(x) if c.to_var.ty == crate::fmi::VarType::Real => {
-                cache.vrs.push(c.to_var.vr);
-                cache.reals.push(*x);
-            }
-            v => sys.slaves[slave].set_value(&c.to_var, v)?,
+    }
+    for &k in &cache.inc_other[slave] {
+        if cache.fresh[k] {
+            cache.fresh[k] = false;
+            sys.slaves[slave].set_value(&sys.connections[k].to_var, &cache.values[k])?;
         }
     }
     if !cache.vrs.is_empty() {
-        sys.slaves[slave].set_real(&cache.vrs, &cache.reals)?;
+        sys.slaves[slave].set_real(&cache.vrs, &cache.buf)?;
     }
     Ok(())
 }
@@ -580,14 +668,15 @@ fn run_inner(
             for i in 0..n {
                 let r = st.ratios[i];
                 if due(i) && cache.consumers[i].iter().any(|&c| clock.wait(c) < r) {
-                    publish_if(sys, &mut cache, i, |c| clock.wait(c.to) < r)?;
+                    publish_if(sys, &mut cache, i, |to| clock.wait(to) < r)?;
                 }
             }
         }
         if sample || m == st.ticks {
             sampler.read(sys, due)?;
-            for (o, v) in observers.iter_mut().zip(&sampler.views) {
-                o.sample(m, t, v).map_err(RunError::Observer)?;
+            for (k, o) in observers.iter_mut().enumerate() {
+                o.sample(m, t, sampler.view(k))
+                    .map_err(RunError::Observer)?;
             }
         }
         if m == st.ticks {

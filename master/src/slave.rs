@@ -122,6 +122,9 @@ pub struct FmuSlave {
     _fmu: Arc<Fmu>,
     /// Steps retried after a discard.
     pub retries: u64,
+    /// Scratch for [`Slave::get_numbers`] (no allocation per call).
+    vrs: Vec<u32>,
+    ints: Vec<i32>,
 }
 
 impl FmuSlave {
@@ -147,6 +150,8 @@ impl FmuSlave {
             rollback,
             _fmu: fmu,
             retries: 0,
+            vrs: Vec::new(),
+            ints: Vec::new(),
         })
     }
 
@@ -199,23 +204,32 @@ impl Slave for FmuSlave {
         self.inst.get_real(vr, v)
     }
     fn get_numbers(&mut self, vars: &[VarInfo], out: &mut [f64]) -> Result<(), CallError> {
-        let vrs: Vec<u32> = vars.iter().map(|v| v.vr).collect();
-        match vars.first().map(|v| v.ty) {
-            Some(VarType::Integer | VarType::Enumeration) => {
-                let mut x = vec![0; vrs.len()];
-                self.inst.get_integer(&vrs, &mut x)?;
-                out.iter_mut().zip(x).for_each(|(o, i)| *o = i as f64);
-                Ok(())
-            }
+        let ty = vars.first().map(|v| v.ty);
+        if !matches!(
+            ty,
+            Some(VarType::Integer | VarType::Enumeration | VarType::Boolean)
+        ) {
+            return numbers_one_by_one(self, vars, out);
+        }
+        self.vrs.clear();
+        self.vrs.extend(vars.iter().map(|v| v.vr));
+        self.ints.clear();
+        self.ints.resize(vars.len(), 0);
+        match ty {
             Some(VarType::Boolean) => {
-                let mut x = vec![false; vrs.len()];
-                self.inst.get_boolean(&vrs, &mut x)?;
+                self.inst.get_boolean_raw(&self.vrs, &mut self.ints)?;
                 out.iter_mut()
-                    .zip(x)
-                    .for_each(|(o, b)| *o = if b { 1.0 } else { 0.0 });
+                    .zip(&self.ints)
+                    .for_each(|(o, &b)| *o = if b != 0 { 1.0 } else { 0.0 });
                 Ok(())
             }
-            _ => numbers_one_by_one(self, vars, out),
+            _ => {
+                self.inst.get_integer(&self.vrs, &mut self.ints)?;
+                out.iter_mut()
+                    .zip(&self.ints)
+                    .for_each(|(o, &i)| *o = i as f64);
+                Ok(())
+            }
         }
     }
     fn set_value(&mut self, var: &VarInfo, v: &Value) -> Result<(), CallError> {

@@ -849,14 +849,20 @@ impl Instance {
     }
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), CallError> {
-        self.lengths("fmi2GetBoolean", vr.len(), out.len())?;
         let mut b = vec![0i32; vr.len()];
-        let r = unsafe { (self.api.get_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_mut_ptr()) };
-        self.check("fmi2GetBoolean", r)?;
+        self.lengths("fmi2GetBoolean", vr.len(), out.len())?;
+        self.get_boolean_raw(vr, &mut b)?;
         for (o, x) in out.iter_mut().zip(b) {
             *o = x != 0;
         }
         Ok(())
+    }
+    /// fmi2GetBoolean into fmi2Boolean values as the FMU writes them
+    /// (0 false, anything else true), without a conversion buffer.
+    pub fn get_boolean_raw(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
+        self.lengths("fmi2GetBoolean", vr.len(), out.len())?;
+        let r = unsafe { (self.api.get_boolean)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        self.check("fmi2GetBoolean", r)
     }
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<(), CallError> {
