@@ -965,6 +965,139 @@ mod tests {
         Instance::new(Logger::silent("t"), None).unwrap()
     }
 
+    /// The doubler keeping its parameters between steps: `bias` (tunable)
+    /// and `gain` as last told by [`Model::parameters_changed`], which it
+    /// counts.
+    struct Keeper {
+        gain: f64,
+        bias: f64,
+        told: u32,
+    }
+
+    impl Model for Keeper {
+        type State = u64;
+        fn info() -> &'static ModelInfo {
+            &INFO
+        }
+        fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
+            Ok(Keeper {
+                gain: f64::NAN,
+                bias: f64::NAN,
+                told: 0,
+            })
+        }
+        fn initialize(
+            &mut self,
+            v: &mut Values,
+            _t0: f64,
+            _c: &Context,
+        ) -> Result<u64, ModelError> {
+            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
+            Ok(0)
+        }
+        fn step(
+            &self,
+            n: &mut u64,
+            v: &mut Values,
+            _t: f64,
+            _h: f64,
+            _c: &Context,
+        ) -> Result<(), ModelError> {
+            *n += 1;
+            v.set(V::Y, self.gain * v.get(V::U) + self.bias);
+            Ok(())
+        }
+        fn parameters_changed(&mut self, v: &Values) {
+            self.gain = v.get(V::Gain);
+            self.bias = v.get(V::Bias);
+            self.told += 1;
+        }
+    }
+
+    /// A model that keeps its parameters hears of every change that
+    /// matters (initialization, a set of a tunable, a restored state, a
+    /// reset) before its next step, and of nothing else: steps and input
+    /// sets alone do not re-read them.
+    #[test]
+    fn a_model_keeping_its_parameters_hears_of_each_change_before_its_next_step() {
+        let mut i: Instance<Keeper> = Instance::new(Logger::silent("t"), None).unwrap();
+        let start = |i: &mut Instance<Keeper>| {
+            i.setup_experiment(0.0, None).unwrap();
+            i.set_num(VarType::Real, &[V::U as u32], &[1.0]).unwrap();
+            i.enter_initialization_mode().unwrap();
+            i.exit_initialization_mode().unwrap();
+        };
+        let y = |i: &mut Instance<Keeper>| {
+            let mut out = [0.0];
+            i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();
+            out[0]
+        };
+        start(&mut i);
+        i.do_step(0.0, 0.1).unwrap();
+        assert_eq!(y(&mut i), 2.0, "the start values, heard at initialization");
+        assert_eq!(i.model().told, 1);
+        for k in 1..10 {
+            i.set_num(VarType::Real, &[V::U as u32], &[1.0]).unwrap();
+            i.do_step(k as f64 * 0.1, 0.1).unwrap();
+        }
+        assert_eq!(i.model().told, 1, "steps and input sets re-read nothing");
+        let saved = i.get_state().unwrap();
+        i.set_num(VarType::Real, &[V::Bias as u32], &[0.5]).unwrap();
+        assert_eq!(
+            i.model().told,
+            1,
+            "heard before the next step, not at the set"
+        );
+        i.do_step(1.0, 0.1).unwrap();
+        assert_eq!(y(&mut i), 2.5, "a tunable set between steps");
+        assert_eq!(i.model().told, 2);
+        i.set_state(&saved).unwrap();
+        i.do_step(1.0, 0.1).unwrap();
+        assert_eq!(y(&mut i), 2.0, "a restored state brings its own bias back");
+        i.reset().unwrap();
+        start(&mut i);
+        i.do_step(0.0, 0.1).unwrap();
+        assert_eq!(y(&mut i), 2.0, "after a reset, the start values again");
+    }
+
+    /// The set rules derived once from the table decide as the table's own
+    /// checks do, for every variable, in both phases, for values inside,
+    /// on and outside the range and non-finite ones.
+    #[test]
+    fn the_set_rules_decide_as_the_tables_checks() {
+        for (k, var) in VARS.iter().enumerate() {
+            let mut xs = vec![0.0, 0.5, -0.5, 20.0, -20.0, f64::NAN, f64::INFINITY];
+            xs.extend(
+                var.min
+                    .iter()
+                    .chain(&var.max)
+                    .flat_map(|&m| [m, m - 1e-9, m + 1e-9]),
+            );
+            for stepping in [false, true] {
+                for &x in &xs {
+                    let mut i = inst();
+                    i.setup_experiment(0.0, None).unwrap();
+                    if stepping {
+                        i.enter_initialization_mode().unwrap();
+                        i.exit_initialization_mode().unwrap();
+                    }
+                    let settable = if stepping {
+                        var.settable_while_stepping()
+                    } else {
+                        var.settable_before_init()
+                    };
+                    let expected = settable && var.check_value(x).is_ok();
+                    let got = i.set_num(VarType::Real, &[k as u32], &[x]).is_ok();
+                    assert_eq!(
+                        got, expected,
+                        "{} = {x} (stepping {stepping}): the rule says {got}",
+                        var.name
+                    );
+                }
+            }
+        }
+    }
+
     fn y(i: &mut Instance<Doubler>) -> f64 {
         let mut out = [0.0];
         i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();

@@ -68,3 +68,50 @@ fn the_closed_loop_allocates_nothing_once_running() {
     assert!(s.t > 1199.0, "ran to {} s", s.t);
     assert_eq!(during, 0, "allocations in ten minutes of the closed loop");
 }
+
+/// Allocations on this thread of `dp_master::algorithm::run` on the storm
+/// scenario for `stop` seconds, recording into a CSV file as `dp-master
+/// run` does (every 0.5 s, as the storm file says). The FMUs' own allocations (their binaries have
+/// their own allocator) are not counted: only the master's.
+fn master_run_allocations(stop: f64) -> u64 {
+    let root = dp_tests::root();
+    let file = root.join("scenarios/storm.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let text = text.replace("stop = 3600.0", &format!("stop = {stop:.1}"));
+    assert!(
+        text.contains(&format!("stop = {stop:.1}")),
+        "the storm's stop time moved"
+    );
+    let sc = dp_master::scenario::Scenario::parse(&text, &file).unwrap();
+    let mut b = dp_master::scenario::build(&sc, &[]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let mut rec =
+        dp_master::record::CsvRecorder::create(&dir.path().join("results.csv"), b.signals.clone())
+            .unwrap();
+    let before = allocations();
+    dp_master::algorithm::run(
+        &mut b.system,
+        &b.stepping,
+        &b.events,
+        &mut [&mut rec],
+        b.interval,
+    )
+    .unwrap();
+    allocations() - before
+}
+
+/// The master's run loop (publishing, feeding, stepping, sampling, the
+/// CSV recorder) allocates nothing per tick: ten minutes more of the storm
+/// (6,000 plant steps, 1,200 controller steps, 1,200 samples) cost exactly
+/// as many allocations as none (the run's set-up: the exchange tables, the
+/// sampler's, the scratch buffers reaching their sizes). One allocation per
+/// sample would be 1,200 more.
+#[test]
+fn the_masters_run_loop_allocates_nothing_per_tick() {
+    let short = master_run_allocations(60.0);
+    let long = master_run_allocations(660.0);
+    assert_eq!(
+        long, short,
+        "allocations of the master's run: {short} for 60 s, {long} for 660 s"
+    );
+}

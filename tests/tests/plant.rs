@@ -769,3 +769,54 @@ fn linearised_damping_is_the_plants_own() {
         assert!((d2[i][i] - d[i][i]).abs() > 0.05 * d[i][i]);
     }
 }
+
+/// Tunable parameters set between steps (a failed unit, a wind change:
+/// what a scenario's events do) reach the plant at its next step, through
+/// the export layer's notice to the model ([`fmi2_export::Model::parameters_changed`]):
+/// the plant keeps its parameters between steps and re-reads them only then.
+#[test]
+fn tunables_set_mid_run_take_effect_at_the_next_step() {
+    let s = run_toml(
+        r#"stop = 10.0
+base_step = 0.1
+[[instance]]
+name = "p"
+fmu = "{plant}"
+[instance.values]
+"env.hs" = 0.0
+"env.wind_speed" = 0.0
+"env.current_speed" = 0.0
+"env.wind_gusts" = false
+"init.pd_bow_1" = 1.0
+"cmd.pd_bow_1" = 1.0
+[[event]]
+time = 5.0
+set = { "p.avail.bow_1" = false, "p.env.wind_speed" = 20.0 }
+[record]
+interval = 0.1
+variables = ["p.thrust.bow_1", "p.load.wind_x", "p.load.wind_y"]
+"#,
+    );
+    let (thrust, wx, wy) = (
+        s.col("p.thrust.bow_1"),
+        s.col("p.load.wind_x"),
+        s.col("p.load.wind_y"),
+    );
+    for (k, &t) in s.time.iter().enumerate() {
+        let wind = wx[k].hypot(wy[k]);
+        if t < 5.0 - 1e-9 {
+            assert!(
+                thrust[k].abs() > 1e3,
+                "t = {t}: bow_1 gives {} N",
+                thrust[k]
+            );
+            assert!(
+                wind < 1e3,
+                "t = {t}: wind load {wind} N in calm air (the ship's own speed only)"
+            );
+        } else if t > 5.0 + 1e-9 {
+            assert_eq!(thrust[k], 0.0, "t = {t}: bow_1 failed at 5 s");
+            assert!(wind > 1e3, "t = {t}: wind load {wind} N in 20 m/s");
+        }
+    }
+}
