@@ -210,7 +210,8 @@ impl SetRule {
     /// Whether `x` passes [`Var::check_value`] (finite, within the range).
     #[inline]
     fn admits(&self, x: f64) -> bool {
-        x.is_finite() && x >= self.lo && x <= self.hi
+        // (NaN fails every comparison; `|x| < ∞` keeps out the infinities.)
+        x.abs() < f64::INFINITY && x >= self.lo && x <= self.hi
     }
 }
 
@@ -618,9 +619,12 @@ impl<M: Model> Instance<M> {
             self.before_set(i);
             self.values.num[i] = x;
             self.params_changed |= rule.parameter;
-        }
-        if self.mode != Mode::StepComplete {
-            self.init_dirty = true;
+            // Before the first step, a set that could change what the
+            // initialization computes runs it again at the next get or at
+            // the end of initialization mode: not an input of a model
+            // without direct feedthrough (its initial outputs depend on
+            // no input, and so may its initial state not: Model::initialize).
+            self.init_dirty |= !stepping && rule.refresh;
         }
         Ok(())
     }
@@ -636,11 +640,34 @@ impl<M: Model> Instance<M> {
             self.before_set(i);
             self.values.strings[i] = vals[k].clone();
             self.params_changed |= self.rules[i].parameter;
-        }
-        if self.mode != Mode::StepComplete {
-            self.init_dirty = true;
+            self.init_dirty |= self.mode != Mode::StepComplete && self.rules[i].refresh;
         }
         Ok(())
+    }
+
+    /// The error of a step [`Self::do_step`] refuses: the first of its
+    /// checks that fails, with its message.
+    #[cold]
+    #[inline(never)]
+    fn step_refused(&mut self, t: f64, h: f64) -> Status {
+        let now = self.clock.t();
+        if !(h > 0.0 && h.is_finite()) {
+            return self.fail(&format!(
+                "fmi2DoStep: communicationStepSize = {h}; it must be > 0 and finite"
+            ));
+        }
+        let tol = 1e-9 * now.abs().max(1.0) + 1e-6 * h;
+        if !t.is_finite() || (t - now).abs() > tol {
+            return self.fail(&format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} but the last step ended at {now} (tolerance {tol:.3e})"
+            ));
+        }
+        match self.setup.stop {
+            Some(stop) => self.fail(&format!(
+                "fmi2DoStep: step from {now} by {h} would pass the stop time {stop}"
+            )),
+            None => self.fail("fmi2DoStep: refused (internal: no check failed)"),
+        }
     }
 
     /// fmi2DoStep.
@@ -649,23 +676,17 @@ impl<M: Model> Instance<M> {
             format!("currentCommunicationPoint = {t}, communicationStepSize = {h}")
         })?;
         let now = self.clock.t();
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(self.fail(&format!(
-                "fmi2DoStep: communicationStepSize = {h}; it must be > 0 and finite"
-            )));
-        }
+        // The usual case in one test: a finite positive step from where the
+        // last one ended, within the stop time; the messages out of line.
         let tol = 1e-9 * now.abs().max(1.0) + 1e-6 * h;
-        if !t.is_finite() || (t - now).abs() > tol {
-            return Err(self.fail(&format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} but the last step ended at {now} (tolerance {tol:.3e})"
-            )));
-        }
-        if let Some(stop) = self.setup.stop {
-            if now + h > stop + tol {
-                return Err(self.fail(&format!(
-                    "fmi2DoStep: step from {now} by {h} would pass the stop time {stop}"
-                )));
-            }
+        let within_stop = match self.setup.stop {
+            Some(stop) => now + h <= stop + tol,
+            None => true,
+        };
+        // (`h > 0 && h < ∞` is a finite positive h; with tol then finite,
+        // `|t − now| <= tol` is false for a NaN or infinite t.)
+        if !(h > 0.0 && h < f64::INFINITY && (t - now).abs() <= tol && within_stop) {
+            return Err(self.step_refused(t, h));
         }
         // Keep t = base + n·h: a new step size starts a new base at the
         // current grid point.
@@ -972,6 +993,8 @@ mod tests {
         gain: f64,
         bias: f64,
         told: u32,
+        /// Initializations run.
+        inits: u32,
     }
 
     impl Model for Keeper {
@@ -984,6 +1007,7 @@ mod tests {
                 gain: f64::NAN,
                 bias: f64::NAN,
                 told: 0,
+                inits: 0,
             })
         }
         fn initialize(
@@ -992,7 +1016,9 @@ mod tests {
             _t0: f64,
             _c: &Context,
         ) -> Result<u64, ModelError> {
-            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
+            // Parameters only (no direct feedthrough: Model::initialize).
+            self.inits += 1;
+            v.set(V::Y, v.get(V::Bias));
             Ok(0)
         }
         fn step(
@@ -1058,6 +1084,39 @@ mod tests {
         start(&mut i);
         i.do_step(0.0, 0.1).unwrap();
         assert_eq!(y(&mut i), 2.0, "after a reset, the start values again");
+    }
+
+    /// In initialization mode, a get after a set of a parameter runs the
+    /// initialization again; a get after a set of an input of a model
+    /// without direct feedthrough does not (a master's initial exchange
+    /// sets every connected input, once or more), nor does the end of
+    /// initialization mode when nothing else changed.
+    #[test]
+    fn initialization_runs_again_after_a_parameter_set_not_after_an_input_set() {
+        let mut i: Instance<Keeper> = Instance::new(Logger::silent("t"), None).unwrap();
+        let y = |i: &mut Instance<Keeper>| {
+            let mut out = [0.0];
+            i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();
+            out[0]
+        };
+        i.setup_experiment(0.0, None).unwrap();
+        i.set_num(VarType::Real, &[V::Bias as u32], &[0.25])
+            .unwrap();
+        i.enter_initialization_mode().unwrap();
+        assert_eq!(y(&mut i), 0.25);
+        assert_eq!(i.model().inits, 1);
+        for u in [1.0, 2.0, 3.0] {
+            i.set_num(VarType::Real, &[V::U as u32], &[u]).unwrap();
+            assert_eq!(y(&mut i), 0.25);
+        }
+        assert_eq!(i.model().inits, 1, "input sets do not initialize again");
+        i.set_num(VarType::Real, &[V::Bias as u32], &[0.5]).unwrap();
+        assert_eq!(y(&mut i), 0.5, "a parameter set does");
+        assert_eq!(i.model().inits, 2);
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.model().inits, 2, "nothing changed since the last");
+        i.do_step(0.0, 0.1).unwrap();
+        assert_eq!(y(&mut i), 2.0 * 3.0 + 0.5, "the step sees the last input");
     }
 
     /// The set rules derived once from the table decide as the table's own

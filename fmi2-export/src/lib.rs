@@ -216,7 +216,12 @@ pub trait Model: Sized + Send + 'static {
     fn instantiate(ctx: &Context) -> Result<Self, ModelError>;
 
     /// Compute the initial state and the initial values of all calculated
-    /// variables from the parameters and inputs in `values`.
+    /// variables from the parameters and inputs in `values`. A model without
+    /// direct feedthrough ([`ModelInfo::direct_feedthrough`] false) declares
+    /// that its outputs depend on no input, so its initialization may read
+    /// parameters only: the layer does not run it again after an input is
+    /// set in initialization mode (a master's initial exchange sets every
+    /// connected input), only after a parameter is.
     fn initialize(
         &mut self,
         values: &mut Values,

@@ -701,7 +701,8 @@ fn run_inner(
         match &st.method {
             Method::Jacobi => {
                 for &i in &order {
-                    if due(i) {
+                    // (The freshness test here too: most ticks feed nothing.)
+                    if due(i) && cache.inputs_fresh[i] {
                         feed(sys, &mut cache, i)?;
                     }
                 }
@@ -739,21 +740,35 @@ fn run_inner(
 
 /// Step one slave; a discard with fmi2Terminated is the FMU ending the
 /// simulation, recorded in `outcome`, not an error.
+#[inline]
 fn step(sys: &mut System, i: usize, t: f64, h: f64, outcome: &mut Outcome) -> Result<(), RunError> {
     match sys.slaves[i].do_step(t, h) {
         Ok(()) => Ok(()),
-        Err(e) if e.is(fmi2_sys::Status::Discard) && sys.slaves[i].terminated() => {
-            if outcome.ended.is_none() {
-                outcome.ended = Some(Ended {
-                    instance: sys.slaves[i].name().to_string(),
-                    time: t,
-                    message: e.messages.join(" | "),
-                });
-            }
-            Ok(())
-        }
-        Err(e) => Err(e.into()),
+        Err(e) => step_failed(sys, i, t, e, outcome),
     }
+}
+
+/// [`step`] after the slave refused: the end of the simulation, or the error.
+#[cold]
+#[inline(never)]
+fn step_failed(
+    sys: &mut System,
+    i: usize,
+    t: f64,
+    e: CallError,
+    outcome: &mut Outcome,
+) -> Result<(), RunError> {
+    if e.is(fmi2_sys::Status::Discard) && sys.slaves[i].terminated() {
+        if outcome.ended.is_none() {
+            outcome.ended = Some(Ended {
+                instance: sys.slaves[i].name().to_string(),
+                time: t,
+                message: e.messages.join(" | "),
+            });
+        }
+        return Ok(());
+    }
+    Err(e.into())
 }
 
 #[cfg(test)]

@@ -243,6 +243,39 @@ fn in_process(
     summary(times, fastest)
 }
 
+/// The ratio master / in-process of paired runs of the same job: the
+/// median of the pairs' ratios with its quartiles, and the ratio of the
+/// fastest run of each (the machine's noise only ever adds time, so the
+/// fastest runs are the least disturbed).
+fn boundary_summary(pairs: &[(f64, f64)]) -> String {
+    let mut r: Vec<f64> = pairs.iter().map(|p| p.0 / p.1).collect();
+    r.sort_by(f64::total_cmp);
+    let fastest = |f: fn(&(f64, f64)) -> f64| pairs.iter().map(f).fold(f64::INFINITY, f64::min);
+    let (m, i) = (fastest(|p| p.0), fastest(|p| p.1));
+    format!(
+        "master / in-process: median of {} paired ratios {:.3} (quartiles {:.3} to {:.3}); fastest runs {m:.3} s / {i:.3} s = {:.3}",
+        r.len(),
+        median(r.clone()),
+        r[r.len() / 4],
+        r[(3 * r.len()) / 4],
+        m / i
+    )
+}
+
+/// The same job through `dp-master run` (no plots) and in-process with the
+/// record into `rec`, timed one after the other; the order alternates
+/// with `k` (so that a drift of the machine's speed within a pair falls
+/// on either side equally often). (master, in-process) seconds.
+fn same_job_pair(root: &Path, hours: f64, rec: &Path, k: usize) -> (f64, f64) {
+    if k.is_multiple_of(2) {
+        let m = child_run(root, hours, 1, false);
+        (m, in_process(root, hours, "", true, Some(rec), 1))
+    } else {
+        let i = in_process(root, hours, "", true, Some(rec), 1);
+        (child_run(root, hours, 1, false), i)
+    }
+}
+
 /// Whether the in-process loop's record `rec` is the master's: the same
 /// storm through `dp-master run` (no plots), its results.csv compared with
 /// `rec` byte for byte.
@@ -383,17 +416,21 @@ fn main() {
         // Section 2's pairs alone (for work on the FMI boundary and the master).
         let scratch = tempfile::tempdir().unwrap();
         let rec = scratch.path().join("results.csv");
-        let mut ratios = vec![];
-        for _ in 0..7 {
-            let m = child_run(&root, hours, 1, false);
-            let i = in_process(&root, hours, "", true, Some(&rec), 1);
-            println!(
-                "master without plots {m:.3} s, in-process with the record {i:.3} s: {:.3}",
-                m / i
-            );
-            ratios.push(m / i);
-        }
-        println!("median ratio {:.3}", median(ratios));
+        let reps = std::env::var("DP_BENCH_REPS")
+            .ok()
+            .and_then(|r| r.parse().ok())
+            .unwrap_or(15);
+        let pairs: Vec<(f64, f64)> = (0..reps)
+            .map(|k| {
+                let (m, i) = same_job_pair(&root, hours, &rec, k);
+                println!(
+                    "master without plots {m:.3} s, in-process with the record {i:.3} s: {:.3}",
+                    m / i
+                );
+                (m, i)
+            })
+            .collect();
+        println!("{}", boundary_summary(&pairs));
         return;
     }
     println!("== 1. the three-hour storm (recording every second)");
@@ -441,26 +478,23 @@ fn main() {
     // The same job both ways, run in turn nine times (the machine's speed
     // drifts: each pair shares its moment), the median of the pairs' ratios.
     let rec = scratch.path().join("results.csv");
-    let pairs: Vec<(f64, f64)> = (0..9)
-        .map(|_| {
-            (
-                child_run(&root, hours, 1, false),
-                in_process(&root, hours, "", true, Some(&rec), 1),
-            )
-        })
+    let pairs: Vec<(f64, f64)> = (0..15)
+        .map(|k| same_job_pair(&root, hours, &rec, k))
         .collect();
     let master_np = median(pairs.iter().map(|p| p.0).collect());
     let inproc_rec = median(pairs.iter().map(|p| p.1).collect());
     let boundary = median(pairs.iter().map(|p| p.0 / p.1).collect());
+    let boundary_text = boundary_summary(&pairs);
     println!("in-process, no record:                      {inproc:.3} s (fastest of 5)");
     println!("{}", same_job(&root, hours, &rec));
     println!("in-process, the same record as the master:  {inproc_rec:.3} s");
     println!("dp-master run, the same without its plots:  {master_np:.3} s");
     println!(
-        "through the master (no plots) / in-process with the record: {boundary:.3} (median of 9 paired runs); with the plots {:.3}; in-process without the record {:.3}",
+        "through the master (no plots) / in-process with the record: {boundary:.3} (median of 15 paired runs, in alternating order); with the plots {:.3}; in-process without the record {:.3}",
         master / inproc_rec,
         master / inproc
     );
+    println!("{boundary_text}");
     println!("== 3. the master per FMU step, two oscillators");
     // Per FMU step at the margin: the difference of two runs, so that the
     // fixed cost of a run (start-up, unpacking, files) is not spread over
@@ -590,7 +624,7 @@ fn main() {
         );
     }
     println!(
-        "2. in-process and master, the same job (run and record), within 10 %: {:.1} %, {}",
+        "2. in-process and master, the same job (run and record), within 10 %: {:.1} % (median of the pairs), {}",
         100.0 * (boundary - 1.0),
         verdict((boundary - 1.0).abs() <= 0.1)
     );

@@ -728,6 +728,7 @@ impl Instance {
     /// A call refused before it reaches the FMU: the value buffer does not
     /// have one entry per value reference (the FMU would read or write
     /// past it).
+    #[inline]
     fn lengths(&self, call: &'static str, vrs: usize, values: usize) -> Result<(), CallError> {
         if vrs == values {
             return Ok(());
@@ -749,20 +750,31 @@ impl Instance {
         }
     }
 
+    #[inline]
     fn check(&self, call: &'static str, code: i32) -> Result<(), CallError> {
+        // fmi2OK and fmi2Warning (the warning is in the log already).
+        if code == fmi2_sys::FMI2_OK || code == fmi2_sys::FMI2_WARNING {
+            return Ok(());
+        }
+        Err(self.failed(call, code))
+    }
+
+    /// The error of a call that returned `code` (neither OK nor warning).
+    #[cold]
+    #[inline(never)]
+    fn failed(&self, call: &'static str, code: i32) -> CallError {
         use fmi2_sys::Status;
         let status = match Status::from_code(code) {
-            Some(Status::Ok | Status::Warning) => return Ok(()),
             Some(s) => Returned::Status(s),
             None => Returned::Undefined(code),
         };
-        Err(CallError {
+        CallError {
             instance: self.name.clone(),
             call,
             status,
             time: self.time,
             messages: self.sink.take(),
-        })
+        }
     }
 
     /// All log records so far (and clear them).
@@ -806,6 +818,7 @@ impl Instance {
         self.check("fmi2ExitInitializationMode", r)
     }
     /// fmi2DoStep.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
         self.time = t;
         let r = unsafe { (self.api.do_step)(self.c, t, h, 0) };
@@ -824,12 +837,14 @@ impl Instance {
         self.check("fmi2Reset", r)
     }
     /// fmi2GetReal.
+    #[inline]
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
         self.lengths("fmi2GetReal", vr.len(), out.len())?;
         let r = unsafe { (self.api.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", r)
     }
     /// fmi2SetReal.
+    #[inline]
     pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), CallError> {
         self.lengths("fmi2SetReal", vr.len(), v.len())?;
         let r = unsafe { (self.api.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
