@@ -1108,6 +1108,89 @@ mod tests {
     /// Recorded Integer and Boolean signals are read in groups of one slave
     /// and one type, one `get_numbers` call per group and sample (for an FMU
     /// one fmi2GetInteger or fmi2GetBoolean), with the values of that tick.
+    /// Observers get their own signals in their own order, whichever way
+    /// the sampler reads them: a slave's Real signals interleaved with an
+    /// Integer one (read through the scratch), an observer whose signals lie
+    /// in order in the row (handed the row itself) and one whose do not
+    /// (gathered).
+    #[test]
+    fn observers_get_their_own_signals_in_their_own_order() {
+        struct Obs(Vec<(usize, u32, VarType)>, Vec<Vec<f64>>);
+        impl Observer for Obs {
+            fn signals(&self) -> Vec<Signal> {
+                let proto = MockSlave::new("m", 1.0).variables()[1].clone();
+                self.0
+                    .iter()
+                    .map(|&(slave, vr, ty)| Signal {
+                        slave,
+                        var: VarInfo {
+                            vr,
+                            ty,
+                            ..proto.clone()
+                        },
+                        column: format!("{slave}.{vr}.{ty:?}"),
+                    })
+                    .collect()
+            }
+            fn sample(&mut self, _tick: u64, _t: f64, v: &[f64]) -> Result<(), String> {
+                self.1.push(v.to_vec());
+                Ok(())
+            }
+        }
+        let u = MockSlave::new("m", 1.0).variables()[0].clone();
+        let mut sys = System {
+            slaves: vec![
+                Box::new(MockSlave::new("a", 2.0)),
+                Box::new(MockSlave::new("b", 3.0)),
+            ],
+            connections: vec![],
+            start_values: vec![(0, u.clone(), Value::Real(1.0)), (1, u, Value::Real(1.0))],
+        };
+        // a.y, a.n (Integer), a.n (Real), b.y: a's Reals not in order.
+        let mut first = Obs(
+            vec![
+                (0, 1, VarType::Real),
+                (0, 2, VarType::Integer),
+                (0, 2, VarType::Real),
+                (1, 1, VarType::Real),
+            ],
+            vec![],
+        );
+        // b.y, a.n, a.y: in the row, backwards (gathered).
+        let mut backwards = Obs(
+            vec![
+                (1, 1, VarType::Real),
+                (0, 2, VarType::Real),
+                (0, 1, VarType::Real),
+            ],
+            vec![],
+        );
+        // a.n, b.y: in the row, in order (the row itself).
+        let mut in_order = Obs(vec![(0, 2, VarType::Real), (1, 1, VarType::Real)], vec![]);
+        let st = stepping(0.0, 3, vec![1, 1], Method::Jacobi);
+        run(
+            &mut sys,
+            &st,
+            &[],
+            &mut [&mut first, &mut backwards, &mut in_order],
+            1,
+        )
+        .unwrap();
+        // y = gain · u (u = 1 from the start), n = the step count.
+        let expected: Vec<Vec<f64>> = (0..=3)
+            .map(|k| vec![2.0, k as f64, k as f64, 3.0])
+            .collect();
+        assert_eq!(first.1, expected);
+        let pick = |idx: &[usize]| -> Vec<Vec<f64>> {
+            expected
+                .iter()
+                .map(|r| idx.iter().map(|&i| r[i]).collect())
+                .collect()
+        };
+        assert_eq!(backwards.1, pick(&[3, 2, 0]));
+        assert_eq!(in_order.1, pick(&[2, 3]));
+    }
+
     #[test]
     fn non_real_signals_are_read_in_groups_per_slave_and_type() {
         // The step count n (vr 2) seen as two Integer signals and one
