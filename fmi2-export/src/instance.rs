@@ -949,7 +949,18 @@ mod tests {
         direct_feedthrough: false,
     };
 
-    struct Doubler;
+    /// y = gain · u + bias, keeping its parameters between steps as last
+    /// told by [`Model::parameters_changed`], counting the notices and its
+    /// initializations. Its initial y reads the input as set before the
+    /// initialization: the layer does not initialize again after an input
+    /// set in initialization mode (no direct feedthrough), which the tests
+    /// below show.
+    struct Doubler {
+        gain: f64,
+        bias: f64,
+        told: u32,
+        inits: u32,
+    }
 
     impl Model for Doubler {
         type State = u64;
@@ -957,53 +968,7 @@ mod tests {
             &INFO
         }
         fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
-            Ok(Doubler)
-        }
-        fn initialize(
-            &mut self,
-            v: &mut Values,
-            _t0: f64,
-            _c: &Context,
-        ) -> Result<u64, ModelError> {
-            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
-            Ok(0)
-        }
-        fn step(
-            &self,
-            n: &mut u64,
-            v: &mut Values,
-            _t: f64,
-            _h: f64,
-            _c: &Context,
-        ) -> Result<(), ModelError> {
-            *n += 1;
-            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
-            Ok(())
-        }
-    }
-
-    fn inst() -> Instance<Doubler> {
-        Instance::new(Logger::silent("t"), None).unwrap()
-    }
-
-    /// The doubler keeping its parameters between steps: `bias` (tunable)
-    /// and `gain` as last told by [`Model::parameters_changed`], which it
-    /// counts.
-    struct Keeper {
-        gain: f64,
-        bias: f64,
-        told: u32,
-        /// Initializations run.
-        inits: u32,
-    }
-
-    impl Model for Keeper {
-        type State = u64;
-        fn info() -> &'static ModelInfo {
-            &INFO
-        }
-        fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
-            Ok(Keeper {
+            Ok(Doubler {
                 gain: f64::NAN,
                 bias: f64::NAN,
                 told: 0,
@@ -1016,9 +981,8 @@ mod tests {
             _t0: f64,
             _c: &Context,
         ) -> Result<u64, ModelError> {
-            // Parameters only (no direct feedthrough: Model::initialize).
             self.inits += 1;
-            v.set(V::Y, v.get(V::Bias));
+            v.set(V::Y, v.get(V::Gain) * v.get(V::U) + v.get(V::Bias));
             Ok(0)
         }
         fn step(
@@ -1040,20 +1004,24 @@ mod tests {
         }
     }
 
+    fn inst() -> Instance<Doubler> {
+        Instance::new(Logger::silent("t"), None).unwrap()
+    }
+
     /// A model that keeps its parameters hears of every change that
     /// matters (initialization, a set of a tunable, a restored state, a
     /// reset) before its next step, and of nothing else: steps and input
     /// sets alone do not re-read them.
     #[test]
     fn a_model_keeping_its_parameters_hears_of_each_change_before_its_next_step() {
-        let mut i: Instance<Keeper> = Instance::new(Logger::silent("t"), None).unwrap();
-        let start = |i: &mut Instance<Keeper>| {
+        let mut i = inst();
+        let start = |i: &mut Instance<Doubler>| {
             i.setup_experiment(0.0, None).unwrap();
             i.set_num(VarType::Real, &[V::U as u32], &[1.0]).unwrap();
             i.enter_initialization_mode().unwrap();
             i.exit_initialization_mode().unwrap();
         };
-        let y = |i: &mut Instance<Keeper>| {
+        let y = |i: &mut Instance<Doubler>| {
             let mut out = [0.0];
             i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();
             out[0]
@@ -1093,8 +1061,8 @@ mod tests {
     /// initialization mode when nothing else changed.
     #[test]
     fn initialization_runs_again_after_a_parameter_set_not_after_an_input_set() {
-        let mut i: Instance<Keeper> = Instance::new(Logger::silent("t"), None).unwrap();
-        let y = |i: &mut Instance<Keeper>| {
+        let mut i = inst();
+        let y = |i: &mut Instance<Doubler>| {
             let mut out = [0.0];
             i.get_num(VarType::Real, &[V::Y as u32], &mut out).unwrap();
             out[0]
@@ -1111,7 +1079,7 @@ mod tests {
         }
         assert_eq!(i.model().inits, 1, "input sets do not initialize again");
         i.set_num(VarType::Real, &[V::Bias as u32], &[0.5]).unwrap();
-        assert_eq!(y(&mut i), 0.5, "a parameter set does");
+        assert_eq!(y(&mut i), 2.0 * 3.0 + 0.5, "a parameter set does");
         assert_eq!(i.model().inits, 2);
         i.exit_initialization_mode().unwrap();
         assert_eq!(i.model().inits, 2, "nothing changed since the last");
