@@ -624,13 +624,31 @@ fn after_failure(dir: &Path, t_f: f64, limit: f64) -> Option<(f64, Option<f64>)>
 }
 
 fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+    git_commit_in(Path::new("."))
+}
+
+/// The commit of the git work tree at `dir`, marked when tracked files
+/// differ from it.
+fn git_commit_in(dir: &Path) -> String {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(dir)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let Some(head) = git(&["rev-parse", "--short", "HEAD"]) else {
+        return "unknown".into();
+    };
+    // A report made from changed sources must not name the commit alone.
+    match git(&["status", "--porcelain", "--untracked-files=no"]) {
+        Some(changes) if changes.is_empty() => head,
+        Some(_) => format!("{head} with uncommitted changes"),
+        None => format!("{head} (whether the tree had changes is unknown)"),
+    }
 }
 
 /// What the report is written from.
@@ -800,7 +818,7 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
         let _ = writeln!(r, "\n## Heading\n");
         let _ = writeln!(
             r,
-            "Each heading starts at its own equilibrium of the mean loads (warm start); the pitch there shows how loaded each group is (P/D; the paper's equilibrium criterion is 80 % pitch). Seeds 1–{} per heading.\n",
+            "Each heading starts at its own equilibrium of the mean loads (warm start); the pitch there shows how loaded each group is (P/D; the paper's equilibrium criterion is 80 % pitch). Where the quasi-static balance (below) finds no equilibrium within full thrust, there is none to start from: the warm start's means are those of a run that drifts off, so they are not shown (—), and the runs start from them all the same. Seeds 1–{} per heading.\n",
             o.heading_seeds.min(o.seeds)
         );
         let _ = writeln!(r, "| heading [deg] | P/D props | P/D bow | P/D stern | most loaded group [% of effective thrust] | seeds that pass | largest R [m] | bow sat. | stern sat. | props sat. |");
@@ -821,14 +839,24 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
             let worst = worst_fig(&rows, "largest radial error [m]");
             let u = utilisation(models, &pd);
             let k = (0..3).max_by(|a, b| u[*a].total_cmp(&u[*b])).unwrap_or(0);
+            let balanced =
+                crate::equilibrium::solve(models, &models.plant.params, h.to_radians()).balanced;
+            let (pitch, load) = if balanced {
+                (
+                    format!(
+                        "{:.2} | {:.2} | {:.2}",
+                        pd("prop_1"),
+                        pd("bow_1"),
+                        pd("stern_1")
+                    ),
+                    format!("{} {:.0}", ["props", "bow", "stern"][k], 100.0 * u[k]),
+                )
+            } else {
+                ("— | — | —".to_string(), "no equilibrium".to_string())
+            };
             let _ = writeln!(
                 r,
-                "| {h:.0} | {:.2} | {:.2} | {:.2} | {} {:.0} | {} of {} | {worst:.2} | {:.1} % | {:.1} % | {:.1} % |",
-                pd("prop_1"),
-                pd("bow_1"),
-                pd("stern_1"),
-                ["props", "bow", "stern"][k],
-                100.0 * u[k],
+                "| {h:.0} | {pitch} | {load} | {} of {} | {worst:.2} | {:.1} % | {:.1} % | {:.1} % |",
                 pass(&rows),
                 rows.len(),
                 100.0 * mean("share of time bow group saturated"),
@@ -871,10 +899,14 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
                 span(&balanced)
             );
         }
-        let _ = writeln!(r, "The mean yaw moments the propulsors balance at each equilibrium (kN·m; ship axes, positive clockwise seen from above) explain which group carries the load: the tunnels make the moment, the bow group with the longer lever.\n");
+        let _ = writeln!(r, "The mean yaw moments the propulsors balance at each equilibrium (kN·m; ship axes, positive clockwise seen from above) explain which group carries the load: the tunnels make the moment, the bow group with the longer lever (— where there is no equilibrium).\n");
         let _ = writeln!(r, "| heading [deg] | wind | current | wave drift | sum (= −thrust) | sway force sum [kN] |");
         let _ = writeln!(r, "|---|---|---|---|---|---|");
         for (h, w) in equilibria {
+            if !crate::equilibrium::solve(models, &models.plant.params, h.to_radians()).balanced {
+                let _ = writeln!(r, "| {h:.0} | — | — | — | — | — |");
+                continue;
+            }
             let l = |k: &str| w.loads.get(k).copied().unwrap_or(f64::NAN);
             let n = l("wind_n") + l("current_n") + l("drift_n");
             let y = l("wind_y") + l("current_y") + l("drift_y");
@@ -1088,4 +1120,44 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
     let p = o.out.join("report.md");
     std::fs::write(&p, r).map_err(|e| format!("{}: {e}", p.display()))?;
     Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The report's source line names the commit, and says so when the
+    /// tracked files were changed since (a report made from uncommitted
+    /// code must not pass for the commit's).
+    #[test]
+    fn the_source_commit_is_marked_when_the_tree_has_changes() {
+        let d = tempfile::tempdir().unwrap();
+        let git = |args: &[&str]| {
+            let ok = std::process::Command::new("git")
+                .arg("-C")
+                .arg(d.path())
+                .args(["-c", "user.name=t", "-c", "user.email=t@t"])
+                .args(args)
+                .output()
+                .unwrap()
+                .status
+                .success();
+            assert!(ok, "git {args:?}");
+        };
+        git(&["init", "-q"]);
+        std::fs::write(d.path().join("a.txt"), "1").unwrap();
+        git(&["add", "a.txt"]);
+        git(&["commit", "-q", "-m", "one"]);
+        let clean = git_commit_in(d.path());
+        assert!(
+            clean.len() >= 7 && clean.chars().all(|c| c.is_ascii_hexdigit()),
+            "{clean}"
+        );
+        std::fs::write(d.path().join("a.txt"), "2").unwrap();
+        assert_eq!(
+            git_commit_in(d.path()),
+            format!("{clean} with uncommitted changes")
+        );
+        assert_eq!(git_commit_in(&d.path().join("nowhere")), "unknown");
+    }
 }

@@ -22,7 +22,7 @@ fn a_short_report_traces_every_number_to_a_case() {
         jobs: 2,
         convergence: true,
         failure_seeds: 1,
-        headings: vec![-30.0, 0.0],
+        headings: vec![-30.0, 0.0, 10.0],
         heading_seeds: 1,
         design_seeds: 1,
     };
@@ -70,6 +70,13 @@ fn a_short_report_traces_every_number_to_a_case() {
     );
     assert!(
         md.contains("## Heading") && md.contains("| -30 | 0.68 |"),
+        "{md}"
+    );
+    // Beyond the balanced band (-34° to 4°) there is no equilibrium: the
+    // warm start's means of a drifting run are not shown as one.
+    assert!(
+        md.contains("| 10 | — | — | — | no equilibrium | ")
+            && md.contains("| 10 | — | — | — | — | — |"),
         "{md}"
     );
     assert!(

@@ -864,8 +864,8 @@ impl Instance {
     }
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), CallError> {
-        let mut b = vec![0i32; vr.len()];
         self.lengths("fmi2GetBoolean", vr.len(), out.len())?;
+        let mut b = vec![0i32; vr.len()];
         self.get_boolean_raw(vr, &mut b)?;
         for (o, x) in out.iter_mut().zip(b) {
             *o = x != 0;
