@@ -63,6 +63,12 @@ pub struct WarmStart {
     pub loads: BTreeMap<String, f64>,
     /// What the values are the mean of.
     pub note: String,
+    /// Whether the propulsors can balance the mean loads within their full
+    /// thrust at the scenario's heading (the quasi-static equilibrium,
+    /// [`equilibrium::solve`]). Without, there is no equilibrium: the
+    /// values are means of a run that drifts off, and
+    /// [`WarmStart::write_into`] refuses them.
+    pub balanced: bool,
 }
 
 impl WarmStart {
@@ -83,6 +89,9 @@ impl WarmStart {
     /// key must be there once. Returns the number of values written.
     pub fn write_into(&self, scenario: &Path) -> Result<usize, String> {
         let f = scenario.display();
+        if !self.balanced {
+            return Err(format!("{f}: not written: {NO_EQUILIBRIUM}"));
+        }
         let text = std::fs::read_to_string(scenario).map_err(|e| format!("{f}: {e}"))?;
         let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
         let mut n = 0;
@@ -107,6 +116,9 @@ impl WarmStart {
     /// TOML lines to paste into the scenario's `[instance.values]`.
     pub fn toml(&self) -> String {
         let mut s = format!("# {}\n", self.note);
+        if !self.balanced {
+            s.push_str(&format!("# NOT AN EQUILIBRIUM: {NO_EQUILIBRIUM}\n"));
+        }
         for (name, m) in [("plant", &self.plant), ("controller", &self.controller)] {
             s.push_str(&format!("# {name}:\n"));
             for (k, v) in m {
@@ -120,6 +132,9 @@ impl WarmStart {
         s
     }
 }
+
+/// Why a warm start without a balance is no equilibrium.
+const NO_EQUILIBRIUM: &str = "at this heading the propulsors cannot balance the mean loads within their full thrust (quasi-static equilibrium), so these are means of a run that drifts off";
 
 /// The equilibrium of the mean loads, by simulation with the very models
 /// of the FMUs: the scenario's weather with the gusts off (the mean wind),
@@ -236,10 +251,19 @@ pub fn warm_start_with(
     for l in LOADS {
         loads.insert(l.to_string(), get(&m, &format!("{p}.load.{l}"))?);
     }
+    // Whether there is an equilibrium at all: the quasi-static balance of
+    // the same models in the mean wind at the scenario's heading.
+    let mut mean = extra.to_vec();
+    mean.push((format!("{p}.env.wind_gusts"), ValueSpec::Bool(false)));
+    let models = crate::models::from_scenario(scenario, &mean, p, c)?;
+    let balanced =
+        crate::equilibrium::solve(&models, &models.plant.params, models.plant.params.init[2])
+            .balanced;
     Ok(WarmStart {
         plant,
         controller,
         loads,
+        balanced,
         note: format!(
             "warm start for {}: means over {} s after {} s of settling in the mean wind (gusts off), waves and current as in the scenario; thrust losses from a first such run with the nominal allocation (1 - mean |delivered| / mean |requested| thrust per group)",
             scenario.display(),

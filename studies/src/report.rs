@@ -839,9 +839,7 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
             let worst = worst_fig(&rows, "largest radial error [m]");
             let u = utilisation(models, &pd);
             let k = (0..3).max_by(|a, b| u[*a].total_cmp(&u[*b])).unwrap_or(0);
-            let balanced =
-                crate::equilibrium::solve(models, &models.plant.params, h.to_radians()).balanced;
-            let (pitch, load) = if balanced {
+            let (pitch, load) = if w.balanced {
                 (
                     format!(
                         "{:.2} | {:.2} | {:.2}",
@@ -903,7 +901,7 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
         let _ = writeln!(r, "| heading [deg] | wind | current | wave drift | sum (= −thrust) | sway force sum [kN] |");
         let _ = writeln!(r, "|---|---|---|---|---|---|");
         for (h, w) in equilibria {
-            if !crate::equilibrium::solve(models, &models.plant.params, h.to_radians()).balanced {
+            if !w.balanced {
                 let _ = writeln!(r, "| {h:.0} | — | — | — | — | — |");
                 continue;
             }

@@ -29,6 +29,7 @@ fn the_storm_scenarios_warm_start_is_current() {
     let w = dp_studies::warm_start(&storm(), &Default::default()).unwrap();
     let sc = Scenario::load(&storm()).unwrap();
     println!("{}", w.toml());
+    assert!(w.balanced, "the storm at 330 deg has an equilibrium");
     // Pitch: 0.01 of P/D (the averaging noise is below 0.002); integral
     // terms: 10 % or 50 kN (5 MN·m for the yaw moment, 50 kN at 100 m):
     // the yaw moment is a small difference of large ones, and what a warm
@@ -87,4 +88,28 @@ fn a_warm_start_removes_the_start_up_transient() {
     // measurement); on station it stays within the drilling limit.
     assert!(cold > 8.0, "cold {cold}");
     assert!(warm < 6.0, "warm {warm}");
+}
+
+/// Beyond the headings where the propulsors can balance the mean loads
+/// (the storm at +10 deg: the bow group short of full thrust), the settling
+/// run drifts off and its means are no equilibrium: the warm start says so
+/// and will not be written into a scenario as one.
+#[test]
+fn a_heading_without_an_equilibrium_gives_no_warm_start_to_write() {
+    let heading = ["plant.init.heading", "controller.ref.heading"]
+        .map(|k| (k.to_string(), ValueSpec::Num(10.0, Some("deg".into()))));
+    let w = dp_studies::warm_start_with(&storm(), &Default::default(), &heading).unwrap();
+    assert!(!w.balanced);
+    assert!(w.toml().contains("# NOT AN EQUILIBRIUM: "), "{}", w.toml());
+    let d = tempfile::tempdir().unwrap();
+    let copy = d.path().join("storm.toml");
+    std::fs::copy(storm(), &copy).unwrap();
+    let before = std::fs::read_to_string(&copy).unwrap();
+    let e = w.write_into(&copy).unwrap_err();
+    assert!(e.contains("not written") && e.contains("drifts off"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(&copy).unwrap(),
+        before,
+        "the file is untouched"
+    );
 }
