@@ -15,6 +15,13 @@
 //!   size against the limits in force ([`super::Limits`]), so raising or
 //!   lowering them behaves as without the cache. Folders left half-made by
 //!   processes that died are removed.
+//! - The key without rehashing: an archive's digest is remembered (in
+//!   `.digests/`) with the file's size, modification and change times,
+//!   inode and device; a later run whose file has all of them unchanged
+//!   takes the digest from there instead of hashing the file again, but
+//!   only if the file had been unchanged for [`SETTLED`] when it was hashed
+//!   (so that a change within the file system's timestamp resolution of
+//!   the hashed version cannot pass for it, as git's racy-index rule).
 
 use std::path::{Path, PathBuf};
 
@@ -27,6 +34,16 @@ pub const KEEP: usize = 32;
 /// The marker of a complete entry: `entries N bytes B md M` (M: the size
 /// of its modelDescription.xml).
 const MARKER: &str = ".dp-master-complete";
+
+/// The folder of remembered archive digests, inside the cache.
+const DIGESTS: &str = ".digests";
+
+/// How long a file must have been unchanged when it was hashed for its
+/// remembered digest to be used.
+pub const SETTLED: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// How many remembered digests are kept (the most recently written).
+const KEEP_DIGESTS: usize = 256;
 
 /// The cache folder, or `None` when it is switched off.
 pub fn root() -> Option<PathBuf> {
@@ -56,7 +73,7 @@ pub fn unpacked(
 ) -> Option<Result<(PathBuf, String), String>> {
     let root = root()?;
     std::fs::create_dir_all(&root).ok()?;
-    let key = crate::util::sha256_hex(archive).ok()?;
+    let key = digest(&root, archive, SETTLED).ok()?;
     let dir = root.join(&key);
     if let Some(ok) = reuse(&dir) {
         return ok.then_some(Ok((dir, key)));
@@ -148,5 +165,180 @@ fn sweep(root: &Path, keep: &Path) {
         if p != keep {
             let _ = std::fs::remove_dir_all(p);
         }
+    }
+}
+
+/// The SHA-256 of `file` as hex, remembered in `root`'s digests (see the
+/// module's notes): from there when the file's stamp is the one it had
+/// when hashed and it had been unchanged for `settled` then; else hashed,
+/// and remembered when the file did not change while it was read.
+pub fn digest(root: &Path, file: &Path, settled: std::time::Duration) -> std::io::Result<String> {
+    #[cfg(unix)]
+    {
+        use sha2::Digest;
+        let canon = std::fs::canonicalize(file)?;
+        let dir = root.join(DIGESTS);
+        let name = crate::util::hex(&sha2::Sha256::digest(canon.as_os_str().as_encoded_bytes()));
+        let memo = dir.join(&name);
+        let stamp = Stamp::of(&std::fs::metadata(&canon)?);
+        if let Some(d) = std::fs::read_to_string(&memo)
+            .ok()
+            .and_then(|t| stamp.recalls(&t, settled))
+        {
+            return Ok(d);
+        }
+        let d = crate::util::sha256_hex(&canon)?;
+        let unchanged = std::fs::metadata(&canon).is_ok_and(|m| Stamp::of(&m) == stamp);
+        let now = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |t| t.as_nanos() as i128);
+        if unchanged && std::fs::create_dir_all(&dir).is_ok() {
+            // Written whole and renamed into place: a reader sees an old
+            // memo or this one, never half of one.
+            let tmp = dir.join(format!(".{name}.{}", std::process::id()));
+            let text = format!("{} {now} {d}\n", stamp.text());
+            if std::fs::write(&tmp, text).is_ok() && std::fs::rename(&tmp, &memo).is_ok() {
+                prune_digests(&dir);
+            } else {
+                let _ = std::fs::remove_file(&tmp);
+            }
+        }
+        Ok(d)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (root, settled);
+        crate::util::sha256_hex(file)
+    }
+}
+
+/// What identifies a version of a file without reading it.
+#[cfg(unix)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Stamp {
+    len: u64,
+    modified_ns: i128,
+    changed_ns: i128,
+    inode: u64,
+    device: u64,
+}
+
+#[cfg(unix)]
+impl Stamp {
+    fn of(m: &std::fs::Metadata) -> Stamp {
+        use std::os::unix::fs::MetadataExt;
+        let ns = |s: i64, n: i64| s as i128 * 1_000_000_000 + n as i128;
+        Stamp {
+            len: m.len(),
+            modified_ns: ns(m.mtime(), m.mtime_nsec()),
+            changed_ns: ns(m.ctime(), m.ctime_nsec()),
+            inode: m.ino(),
+            device: m.dev(),
+        }
+    }
+
+    fn text(&self) -> String {
+        format!(
+            "v1 {} {} {} {} {}",
+            self.len, self.modified_ns, self.changed_ns, self.inode, self.device
+        )
+    }
+
+    /// The digest a memo holds for this stamp, if it was hashed at least
+    /// `settled` after the file last changed.
+    fn recalls(&self, memo: &str, settled: std::time::Duration) -> Option<String> {
+        let w: Vec<&str> = memo.split_whitespace().collect();
+        let ["v1", len, modified, changed, inode, device, hashed_at, digest] = w[..] else {
+            return None;
+        };
+        let same = len.parse() == Ok(self.len)
+            && modified.parse() == Ok(self.modified_ns)
+            && changed.parse() == Ok(self.changed_ns)
+            && inode.parse() == Ok(self.inode)
+            && device.parse() == Ok(self.device);
+        let hashed_at: i128 = hashed_at.parse().ok()?;
+        let settled_then = self.changed_ns + settled.as_nanos() as i128 <= hashed_at;
+        let well_formed = digest.len() == 64 && digest.bytes().all(|b| b.is_ascii_hexdigit());
+        (same && settled_then && well_formed).then(|| digest.to_string())
+    }
+}
+
+/// Keep the [`KEEP_DIGESTS`] most recently written digests.
+#[cfg(unix)]
+fn prune_digests(dir: &Path) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut memos: Vec<(std::time::SystemTime, PathBuf)> = rd
+        .filter_map(|e| e.ok())
+        .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+        .filter_map(|e| Some((e.metadata().ok()?.modified().ok()?, e.path())))
+        .collect();
+    if memos.len() <= KEEP_DIGESTS {
+        return;
+    }
+    memos.sort();
+    let excess = memos.len() - KEEP_DIGESTS;
+    for (_, p) in memos.into_iter().take(excess) {
+        let _ = std::fs::remove_file(p);
+    }
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    fn memo_path(root: &Path, file: &Path) -> PathBuf {
+        use sha2::Digest;
+        let canon = std::fs::canonicalize(file).unwrap();
+        root.join(DIGESTS)
+            .join(crate::util::hex(&sha2::Sha256::digest(
+                canon.as_os_str().as_encoded_bytes(),
+            )))
+    }
+
+    /// A remembered digest is used while the file's stamp is unchanged, and
+    /// a changed file is hashed again (here without the settling time, so
+    /// that the test need not wait).
+    #[test]
+    fn a_remembered_digest_serves_an_unchanged_file_only() {
+        let d = tempfile::tempdir().unwrap();
+        let (root, file) = (d.path().join("cache"), d.path().join("a.fmu"));
+        std::fs::write(&file, b"one").unwrap();
+        let true_one = crate::util::sha256_hex(&file).unwrap();
+        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), true_one);
+        // The memo is what answers: a planted digest comes back.
+        let memo = memo_path(&root, &file);
+        let text = std::fs::read_to_string(&memo).unwrap();
+        let planted = text.replace(&true_one, &"ab".repeat(32));
+        std::fs::write(&memo, planted).unwrap();
+        assert_eq!(
+            digest(&root, &file, Duration::ZERO).unwrap(),
+            "ab".repeat(32)
+        );
+        // A changed file is hashed again.
+        std::fs::write(&file, b"two, longer").unwrap();
+        let true_two = crate::util::sha256_hex(&file).unwrap();
+        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), true_two);
+        // A malformed memo is ignored.
+        std::fs::write(&memo, "v1 garbage").unwrap();
+        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), true_two);
+    }
+
+    /// A file hashed less than [`SETTLED`] after it last changed is hashed
+    /// again next time: its memo is not trusted (a change within the same
+    /// timestamp tick would not show in its stamp).
+    #[test]
+    fn a_digest_taken_right_after_a_change_is_not_trusted() {
+        let d = tempfile::tempdir().unwrap();
+        let (root, file) = (d.path().join("cache"), d.path().join("a.fmu"));
+        std::fs::write(&file, b"one").unwrap();
+        let truth = crate::util::sha256_hex(&file).unwrap();
+        assert_eq!(digest(&root, &file, SETTLED).unwrap(), truth);
+        let memo = memo_path(&root, &file);
+        let text = std::fs::read_to_string(&memo).unwrap();
+        std::fs::write(&memo, text.replace(&truth, &"ab".repeat(32))).unwrap();
+        assert_eq!(digest(&root, &file, SETTLED).unwrap(), truth);
     }
 }
