@@ -175,11 +175,10 @@ fn sweep(root: &Path, keep: &Path) {
 pub fn digest(root: &Path, file: &Path, settled: std::time::Duration) -> std::io::Result<String> {
     #[cfg(unix)]
     {
-        use sha2::Digest;
         let canon = std::fs::canonicalize(file)?;
+        let memo = memo_of(root, &canon);
         let dir = root.join(DIGESTS);
-        let name = crate::util::hex(&sha2::Sha256::digest(canon.as_os_str().as_encoded_bytes()));
-        let memo = dir.join(&name);
+        let name = memo.file_name().unwrap_or_default().to_string_lossy();
         let stamp = Stamp::of(&std::fs::metadata(&canon)?);
         if let Some(d) = std::fs::read_to_string(&memo)
             .ok()
@@ -210,6 +209,15 @@ pub fn digest(root: &Path, file: &Path, settled: std::time::Duration) -> std::io
         let _ = (root, settled);
         crate::util::sha256_hex(file)
     }
+}
+
+/// Where the digest of the file at the canonical path `canon` is
+/// remembered: named by the SHA-256 of the path.
+#[cfg(unix)]
+fn memo_of(root: &Path, canon: &Path) -> PathBuf {
+    use sha2::Digest;
+    let name = crate::util::hex(&sha2::Sha256::digest(canon.as_os_str().as_encoded_bytes()));
+    root.join(DIGESTS).join(name)
 }
 
 /// What identifies a version of a file without reading it.
@@ -289,13 +297,21 @@ mod tests {
     use super::*;
     use std::time::Duration;
 
-    fn memo_path(root: &Path, file: &Path) -> PathBuf {
-        use sha2::Digest;
-        let canon = std::fs::canonicalize(file).unwrap();
-        root.join(DIGESTS)
-            .join(crate::util::hex(&sha2::Sha256::digest(
-                canon.as_os_str().as_encoded_bytes(),
-            )))
+    const PLANTED: &str = "abababababababababababababababababababababababababababababababab";
+
+    /// A file `a.fmu` in a fresh folder, its digest taken with `settled`
+    /// and then replaced in its memo by [`PLANTED`]: (folder, cache root,
+    /// file, the file's true digest).
+    fn planted(settled: Duration) -> (tempfile::TempDir, PathBuf, PathBuf, String) {
+        let d = tempfile::tempdir().unwrap();
+        let (root, file) = (d.path().join("cache"), d.path().join("a.fmu"));
+        std::fs::write(&file, b"one").unwrap();
+        let truth = crate::util::sha256_hex(&file).unwrap();
+        assert_eq!(digest(&root, &file, settled).unwrap(), truth);
+        let memo = memo_of(&root, &std::fs::canonicalize(&file).unwrap());
+        let text = std::fs::read_to_string(&memo).unwrap();
+        std::fs::write(&memo, text.replace(&truth, PLANTED)).unwrap();
+        (d, root, file, truth)
     }
 
     /// A remembered digest is used while the file's stamp is unchanged, and
@@ -303,27 +319,17 @@ mod tests {
     /// that the test need not wait).
     #[test]
     fn a_remembered_digest_serves_an_unchanged_file_only() {
-        let d = tempfile::tempdir().unwrap();
-        let (root, file) = (d.path().join("cache"), d.path().join("a.fmu"));
-        std::fs::write(&file, b"one").unwrap();
-        let true_one = crate::util::sha256_hex(&file).unwrap();
-        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), true_one);
-        // The memo is what answers: a planted digest comes back.
-        let memo = memo_path(&root, &file);
-        let text = std::fs::read_to_string(&memo).unwrap();
-        let planted = text.replace(&true_one, &"ab".repeat(32));
-        std::fs::write(&memo, planted).unwrap();
-        assert_eq!(
-            digest(&root, &file, Duration::ZERO).unwrap(),
-            "ab".repeat(32)
-        );
+        let (_d, root, file, _) = planted(Duration::ZERO);
+        // The memo is what answers: the planted digest comes back.
+        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), PLANTED);
         // A changed file is hashed again.
         std::fs::write(&file, b"two, longer").unwrap();
-        let true_two = crate::util::sha256_hex(&file).unwrap();
-        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), true_two);
+        let two = crate::util::sha256_hex(&file).unwrap();
+        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), two);
         // A malformed memo is ignored.
+        let memo = memo_of(&root, &std::fs::canonicalize(&file).unwrap());
         std::fs::write(&memo, "v1 garbage").unwrap();
-        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), true_two);
+        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), two);
     }
 
     /// A file hashed less than [`SETTLED`] after it last changed is hashed
@@ -331,14 +337,7 @@ mod tests {
     /// timestamp tick would not show in its stamp).
     #[test]
     fn a_digest_taken_right_after_a_change_is_not_trusted() {
-        let d = tempfile::tempdir().unwrap();
-        let (root, file) = (d.path().join("cache"), d.path().join("a.fmu"));
-        std::fs::write(&file, b"one").unwrap();
-        let truth = crate::util::sha256_hex(&file).unwrap();
-        assert_eq!(digest(&root, &file, SETTLED).unwrap(), truth);
-        let memo = memo_path(&root, &file);
-        let text = std::fs::read_to_string(&memo).unwrap();
-        std::fs::write(&memo, text.replace(&truth, &"ab".repeat(32))).unwrap();
+        let (_d, root, file, truth) = planted(SETTLED);
         assert_eq!(digest(&root, &file, SETTLED).unwrap(), truth);
     }
 }
