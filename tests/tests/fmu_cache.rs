@@ -18,13 +18,17 @@ fn info(cache: &Path, fmu: &Path, env: &[(&str, &str)]) -> (bool, String) {
     dp_tests::master_output(dir, &["info", fmu.to_str().unwrap()], &all)
 }
 
-/// The complete entries of a cache folder (their names) and anything else.
+/// The complete entries of a cache folder (their names) and anything else
+/// (not counting the cache's remembered digests, [`remembered`]).
 fn entries(cache: &Path) -> (Vec<String>, Vec<String>) {
     let mut done = vec![];
     let mut other = vec![];
     for e in std::fs::read_dir(cache).unwrap() {
         let e = e.unwrap();
         let name = e.file_name().to_string_lossy().to_string();
+        if name == ".digests" {
+            continue;
+        }
         if e.path().join(".dp-master-complete").is_file() {
             done.push(name);
         } else {
@@ -33,6 +37,11 @@ fn entries(cache: &Path) -> (Vec<String>, Vec<String>) {
     }
     done.sort();
     (done, other)
+}
+
+/// How many archive digests the cache remembers.
+fn remembered(cache: &Path) -> usize {
+    std::fs::read_dir(cache.join(".digests")).map_or(0, |d| d.count())
 }
 
 /// A copy of the oscillator FMU with one extra resource file: another
@@ -63,6 +72,7 @@ fn an_fmu_is_unpacked_once_and_reused() {
     assert_eq!(first.len(), 1, "{first:?} {other:?}");
     assert!(other.is_empty(), "nothing half-made left: {other:?}");
     assert_eq!(first[0], key(&osc), "named by the SHA-256 of the archive");
+    assert_eq!(remembered(&cache), 1, "the archive's digest remembered");
     let dir = cache.join(&first[0]);
     assert!(dir.join("binaries/linux64/oscillator.so").is_file());
     let marker = dir.join(".dp-master-complete");
@@ -123,6 +133,11 @@ fn a_failed_unpack_leaves_nothing_and_stale_folders_are_swept() {
     assert!(!ok && out.contains("bad.fmu"), "{out}");
     std::fs::create_dir_all(&cache).unwrap();
     assert_eq!(entries(&cache), (vec![], vec![]), "nothing left");
+    assert_eq!(
+        remembered(&cache),
+        0,
+        "not even the failed archive's digest"
+    );
     // pid 4194304 is above Linux's pid_max: no such process runs.
     let stale = cache.join(".partial-4194304-0123456789abcdef-1");
     std::fs::create_dir_all(stale.join("binaries")).unwrap();

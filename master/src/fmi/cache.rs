@@ -73,9 +73,12 @@ pub fn unpacked(
 ) -> Option<Result<(PathBuf, String), String>> {
     let root = root()?;
     std::fs::create_dir_all(&root).ok()?;
-    let key = digest(&root, archive, SETTLED).ok()?;
+    let (key, memo) = digest(&root, archive, SETTLED).ok()?;
     let dir = root.join(&key);
     if let Some(ok) = reuse(&dir) {
+        if ok {
+            memo.keep();
+        }
         return ok.then_some(Ok((dir, key)));
     }
     let partial = root.join(format!(
@@ -104,11 +107,15 @@ pub fn unpacked(
         // Another process put it in place first (or the disk is full).
         let _ = std::fs::remove_dir_all(&partial);
         return match reuse(&dir) {
-            Some(true) => Some(Ok((dir, key))),
+            Some(true) => {
+                memo.keep();
+                Some(Ok((dir, key)))
+            }
             _ => None,
         };
     }
     sweep(&root, &dir);
+    memo.keep();
     Some(Ok((dir, key)))
 }
 
@@ -170,44 +177,70 @@ fn sweep(root: &Path, keep: &Path) {
 
 /// The SHA-256 of `file` as hex, remembered in `root`'s digests (see the
 /// module's notes): from there when the file's stamp is the one it had
-/// when hashed and it had been unchanged for `settled` then; else hashed,
-/// and remembered when the file did not change while it was read.
-pub fn digest(root: &Path, file: &Path, settled: std::time::Duration) -> std::io::Result<String> {
+/// when hashed and it had been unchanged for `settled` then; else hashed.
+/// A digest just computed comes with the [`Memo`] that remembers it (the
+/// cache keeps it once the file's entry is in place); a recalled one with
+/// an empty one.
+pub fn digest(
+    root: &Path,
+    file: &Path,
+    settled: std::time::Duration,
+) -> std::io::Result<(String, Memo)> {
     #[cfg(unix)]
     {
         let canon = std::fs::canonicalize(file)?;
         let memo = memo_of(root, &canon);
-        let dir = root.join(DIGESTS);
-        let name = memo.file_name().unwrap_or_default().to_string_lossy();
         let stamp = Stamp::of(&std::fs::metadata(&canon)?);
         if let Some(d) = std::fs::read_to_string(&memo)
             .ok()
             .and_then(|t| stamp.recalls(&t, settled))
         {
-            return Ok(d);
+            return Ok((d, Memo(None)));
         }
         let d = crate::util::sha256_hex(&canon)?;
         let unchanged = std::fs::metadata(&canon).is_ok_and(|m| Stamp::of(&m) == stamp);
         let now = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |t| t.as_nanos() as i128);
-        if unchanged && std::fs::create_dir_all(&dir).is_ok() {
-            // Written whole and renamed into place: a reader sees an old
-            // memo or this one, never half of one.
-            let tmp = dir.join(format!(".{name}.{}", std::process::id()));
-            let text = format!("{} {now} {d}\n", stamp.text());
-            if std::fs::write(&tmp, text).is_ok() && std::fs::rename(&tmp, &memo).is_ok() {
-                prune_digests(&dir);
-            } else {
-                let _ = std::fs::remove_file(&tmp);
-            }
-        }
-        Ok(d)
+        // Only a file that did not change while it was read is remembered.
+        let text = format!("{} {now} {d}\n", stamp.text());
+        Ok((d, Memo(unchanged.then_some((memo, text)))))
     }
     #[cfg(not(unix))]
     {
         let _ = (root, settled);
-        crate::util::sha256_hex(file)
+        Ok((crate::util::sha256_hex(file)?, Memo(None)))
+    }
+}
+
+/// A digest to remember: where and what (none for a recalled digest or a
+/// file that changed while it was hashed).
+pub struct Memo(Option<(PathBuf, String)>);
+
+impl Memo {
+    /// Remember the digest: written whole and renamed into place, so that
+    /// a reader sees an old memo or this one, never half of one.
+    pub fn keep(self) {
+        let Some((memo, text)) = self.0 else {
+            return;
+        };
+        let (Some(dir), Some(name)) = (memo.parent(), memo.file_name()) else {
+            return;
+        };
+        if std::fs::create_dir_all(dir).is_err() {
+            return;
+        }
+        let tmp = dir.join(format!(
+            ".{}.{}",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        if std::fs::write(&tmp, text).is_ok() && std::fs::rename(&tmp, &memo).is_ok() {
+            #[cfg(unix)]
+            prune_digests(dir);
+        } else {
+            let _ = std::fs::remove_file(&tmp);
+        }
     }
 }
 
@@ -307,7 +340,9 @@ mod tests {
         let (root, file) = (d.path().join("cache"), d.path().join("a.fmu"));
         std::fs::write(&file, b"one").unwrap();
         let truth = crate::util::sha256_hex(&file).unwrap();
-        assert_eq!(digest(&root, &file, settled).unwrap(), truth);
+        let (d0, memo) = digest(&root, &file, settled).unwrap();
+        assert_eq!(d0, truth);
+        memo.keep();
         let memo = memo_of(&root, &std::fs::canonicalize(&file).unwrap());
         let text = std::fs::read_to_string(&memo).unwrap();
         std::fs::write(&memo, text.replace(&truth, PLANTED)).unwrap();
@@ -320,16 +355,17 @@ mod tests {
     #[test]
     fn a_remembered_digest_serves_an_unchanged_file_only() {
         let (_d, root, file, _) = planted(Duration::ZERO);
+        let at = |settled| digest(&root, &file, settled).unwrap().0;
         // The memo is what answers: the planted digest comes back.
-        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), PLANTED);
+        assert_eq!(at(Duration::ZERO), PLANTED);
         // A changed file is hashed again.
         std::fs::write(&file, b"two, longer").unwrap();
         let two = crate::util::sha256_hex(&file).unwrap();
-        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), two);
+        assert_eq!(at(Duration::ZERO), two);
         // A malformed memo is ignored.
         let memo = memo_of(&root, &std::fs::canonicalize(&file).unwrap());
         std::fs::write(&memo, "v1 garbage").unwrap();
-        assert_eq!(digest(&root, &file, Duration::ZERO).unwrap(), two);
+        assert_eq!(at(Duration::ZERO), two);
     }
 
     /// A file hashed less than [`SETTLED`] after it last changed is hashed
@@ -338,6 +374,6 @@ mod tests {
     #[test]
     fn a_digest_taken_right_after_a_change_is_not_trusted() {
         let (_d, root, file, truth) = planted(SETTLED);
-        assert_eq!(digest(&root, &file, SETTLED).unwrap(), truth);
+        assert_eq!(digest(&root, &file, SETTLED).unwrap().0, truth);
     }
 }
