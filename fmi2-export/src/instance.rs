@@ -695,6 +695,7 @@ impl<M: Model> Instance<M> {
             clock = Clock { base: now, h, n: 0 };
         }
         let h = clock.h;
+        self.sync_parameters();
         let ctx = Context {
             resources: self.resources.as_deref(),
             log: &self.log,
@@ -705,10 +706,6 @@ impl<M: Model> Instance<M> {
         // The outputs of the previous step, if nobody read them, are not
         // needed any more: the step writes (or defers) its own.
         self.outputs_stale = false;
-        if self.params_changed {
-            self.params_changed = false;
-            self.model.parameters_changed(&self.values);
-        }
         match self.model.step(state, &mut self.values, now, h, &ctx) {
             Ok(()) => {
                 self.outputs_stale = true;

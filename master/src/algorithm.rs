@@ -346,8 +346,6 @@ struct Cache {
     /// reference each sets, and its other incoming connections.
     inc_real: Vec<Vec<(usize, u32)>>,
     inc_other: Vec<Vec<usize>>,
-    /// Per slave, the slaves its outputs go to (each once).
-    consumers: Vec<Vec<usize>>,
     /// Per slave, whether any of its incoming connections is fresh (a
     /// feed with none has nothing to set).
     inputs_fresh: Vec<bool>,
@@ -401,16 +399,11 @@ impl Cache {
                 inc_other[c.to].push(k);
             }
         }
-        let consumers = out
-            .iter()
-            .map(|gs| gs.iter().map(|g| g.to).collect())
-            .collect();
         Cache {
             reals: vec![0.0; sys.connections.len()],
             values: vec![Value::Real(0.0); sys.connections.len()],
             fresh: vec![true; sys.connections.len()],
             inputs_fresh: vec![true; n],
-            consumers,
             out,
             inc_real,
             inc_other,
@@ -667,7 +660,7 @@ fn run_inner(
             // producer's ratio: read_before_next, without a division.)
             for i in 0..n {
                 let r = st.ratios[i];
-                if due(i) && cache.consumers[i].iter().any(|&c| clock.wait(c) < r) {
+                if due(i) && cache.out[i].iter().any(|g| clock.wait(g.to) < r) {
                     publish_if(sys, &mut cache, i, |to| clock.wait(to) < r)?;
                 }
             }
