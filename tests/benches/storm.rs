@@ -381,6 +381,15 @@ fn verdict(ok: bool) -> &'static str {
     }
 }
 
+/// The number of runs `DP_BENCH_REPS` asks for (the parts run alone), else
+/// `default`.
+fn bench_reps(default: usize) -> usize {
+    std::env::var("DP_BENCH_REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(default)
+}
+
 fn main() {
     let root = dp_tests::root();
     let hours = 3.0;
@@ -402,10 +411,7 @@ fn main() {
         // beside `dp-master run` of the same storm).
         let scratch = tempfile::tempdir().unwrap();
         let rec = scratch.path().join("results.csv");
-        let reps = std::env::var("DP_BENCH_REPS")
-            .ok()
-            .and_then(|r| r.parse().ok())
-            .unwrap_or(5);
+        let reps = bench_reps(5);
         for _ in 0..reps {
             let b = in_process(&root, hours, "", true, Some(&rec), 1);
             println!("in-process with the record {b:.3} s");
@@ -416,10 +422,7 @@ fn main() {
         // Section 2's pairs alone (for work on the FMI boundary and the master).
         let scratch = tempfile::tempdir().unwrap();
         let rec = scratch.path().join("results.csv");
-        let reps = std::env::var("DP_BENCH_REPS")
-            .ok()
-            .and_then(|r| r.parse().ok())
-            .unwrap_or(15);
+        let reps = bench_reps(15);
         let pairs: Vec<(f64, f64)> = (0..reps)
             .map(|k| {
                 let (m, i) = same_job_pair(&root, hours, &rec, k);
