@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{38dff622-a412-7efb-831d-42d661f9ac82}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{b8e820d7-e567-7ab6-54bf-4f31f5343451}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -105,7 +105,7 @@
     <ScalarVariable name="env.wind_height" valueReference="18" description="Reference height of the wind speed" causality="parameter" variability="fixed" initial="exact">
       <Real start="10.0" unit="m" min="1.0" max="200.0"/>
     </ScalarVariable>
-    <ScalarVariable name="site.water_depth" valueReference="19" description="Water depth (the waves' dispersion in the current's Doppler shift, the acoustic noise; radial limit 6 % of it)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="site.water_depth" valueReference="19" description="Water depth (finite-depth waves: the Doppler shift, the wave-frequency motions and the drift; the acoustic noise; radial limit 6 % of it)" causality="parameter" variability="fixed" initial="exact">
       <Real start="100.0" unit="m" min="5.0" max="5000.0"/>
     </ScalarVariable>
     <ScalarVariable name="transponder.north" valueReference="20" description="Seabed transponder north of the well-head" causality="parameter" variability="fixed" initial="exact">

@@ -131,6 +131,30 @@ pub fn wave_number(w: f64, depth: f64, g: f64) -> f64 {
     k
 }
 
+/// Finite-depth factors of a wave of wave number `k` in water of depth `h`,
+/// relative to the deep-water values the vessel's tables hold (both 1 in
+/// deep water):
+///
+/// - the horizontal particle motion at the surface, coth(k h): the surface
+///   orbit's horizontal axis is a·cosh(kh)/sinh(kh) against a in deep water
+///   (Dean & Dalrymple 1991, ch. 4); the first-order surge, sway and yaw of
+///   a free-floating ship follow the water's horizontal motion, so their
+///   transfer functions are scaled by it;
+/// - the mean drift, 1 + 2kh/sinh(2kh) = 2 c_g/c: the mean force of a fully
+///   reflected wave on a vertical wall is ½ρg a² (1 + 2kh/sinh 2kh)
+///   (Longuet-Higgins 1967, the momentum flux of the standing wave), ½ρg a²
+///   in deep water; the short-wave drift the tables hold is that reflection.
+///
+/// Returns (motion, drift). Exactly (1, 1) from k h = 25, where both
+/// corrections are below the last bit of a double.
+pub fn depth_factors(k: f64, h: f64) -> (f64, f64) {
+    let kh = k * h;
+    if kh >= 25.0 {
+        return (1.0, 1.0);
+    }
+    (1.0 / kh.tanh(), 1.0 + 2.0 * kh / (2.0 * kh).sinh())
+}
+
 /// The NPD (ISO 19901-1, Frøya) gust spectrum as a one-sided density in
 /// (m/s)² per rad/s, for one-hour mean speed `u0` at height `z`.
 pub fn npd_density(w: f64, u0: f64, z: f64) -> f64 {

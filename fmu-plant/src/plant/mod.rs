@@ -579,6 +579,91 @@ mod tests {
         assert!(m[0][0] > 0.0 && d2 > 0.0 && d3 > 0.0);
     }
 
+    /// Finite depth (`depth_factors`): on a sea of one wave component in
+    /// still water (no Doppler shift: only the depth differs), the mean
+    /// drift at 50 m over that at 5000 m is 1 + 2kh/sinh 2kh and the
+    /// wave-frequency motions' variance coth²(kh), with k from the
+    /// finite-depth dispersion relation. The component's frequency is drawn
+    /// in [0.40, 0.401] rad/s: over that band the two laws move by less than
+    /// 0.2 %, the tolerance. Without the factors the ratios are 1 (the
+    /// drift's law is 1.52 here, the motions' 1.61): the test fails.
+    #[test]
+    fn finite_depth_raises_the_drift_and_the_wave_motions_by_their_laws() {
+        let sea = |h: f64| Params {
+            hs: 4.9,
+            wind_speed: 0.0,
+            current_speed: 0.0,
+            wind_gusts: false,
+            wave_components: 1,
+            wave_omega_min: 0.40,
+            wave_omega_max: 0.401,
+            water_depth: h,
+            ..Params::default()
+        };
+        let at = |h: f64| {
+            let p = sea(h);
+            let plant = Plant::new(vessel(), p.clone()).unwrap();
+            let s = plant.init(0.0);
+            let psi = 30f64.to_radians();
+            (
+                plant.mean_drift(&s, &p, psi),
+                plant.wave_motion_variance(&s, &p, psi),
+            )
+        };
+        let (d50, v50) = at(50.0);
+        let (d5000, v5000) = at(5000.0);
+        let k = wave_number(0.4005, 50.0, vessel().ship.g);
+        let kh = k * 50.0;
+        let (motion, drift) = (1.0 / kh.tanh(), 1.0 + 2.0 * kh / (2.0 * kh).sinh());
+        assert!((k * 50.0 - 1.05).abs() < 0.01, "kh {}", k * 50.0);
+        for q in 0..3 {
+            let r = d50[q] / d5000[q];
+            assert!(
+                (r / drift - 1.0).abs() < 2e-3,
+                "drift {q}: ratio {r}, law {drift}"
+            );
+            let r = v50[q] / v5000[q];
+            let law = motion * motion;
+            assert!(
+                (r / law - 1.0).abs() < 2e-3,
+                "motion {q}: ratio {r}, law {law}"
+            );
+        }
+        assert_eq!(depth_factors(0.05, 600.0), (1.0, 1.0));
+    }
+
+    /// The drift tables between their 30° directions follow the wall-sided
+    /// law (`interp_shaped`): at 165° the sway coefficient is
+    /// sin²165°/sin²150° of the 150° value (0.27), not half of it as linear
+    /// interpolation gives, so it stays under the full-reflection bound
+    /// ½ρgL sin²μ; at the table's directions the values are the table's.
+    #[test]
+    fn drift_between_table_directions_follows_the_wall_sided_law() {
+        let v = vessel();
+        let d = &v.drift;
+        let grid: Vec<f64> = (0..=12).map(|j| 15.0 * j as f64).collect();
+        let t = sea::EncounterTables::new(&v, &grid);
+        let (j150, j165) = (10, 11);
+        let rho_g_l = 0.5 * v.ship.rho_water * v.ship.g * v.ship.length;
+        for (i, row) in d.sway.iter().enumerate() {
+            let got = t.drift_on_mu[1][j165][i];
+            let want = row[5] * (165f64.to_radians().sin() / 150f64.to_radians().sin()).powi(2);
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "row {i}: {got} vs {want}"
+            );
+            assert!(
+                got <= rho_g_l * 165f64.to_radians().sin().powi(2) + 1e-6,
+                "row {i}: {got}"
+            );
+            // At the table's direction: its value up to the round-off of D/w·w.
+            let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+            assert!(same(t.drift_on_mu[1][j150][i], row[5]), "row {i}");
+            assert!(same(t.drift_on_mu[0][j150][i], d.surge[i][5]), "row {i}");
+        }
+        assert_eq!(d.mu_deg[5], 150.0);
+    }
+
     /// In calm water with the propulsors at zero pitch nothing acts: the
     /// ship stays exactly where it is.
     #[test]

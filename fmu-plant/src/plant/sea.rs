@@ -20,18 +20,70 @@ pub(super) struct EncounterTables {
 impl EncounterTables {
     pub(super) fn new(v: &Vessel, mu_grid: &[f64]) -> EncounterTables {
         let d = &v.drift;
-        let on_mu = |tab: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+        let on_mu = |tab: &Vec<Vec<f64>>, shape: Option<fn(f64) -> f64>| -> Vec<Vec<f64>> {
             mu_grid
                 .iter()
-                .map(|mu| tab.iter().map(|row| interp(&d.mu_deg, row, *mu)).collect())
+                .map(|mu| {
+                    tab.iter()
+                        .map(|row| match shape {
+                            Some(w) => interp_shaped(&d.mu_deg, row, *mu, w),
+                            None => interp(&d.mu_deg, row, *mu),
+                        })
+                        .collect()
+                })
                 .collect()
         };
+        let cos2: fn(f64) -> f64 = |mu| mu.to_radians().cos().powi(2);
+        let sin2: fn(f64) -> f64 = |mu| mu.to_radians().sin().powi(2);
         EncounterTables {
             rao_omega: dp_math::Grid::new(&v.motion_rao.omega),
             drift_omega: dp_math::Grid::new(&d.omega),
-            drift_on_mu: [on_mu(&d.surge), on_mu(&d.sway), on_mu(&d.yaw)],
+            drift_on_mu: [
+                on_mu(&d.surge, Some(cos2)),
+                on_mu(&d.sway, Some(sin2)),
+                on_mu(&d.yaw, None),
+            ],
         }
     }
+}
+
+/// A drift table's row interpolated in direction with the short-wave shape
+/// of its component: D(μ) = w(μ)·S(μ), S = D/w interpolated linearly, so
+/// between the table's directions the coefficient follows the wall-sided
+/// body's angular law (surge cos²μ, sway sin²μ: Faltinsen 1990, 5.2, the
+/// mean force of a reflected wave on a face goes as the square of the sine
+/// of the angle between the wave and the face). Plain linear interpolation
+/// on a 30° grid gives 0.5·D(150°) at 165° where the law gives 0.27·D(150°):
+/// above the sway's full-reflection bound near head seas. Where the weight
+/// vanishes (sway at 0° and 180°, surge at 90°) S takes its value at the
+/// neighbouring direction; a row with a nonzero value there (no such shape)
+/// is interpolated linearly. The table's own values are kept at its
+/// directions.
+fn interp_shaped(mu_deg: &[f64], row: &[f64], mu: f64, w: fn(f64) -> f64) -> f64 {
+    const ZERO: f64 = 1e-9;
+    let n = mu_deg.len();
+    if (0..n).any(|i| w(mu_deg[i]) < ZERO && row[i] != 0.0) {
+        return interp(mu_deg, row, mu);
+    }
+    let s: Vec<f64> = (0..n)
+        .map(|i| {
+            if w(mu_deg[i]) >= ZERO {
+                return row[i] / w(mu_deg[i]);
+            }
+            // The nearer neighbour with a weight (the one on mu's side when both are).
+            let left = (0..i).rev().find(|&k| w(mu_deg[k]) >= ZERO);
+            let right = (i + 1..n).find(|&k| w(mu_deg[k]) >= ZERO);
+            match (left, right) {
+                (Some(l), Some(r)) => {
+                    let k = if mu < mu_deg[i] { l } else { r };
+                    row[k] / w(mu_deg[k])
+                }
+                (Some(k), None) | (None, Some(k)) => row[k] / w(mu_deg[k]),
+                (None, None) => 0.0,
+            }
+        })
+        .collect();
+    w(mu) * interp(mu_deg, &s, mu)
 }
 
 /// One wave component with its tables on the direction grid.
@@ -281,6 +333,8 @@ impl Plant {
             // The ship moves through the water at −V_c: ω_e = ω + k V_c cos(ψ_wa − ψ_c).
             c.we = c.w + c.k * vc * (dir_w - dir_c).cos();
             let we = c.we.max(1e-3);
+            // Finite depth: the tables are deep-water values (see depth_factors).
+            let (motion_f, drift_f) = depth_factors(c.k, self.params.water_depth);
             // The frequency's place on each table's grid, once per component.
             let at = enc.rao_omega.place(we);
             c.rao = (0..nmu)
@@ -294,8 +348,8 @@ impl Plant {
                     for (q, (amp, ph)) in tabs.iter().enumerate() {
                         let am = at.of(|i| amp[i][j]);
                         let pr = at.of(|i| ph[i][j]).to_radians();
-                        o[2 * q] = am * pr.cos();
-                        o[2 * q + 1] = am * pr.sin();
+                        o[2 * q] = motion_f * am * pr.cos();
+                        o[2 * q + 1] = motion_f * am * pr.sin();
                     }
                     o
                 })
@@ -307,11 +361,12 @@ impl Plant {
                     std::array::from_fn(|q| {
                         // The drift table in direction on the RAO grid, then in frequency.
                         let col = &enc.drift_on_mu[q][j];
-                        if we < wmin {
-                            col[0] * (we / wmin).powi(4)
-                        } else {
-                            at.of(|i| col[i])
-                        }
+                        drift_f
+                            * if we < wmin {
+                                col[0] * (we / wmin).powi(4)
+                            } else {
+                                at.of(|i| col[i])
+                            }
                     })
                 })
                 .collect();
