@@ -15,6 +15,7 @@ pub mod equilibrium;
 pub mod loop_analysis;
 pub mod models;
 pub mod report;
+pub mod sensitivity;
 pub mod stats;
 pub mod wave_motions;
 

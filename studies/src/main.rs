@@ -64,6 +64,10 @@ enum Cmd {
         /// Seeds per variant of the design-parameter study (0: none).
         #[arg(long, default_value_t = 5)]
         design_seeds: u64,
+        /// Seeds per end of each estimate's range in the sensitivity study
+        /// (0: none).
+        #[arg(long, default_value_t = 40)]
+        sensitivity_seeds: u64,
     },
     /// Where equilibrium is possible (paper 4.2, figures 26-27): maps of
     /// wind against wave direction and of current against wind and waves,
@@ -179,6 +183,7 @@ fn real_main() -> Result<()> {
             headings,
             heading_seeds,
             design_seeds,
+            sensitivity_seeds,
         } => {
             let o = dp_studies::report::ReportOptions {
                 scenario,
@@ -192,6 +197,7 @@ fn real_main() -> Result<()> {
                 headings,
                 heading_seeds,
                 design_seeds,
+                sensitivity_seeds,
                 jobs: jobs.unwrap_or_else(|| {
                     std::thread::available_parallelism()
                         .map(|n| n.get())

@@ -38,6 +38,9 @@ pub struct ReportOptions {
     pub heading_seeds: u64,
     /// Seeds per variant of the design-parameter study (0: none).
     pub design_seeds: u64,
+    /// Seeds per end of each estimate's range in the sensitivity study
+    /// (0: none).
+    pub sensitivity_seeds: u64,
 }
 
 impl ReportOptions {
@@ -64,7 +67,10 @@ impl ReportOptions {
                 "report: --headings {h}; expected finite headings in degrees"
             ));
         }
-        let per_seed = 1 + self.depths.len() as u64 + 7 + self.headings.len() as u64 + 64;
+        // Per seed at most: situation A, depths, convergence and failures,
+        // headings, design variants and the sensitivity's two ends of its
+        // estimates (the data set has 17).
+        let per_seed = 1 + self.depths.len() as u64 + 7 + self.headings.len() as u64 + 64 + 40;
         if self.seeds.saturating_mul(per_seed) > dp_master::campaign::MAX_CASES as u64 {
             return Err(format!(
                 "report: --seeds {} gives more than {} runs (the campaign limit)",
@@ -470,6 +476,47 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             });
         }
     }
+    let sensitivity = if o.sensitivity_seeds > 0 {
+        let pi = base
+            .system
+            .instances
+            .iter()
+            .position(|i| i.name == "plant")
+            .ok_or("the scenario has no instance \"plant\"")?;
+        let data = base.system.instances[pi]
+            .values
+            .iter()
+            .find(|(k, _)| k == "vessel.data")
+            .and_then(|(_, v)| match v {
+                ValueSpec::Text(s) => Some(s.clone()),
+                _ => None,
+            })
+            .or_else(|| {
+                fmus[pi]
+                    .md
+                    .variable("vessel.data")
+                    .and_then(|v| v.start.clone())
+            })
+            .ok_or("plant: no value for vessel.data")?;
+        crate::sensitivity::prepare(&o.scenario, &fmus[pi].dir, &data, &o.out, o.jobs)?
+    } else {
+        (vec![], vec![])
+    };
+    for v in &sensitivity.1 {
+        for seed in 1..=o.sensitivity_seeds.min(o.seeds) {
+            cases.push(Case {
+                set: v.set.clone(),
+                ..Case::new(
+                    format!(
+                        "{}-seed{seed:02}",
+                        crate::sensitivity::tag(v.estimate, v.high)
+                    ),
+                    &o.scenario,
+                    seed,
+                )
+            });
+        }
+    }
     let mut done = run_cases(&cases, o)?;
     done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
     write_report(
@@ -481,6 +528,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             guids: &guids,
             equilibria: &equilibria,
             designs: &designs,
+            sensitivity: &sensitivity,
             models: &models,
             loops: &loops,
         },
@@ -801,6 +849,10 @@ struct Findings<'a> {
     guids: &'a [String],
     equilibria: &'a [(f64, crate::WarmStart)],
     designs: &'a [Design],
+    sensitivity: &'a (
+        Vec<crate::sensitivity::Estimate>,
+        Vec<crate::sensitivity::Variant>,
+    ),
     models: &'a crate::models::Models,
     loops: &'a [crate::loop_analysis::Case],
 }
@@ -838,6 +890,7 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
         literal_heading,
         heading,
         design_parameters,
+        sensitivity,
         numerical_convergence,
         failure_consequence,
         loop_analysis,
@@ -1267,6 +1320,159 @@ fn design_parameters(
         let _ = writeln!(
             r,
             "\nLargest radial error per seed (dots) and its mean (bar) for each variant, with the limit: [design.svg](design.svg).\n"
+        );
+    }
+    Ok(())
+}
+
+/// Sensitivity to the estimated data: each estimate at the two ends of its
+/// range, ranked by what it does to the storms' largest radial error
+/// (paired with situation A's seeds), with the pass count and its interval,
+/// the balance at the scenario's heading and the least-loaded heading.
+fn sensitivity(
+    r: &mut String,
+    o: &ReportOptions,
+    f: &Findings,
+    _sets: &Sets,
+) -> Result<(), String> {
+    let (estimates, variants) = f.sensitivity;
+    if variants.is_empty() {
+        return Ok(());
+    }
+    let n = o.sensitivity_seeds.min(o.seeds);
+    let limit = 0.06 * f.depth0;
+    let key = "largest radial error [m]";
+    let runs = |v: &crate::sensitivity::Variant| -> Vec<&Done> {
+        let tag = crate::sensitivity::tag(v.estimate, v.high);
+        f.done
+            .iter()
+            .filter(|d| d.case.name.starts_with(&format!("{tag}-")))
+            .collect()
+    };
+    let reference = variants
+        .iter()
+        .find(|v| v.estimate.is_none())
+        .ok_or("sensitivity: no reference variant")?;
+    let base = runs(reference);
+    let base_r = |seed: u64| {
+        base.iter()
+            .find(|d| d.case.seed == seed)
+            .map_or(f64::NAN, |d| fig(&d.summary, key))
+    };
+    // Per variant: its runs, the paired change of the largest R (mean, SE).
+    struct End<'a> {
+        v: &'a crate::sensitivity::Variant,
+        rows: Vec<&'a Done>,
+        delta: (f64, f64),
+    }
+    let ends: Vec<End> = variants
+        .iter()
+        .filter(|v| v.estimate.is_some())
+        .map(|v| {
+            let rows = runs(v);
+            let d: Vec<f64> = rows
+                .iter()
+                .map(|d| fig(&d.summary, key) - base_r(d.case.seed))
+                .collect();
+            let (m, var) = crate::stats::mean_var(&d);
+            End {
+                v,
+                rows,
+                delta: (m, (var / d.len().max(1) as f64).sqrt()),
+            }
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..estimates.len()).collect();
+    let effect = |k: usize| {
+        ends.iter()
+            .filter(|e| e.v.estimate == Some(k))
+            .map(|e| e.delta.0.abs())
+            .fold(0.0, f64::max)
+    };
+    order.sort_by(|a, b| effect(*b).total_cmp(&effect(*a)));
+    let _ = writeln!(r, "\n## Sensitivity to the estimated data\n");
+    let _ = writeln!(
+        r,
+        "Each input the vessel data marks *estimate*, scaled to the two ends of the range its data file states (`estimates.toml` beside the vessel data in the plant FMU's resources; the plant's data only, the controller's own copies unchanged; an end at factor 1 is the data as it is and not run again), each end warm-started at its own equilibrium and run on seeds 1–{n} of situation A. Ranked by the larger change of the storms' largest radial error R_max against the same seeds with the data as it is, written and warm-started the same way (paired: mean change ± its standard error; the first row). Seeds within {limit:.1} m: count with Wilson's 95 % interval. Balance: the share of effective thrust per group at the scenario's heading (quasi-static, `equilibrium::solve`), and the least-loaded heading of that balance (every 2°) with its largest share.\n"
+    );
+    let (e0, opt0) = (&reference.equilibrium, reference.optimum);
+    let shares = |e: &crate::equilibrium::Equilibrium| {
+        if e.balanced {
+            format!(
+                "{:.0} / {:.0} / {:.0}",
+                100.0 * e.utilisation[0],
+                100.0 * e.utilisation[1],
+                100.0 * e.utilisation[2]
+            )
+        } else {
+            "no equilibrium".into()
+        }
+    };
+    let heading = |o: Option<(f64, f64)>| match o {
+        Some((h, u)) => format!("{h:.0}° ({:.0} %)", 100.0 * u),
+        None => "none".into(),
+    };
+    let _ = writeln!(r, "| rank | estimate | factor | seeds within {limit:.1} m | change of R_max [m] | props / bow / stern [%] | least-loaded heading |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        r,
+        "| | as modelled (reference) | 1 | {} | — | {} | {} |",
+        crate::stats::count(pass_count(&base) as u64, base.len() as u64),
+        shares(e0),
+        heading(opt0)
+    );
+    let mut significant = Vec::new();
+    for (rank, &k) in order.iter().enumerate() {
+        let mine: Vec<&End> = ends.iter().filter(|e| e.v.estimate == Some(k)).collect();
+        for (i, e) in mine.iter().enumerate() {
+            let (m, se) = e.delta;
+            if m.abs() > 2.0 * se && !significant.contains(&k) {
+                significant.push(k);
+            }
+            let _ = writeln!(
+                r,
+                "| {} | {} | {} | {} | {m:+.2} ± {se:.2} | {} | {} |",
+                if i > 0 {
+                    String::new()
+                } else {
+                    format!("{}", rank + 1)
+                },
+                if i > 0 {
+                    ""
+                } else {
+                    estimates[k].name.as_str()
+                },
+                e.v.factor,
+                crate::stats::count(pass_count(&e.rows) as u64, e.rows.len() as u64),
+                shares(&e.v.equilibrium),
+                heading(e.v.optimum)
+            );
+        }
+    }
+    let names = |ks: &[usize]| -> String {
+        ks.iter()
+            .map(|k| estimates[*k].name.clone())
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let _ = writeln!(
+        r,
+        "\nRead off this table: the estimates whose range moves R_max by more than twice its standard error, largest first: {}. The others move it by less than the seeds' scatter resolves.\n",
+        if significant.is_empty() { "none".to_string() } else { names(&significant) }
+    );
+    let _ = writeln!(
+        r,
+        "The ranges and their reasons (the data file's own words):\n"
+    );
+    for e in estimates {
+        let _ = writeln!(
+            r,
+            "- {} (`{}`{}) × {}–{}: {}",
+            e.name,
+            e.keys.join("`, `"),
+            e.column_mu.map_or(String::new(), |m| format!(" at {m}°")),
+            e.low,
+            e.high,
+            e.why
         );
     }
     Ok(())

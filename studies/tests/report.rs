@@ -25,10 +25,44 @@ fn a_short_report_traces_every_number_to_a_case() {
         headings: vec![-30.0, 0.0, 10.0],
         heading_seeds: 1,
         design_seeds: 1,
+        sensitivity_seeds: 1,
     };
     let p = dp_studies::report::report(&o).unwrap();
     let md = std::fs::read_to_string(&p).unwrap();
     println!("{md}");
+    // The sensitivity section: every estimate of the plant's data file
+    // ranked, each run end's count with its interval, the reference first.
+    let est =
+        std::fs::read_to_string(root().join("fmu-plant/resources/vessels/pelican/estimates.toml"))
+            .unwrap();
+    let sens = &md[md
+        .find("## Sensitivity to the estimated data")
+        .expect("sensitivity section")..];
+    let sens = &sens[..sens[3..].find("\n## ").map_or(sens.len(), |k| k + 3)];
+    assert!(
+        sens.contains("| | as modelled (reference) | 1 | "),
+        "{sens}"
+    );
+    let names: Vec<&str> = est
+        .lines()
+        .filter_map(|l| l.strip_prefix("name = \""))
+        .map(|l| l.trim_end_matches('"'))
+        .collect();
+    assert!(names.len() >= 10, "{names:?}");
+    for n in &names {
+        assert!(
+            sens.contains(&format!(" | {n} | ")),
+            "{n} missing from the ranked table"
+        );
+    }
+    let rows = sens
+        .lines()
+        .filter(|l| l.contains(" of 1 (95 % CI "))
+        .count();
+    assert!(
+        rows > names.len(),
+        "a count with its interval per run end: {rows}"
+    );
     // Every linked case folder exists with its summary.
     let mut links = 0;
     for part in md.split("](cases/").skip(1) {

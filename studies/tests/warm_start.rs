@@ -141,17 +141,18 @@ fn warm_start_values_are_written_into_their_own_instance_keeping_the_file() {
         .zip(after.lines())
         .filter(|(a, b)| a != b)
         .collect();
+    // The scenario's own lines of the two values (the first of each: the
+    // plant's and the controller's tables come before the added instance).
+    let line = |key: &str| {
+        text.lines()
+            .find(|l| l.starts_with(&format!("\"{key}\" = ")))
+            .unwrap()
+    };
     assert_eq!(
         changed,
         vec![
-            (
-                "\"init.pd_bow_1\" = 6.140590e-1",
-                "\"init.pd_bow_1\" = 2.500000e-1"
-            ),
-            (
-                "\"init.integral_x\" = 1.192517e5",
-                "\"init.integral_x\" = 1.500000e5"
-            ),
+            (line("init.pd_bow_1"), "\"init.pd_bow_1\" = 2.500000e-1"),
+            (line("init.integral_x"), "\"init.integral_x\" = 1.500000e5"),
         ],
         "only the two values change"
     );

@@ -242,6 +242,7 @@ proptest! {
             headings: vec![heading],
             heading_seeds: 0,
             design_seeds: 0,
+            sensitivity_seeds: 0,
         };
         let ok = std::panic::catch_unwind(|| o.check().is_ok()).map_err(|_| "panicked").unwrap();
         let valid = (hours * 3600.0).is_finite() && hours > 0.0
