@@ -17,6 +17,7 @@ pub mod models;
 pub mod report;
 pub mod sensitivity;
 pub mod stats;
+pub mod tuning;
 pub mod wave_motions;
 
 use dp_master::scenario::{Scenario, ValueSpec};

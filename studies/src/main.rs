@@ -68,6 +68,10 @@ enum Cmd {
         /// (0: none).
         #[arg(long, default_value_t = 40)]
         sensitivity_seeds: u64,
+        /// Seeds per candidate of the tuning search (0: none); the chosen
+        /// tuning is confirmed on seeds N+1..2N.
+        #[arg(long, default_value_t = 20)]
+        tuning_seeds: u64,
     },
     /// Where equilibrium is possible (paper 4.2, figures 26-27): maps of
     /// wind against wave direction and of current against wind and waves,
@@ -184,6 +188,7 @@ fn real_main() -> Result<()> {
             heading_seeds,
             design_seeds,
             sensitivity_seeds,
+            tuning_seeds,
         } => {
             let o = dp_studies::report::ReportOptions {
                 scenario,
@@ -198,6 +203,7 @@ fn real_main() -> Result<()> {
                 heading_seeds,
                 design_seeds,
                 sensitivity_seeds,
+                tuning_seeds,
                 jobs: jobs.unwrap_or_else(|| {
                     std::thread::available_parallelism()
                         .map(|n| n.get())

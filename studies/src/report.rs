@@ -41,6 +41,9 @@ pub struct ReportOptions {
     /// Seeds per end of each estimate's range in the sensitivity study
     /// (0: none).
     pub sensitivity_seeds: u64,
+    /// Seeds per candidate of the tuning search (0: none); the chosen
+    /// tuning is confirmed on seeds N+1..2N.
+    pub tuning_seeds: u64,
 }
 
 impl ReportOptions {
@@ -70,7 +73,7 @@ impl ReportOptions {
         // Per seed at most: situation A, depths, convergence and failures,
         // headings, design variants and the sensitivity's two ends of its
         // estimates (the data set has 17).
-        let per_seed = 1 + self.depths.len() as u64 + 7 + self.headings.len() as u64 + 64 + 40;
+        let per_seed = 1 + self.depths.len() as u64 + 7 + self.headings.len() as u64 + 64 + 40 + 40;
         if self.seeds.saturating_mul(per_seed) > dp_master::campaign::MAX_CASES as u64 {
             return Err(format!(
                 "report: --seeds {} gives more than {} runs (the campaign limit)",
@@ -517,7 +520,42 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             });
         }
     }
+    let candidates = if o.tuning_seeds > 0 {
+        crate::tuning::candidates(&o.scenario, crate::tuning::Required::default())?
+    } else {
+        vec![]
+    };
+    for (k, c) in candidates.iter().enumerate().filter(|(_, c)| c.feasible) {
+        for seed in 1..=o.tuning_seeds.min(o.seeds) {
+            cases.push(Case {
+                set: c.set.clone(),
+                ..Case::new(format!("tune{k:02}-seed{seed:02}"), &o.scenario, seed)
+            });
+        }
+    }
     let mut done = run_cases(&cases, o)?;
+    // The tuning's confirmation on seeds not used to choose it: the chosen
+    // candidate, the previous default and the FMU's defaults (situation A's runs).
+    let chosen = choose_tuning(&candidates, &done);
+    if let Some(best) = chosen {
+        let paper = candidates.iter().position(|c| c.is_previous_default());
+        let mut more = Vec::new();
+        for seed in o.seeds + 1..=2 * o.seeds {
+            for (tag, k) in [("best", Some(best)), ("paper", paper)] {
+                if let Some(k) = k {
+                    more.push(Case {
+                        set: candidates[k].set.clone(),
+                        ..Case::new(format!("tune-{tag}-seed{seed:02}"), &o.scenario, seed)
+                    });
+                }
+            }
+            let name = format!("a-seed{seed:02}");
+            if !done.iter().any(|d| d.case.name == name) {
+                more.push(Case::new(name, &o.scenario, seed));
+            }
+        }
+        done.extend(run_cases(&more, o)?);
+    }
     done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
     write_report(
         o,
@@ -529,6 +567,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             equilibria: &equilibria,
             designs: &designs,
             sensitivity: &sensitivity,
+            tuning: (&candidates, chosen),
             models: &models,
             loops: &loops,
         },
@@ -855,6 +894,8 @@ struct Findings<'a> {
     ),
     models: &'a crate::models::Models,
     loops: &'a [crate::loop_analysis::Case],
+    /// The tuning search's candidates and the chosen one's index.
+    tuning: (&'a [crate::tuning::Candidate], Option<usize>),
 }
 
 /// The runs each section reads: situation A at the scenario's depth (the
@@ -891,6 +932,7 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
         heading,
         design_parameters,
         sensitivity,
+        tuning,
         numerical_convergence,
         failure_consequence,
         loop_analysis,
@@ -1473,6 +1515,189 @@ fn sensitivity(
             e.low,
             e.high,
             e.why
+        );
+    }
+    Ok(())
+}
+
+/// The runs of tuning candidate `k` in the search.
+fn tuning_runs(done: &[Done], k: usize) -> Vec<&Done> {
+    let tag = format!("tune{k:02}-");
+    done.iter()
+        .filter(|d| d.case.name.starts_with(&tag))
+        .collect()
+}
+
+/// The best feasible candidate of the search: the most seeds within the
+/// limit; among equals the larger smallest phase margin (the more robust),
+/// then the smaller mean power, then the smaller mean largest radial error.
+fn choose_tuning(c: &[crate::tuning::Candidate], done: &[Done]) -> Option<usize> {
+    let score = |k: usize| {
+        let rows = tuning_runs(done, k);
+        (
+            pass_count(&rows),
+            c[k].min_phase(),
+            -mean_fig(&rows, "mean power [kW]"),
+            -mean_fig(&rows, "largest radial error [m]"),
+        )
+    };
+    (0..c.len()).filter(|k| c[*k].feasible).max_by(|a, b| {
+        let (sa, sb) = (score(*a), score(*b));
+        sa.0.cmp(&sb.0)
+            .then(sa.1.total_cmp(&sb.1))
+            .then(sa.2.total_cmp(&sb.2))
+            .then(sa.3.total_cmp(&sb.3))
+    })
+}
+
+/// The tuning search: the grid with its margins and storm results, the
+/// Pareto front (seeds within the limit against the smallest phase margin
+/// and the mean power), the chosen point and its confirmation on seeds
+/// not used to choose it.
+fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Result<(), String> {
+    let (cands, chosen) = f.tuning;
+    let Some(best) = chosen else {
+        return Ok(());
+    };
+    let req = crate::tuning::Required::default();
+    let n = o.tuning_seeds.min(o.seeds);
+    let key = "largest radial error [m]";
+    let _ = writeln!(r, "\n## Tuning by design\n");
+    let _ = writeln!(
+        r,
+        "The position loop's gains searched as the paper meant its simulation to be used (`studies/src/tuning.rs`): surge and sway bandwidths ω_x, ω_y and the zone-C gain ratio c on a grid, the gains by the data set's pole placement (K = M ω_n², τ_d = 1.6/ω_n, τ_i = 10/ω_n; zone B τ_d × 1.25; zone C K × c, τ_d × 1.25). Margins from the loop analysis in the mean weather (phase margin per axis and zone, deg); required: {}° in zones A and B, {}° in zone C, stable everywhere. Each candidate within them runs seeds 1–{n} of situation A (its warm start the default one: the integral terms are forces, the same for any gains).\n",
+        req.phase_ab, req.phase_c
+    );
+    let _ = writeln!(r, "| ω_x | ω_y | c | x A / B / C | y A / B / C | within margins | seeds within limit | mean R_max [m] | mean power [kW] | Pareto |\n|---|---|---|---|---|---|---|---|---|---|");
+    let stat = |k: usize| {
+        let rows = tuning_runs(f.done, k);
+        (
+            pass_count(&rows),
+            rows.len(),
+            mean_fig(&rows, key),
+            mean_fig(&rows, "mean power [kW]"),
+        )
+    };
+    let front: Vec<usize> = (0..cands.len())
+        .filter(|k| cands[*k].feasible)
+        .filter(|&k| {
+            let (p, _, _, w) = stat(k);
+            !(0..cands.len()).any(|j| {
+                if j == k || !cands[j].feasible {
+                    return false;
+                }
+                let (pj, _, _, wj) = stat(j);
+                let (mk, mj) = (cands[k].min_phase(), cands[j].min_phase());
+                pj >= p && mj >= mk && wj <= w && (pj > p || mj > mk || wj < w)
+            })
+        })
+        .collect();
+    for (k, c) in cands.iter().enumerate() {
+        let pm = |a: char| -> String {
+            c.phase
+                .iter()
+                .filter(|p| p.0 == a)
+                .map(|p| {
+                    if p.2.is_nan() {
+                        "unstable".into()
+                    } else {
+                        format!("{:.0}", p.2)
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        let (res, mean_r, power) = if c.feasible {
+            let (p, m, rr, w) = stat(k);
+            (
+                crate::stats::count(p as u64, m as u64),
+                format!("{rr:.2}"),
+                format!("{w:.0}"),
+            )
+        } else {
+            ("not run".into(), "—".into(), "—".into())
+        };
+        let _ = writeln!(
+            r,
+            "| {:.4} | {:.4} | {} | {} | {} | {} | {res} | {mean_r} | {power} | {} |",
+            c.wx,
+            c.wy,
+            c.zone_c,
+            pm('x'),
+            pm('y'),
+            if c.feasible { "yes" } else { "no" },
+            match (front.contains(&k), k == best, c.is_previous_default()) {
+                (_, true, _) => "chosen",
+                (true, _, true) => "front (previous default)",
+                (true, _, _) => "front",
+                (_, _, true) => "previous default",
+                _ => "",
+            }
+        );
+    }
+    // The confirmation on held-out seeds.
+    let held = |prefix: &str| -> Vec<&Done> {
+        f.done
+            .iter()
+            .filter(|d| d.case.name.starts_with(prefix) && d.case.seed > o.seeds)
+            .collect()
+    };
+    let best_rows = held("tune-best-");
+    let paper_rows = held("tune-paper-");
+    let default_rows = held("a-seed");
+    let _ = writeln!(
+        r,
+        "\nChosen (most seeds within the limit; among equals the larger smallest phase margin, then the smaller mean power and R_max): **{}**, smallest phase margin {:.0}°. Confirmed on seeds {}–{}, which did not take part in the choice:\n",
+        cands[best].label(),
+        cands[best].min_phase(),
+        o.seeds + 1,
+        2 * o.seeds
+    );
+    let _ = writeln!(r, "| tuning | seeds within limit | mean R_max [m] | worst [m] | props sat. | mean power [kW] |\n|---|---|---|---|---|---|");
+    for (label, rows) in [
+        (format!("chosen: {}", cands[best].label()), &best_rows),
+        (
+            "previous default: ω_x 0.03, ω_y 0.03, zone C × 1.5".to_string(),
+            &paper_rows,
+        ),
+        ("the controller FMU's defaults".to_string(), &default_rows),
+    ] {
+        if rows.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            r,
+            "| {label} | {} | {:.2} | {:.2} | {:.1} % | {:.0} |",
+            crate::stats::count(pass_count(rows) as u64, rows.len() as u64),
+            mean_fig(rows, key),
+            worst_fig(rows, key),
+            100.0 * mean_fig(rows, "share of time propellers saturated"),
+            mean_fig(rows, "mean power [kW]")
+        );
+    }
+    // Paired change of R_max, chosen against the previous default.
+    let d: Vec<f64> = best_rows
+        .iter()
+        .filter_map(|b| {
+            paper_rows
+                .iter()
+                .find(|p| p.case.seed == b.case.seed)
+                .map(|p| fig(&b.summary, key) - fig(&p.summary, key))
+        })
+        .collect();
+    if !d.is_empty() {
+        let (m, var) = crate::stats::mean_var(&d);
+        let se = (var / d.len() as f64).sqrt();
+        let _ = writeln!(
+            r,
+            "\nPaired over those seeds, the chosen tuning changes R_max by {m:+.2} ± {se:.2} m (mean ± standard error) against the previous default: {}.\n",
+            if m < -2.0 * se {
+                "smaller, beyond the seeds' scatter"
+            } else if m > 2.0 * se {
+                "larger, beyond the seeds' scatter"
+            } else {
+                "not distinguishable from the seeds' scatter"
+            }
         );
     }
     Ok(())

@@ -26,6 +26,7 @@ fn a_short_report_traces_every_number_to_a_case() {
         heading_seeds: 1,
         design_seeds: 1,
         sensitivity_seeds: 1,
+        tuning_seeds: 1,
     };
     let p = dp_studies::report::report(&o).unwrap();
     let md = std::fs::read_to_string(&p).unwrap();
