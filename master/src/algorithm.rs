@@ -136,6 +136,12 @@ pub trait Observer {
     /// last tick) with the values of its signals (Integers and Booleans as
     /// numbers).
     fn sample(&mut self, tick: u64, t: f64, values: &[f64]) -> Result<(), String>;
+    /// After each sample: a reason to end the run there (the run then ends
+    /// as when an FMU ends it, its results complete up to that sample,
+    /// with the instance "master" and this message), or None to go on.
+    fn stop(&self) -> Option<String> {
+        None
+    }
     /// Called once when the run ends, also after an error.
     fn finish(&mut self) -> Result<(), String> {
         Ok(())
@@ -678,6 +684,16 @@ fn run_inner(
             for (k, o) in observers.iter_mut().enumerate() {
                 o.sample(m, t, sampler.view(k))
                     .map_err(RunError::Observer)?;
+            }
+            if m < st.ticks {
+                if let Some(message) = observers.iter().find_map(|o| o.stop()) {
+                    outcome.ended = Some(Ended {
+                        instance: "master".into(),
+                        time: t,
+                        message,
+                    });
+                    break;
+                }
             }
         }
         if m == st.ticks {

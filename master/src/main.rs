@@ -167,6 +167,10 @@ struct RunArgs {
     /// incomplete), for a CI that gates on station keeping.
     #[arg(long)]
     fail_on_verdict: bool,
+    /// End the run when its verdict becomes lost (a "lost" bound passed),
+    /// as the scenario's `[verdict] stop_when_lost = true` does.
+    #[arg(long)]
+    stop_when_lost: bool,
     /// FMU messages shown: error, warning, info, debug (default: the
     /// scenario's log_level, else warning).
     #[arg(long)]
@@ -384,10 +388,20 @@ fn run_cmd(a: RunArgs) -> Result<()> {
         progress,
         mr_progress,
         fail_on_verdict,
+        stop_when_lost,
         base_step,
         log_level,
     } = a;
     let mut sc = Scenario::load(&scenario).map_err(anyhow::Error::msg)?;
+    if stop_when_lost {
+        match sc.verdict.as_mut() {
+            Some(v) => v.stop_when_lost = true,
+            None => bail!(
+                "{}: --stop-when-lost, but the scenario has no [verdict] to become lost",
+                scenario.display()
+            ),
+        }
+    }
     if let Some(l) = log_level {
         sc.log_level = l;
     }

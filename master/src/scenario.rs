@@ -144,6 +144,12 @@ pub struct VerdictSpec {
     /// The limits; the run passes when every one holds.
     #[serde(default)]
     pub limit: Vec<LimitSpec>,
+    /// End the run at the first sample at which a limit's "lost" bound is
+    /// passed (the verdict is then "lost" whatever follows; the summary
+    /// says when and why the run ended). Runs that only exceed a limit go
+    /// on: their largest values are what a study's statistics need.
+    #[serde(default)]
+    pub stop_when_lost: bool,
 }
 
 /// One limit of a verdict: the largest value (or largest absolute value) of

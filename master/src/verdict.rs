@@ -140,6 +140,7 @@ pub struct Judge {
     n: u64,
     lost_at: Vec<Option<f64>>,
     last: f64,
+    stop_when_lost: bool,
 }
 
 impl Judge {
@@ -205,6 +206,7 @@ impl Judge {
             n: 0,
             lost_at: vec![None; n],
             last: f64::NAN,
+            stop_when_lost: v.stop_when_lost,
         }))
     }
 
@@ -296,6 +298,21 @@ fn resolve_bound(b: Bound, of: Option<(f64, &str)>) -> (f64, String) {
 }
 
 impl Observer for Judge {
+    fn stop(&self) -> Option<String> {
+        if !self.stop_when_lost {
+            return None;
+        }
+        self.limits
+            .iter()
+            .zip(&self.lost_at)
+            .find_map(|(l, t)| t.map(|t| (l, t)))
+            .map(|(l, t)| {
+                format!(
+                    "the verdict became lost at t = {t} s ({} beyond its lost bound; [verdict] stop_when_lost)",
+                    l.spec.name
+                )
+            })
+    }
     fn signals(&self) -> Vec<Signal> {
         self.signals.clone()
     }

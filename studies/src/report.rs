@@ -157,7 +157,7 @@ fn design_variants(
             1.0 / r,
         )?);
         out.push(Design {
-            label: format!("position bandwidth × {r} (ω_n {:.4} rad/s)", 0.03 * r),
+            label: format!("position bandwidth × {r} (surge and sway ω_n)"),
             set,
             steps: vec![],
         });
@@ -1122,14 +1122,16 @@ fn water_depth(r: &mut String, o: &ReportOptions, f: &Findings, sets: &Sets) -> 
         let w = dp_plant::weather::IttcSpectrum::new(p.hs, p.t_mean, p.period_def).peak();
         dp_plant::weather::wave_number(w, d, models.plant.vessel.ship.g) * d
     };
+    // The plant's own finite-depth factors at the peak (motions, drift).
+    let factors_at = |d: f64| dp_plant::weather::depth_factors(kh_at(d) / d, d);
     if !o.depths.is_empty() {
         let _ = writeln!(r, "## Water depth\n");
-        let _ = writeln!(r, "The criterion scales with depth (6 %). In the model, depth enters in two more places: the acoustic position noise, which grows in proportion to depth (the slant range of the fix; its σ per axis is in the table), and the wave number in the current's Doppler shift of the encounter frequency. Finite-depth wave kinematics are not modelled: the first-order motions (RAOs) and the drift coefficients are deep-water data at every depth. The column k·h gives, for the sea's peak wave, how far each depth is from deep water (k·h above about π); where it is below, the wave orbits reach the seabed and the motions and drift there are deep-water approximations. Every depth runs the same seeds.\n");
+        let _ = writeln!(r, "The criterion scales with depth (6 %). In the model, depth enters in four more places, each per wave component with its finite-depth wave number k (ω² = gk tanh kh): the acoustic position noise grows in proportion to depth (the slant range of the fix; its σ per axis in the table); the current's Doppler shift of the encounter frequency; the wave-frequency surge, sway and yaw scale with the surface orbit's horizontal axis, coth kh; the mean and slowly varying drift with 1 + 2kh/sinh 2kh, the finite-depth factor of a reflected wave's mean force (docs/modelling-data.md section 4; the table gives both at the sea's peak wave, k·h above about π being deep water). Not modelled: the growth of added mass and damping in shallow water, the shift of the Froude–Krylov weighting with the shorter wavelength, the second-order set-down. Every depth runs the same seeds; the mean of the seeds' largest errors (R_max) measures the depth's effect more sharply than the single largest.\n");
         let _ = writeln!(
             r,
-            "| depth [m] | limit [m] | acoustic σ [m] | k·h at the peak | seeds that pass | largest R [m] |"
+            "| depth [m] | limit [m] | acoustic σ [m] | k·h at the peak | motions × | drift × | seeds that pass | mean R_max [m] | largest R [m] |"
         );
-        let _ = writeln!(r, "|---|---|---|---|---|---|");
+        let _ = writeln!(r, "|---|---|---|---|---|---|---|---|---|");
         let mut smallest = None;
         let mut depths = o.depths.clone();
         depths.sort_by(|a, b| a.partial_cmp(b).unwrap());
@@ -1144,13 +1146,15 @@ fn water_depth(r: &mut String, o: &ReportOptions, f: &Findings, sets: &Sets) -> 
             if p == rows.len() && smallest.is_none() && !rows.is_empty() {
                 smallest = Some(d);
             }
+            let (fm, fd) = factors_at(d);
             let _ = writeln!(
                 r,
-                "| {d:.0} | {:.1} | {:.2} | {:.2} | {} | {worst:.2} |",
+                "| {d:.0} | {:.1} | {:.2} | {:.2} | {fm:.2} | {fd:.2} | {} | {:.2} | {worst:.2} |",
                 0.06 * d,
                 sigma_at(d),
                 kh_at(d),
-                crate::stats::count(p as u64, rows.len() as u64)
+                crate::stats::count(p as u64, rows.len() as u64),
+                mean_fig(&rows, "largest radial error [m]")
             );
         }
         let _ = writeln!(
@@ -1496,10 +1500,34 @@ fn sensitivity(
             .collect::<Vec<_>>()
             .join("; ")
     };
+    // Material: an end moves R_max by more than a quarter metre (a tenth
+    // of the spread between seeds) beyond twice its standard error.
+    let material: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|k| {
+            ends.iter()
+                .filter(|e| e.v.estimate == Some(*k))
+                .any(|e| e.delta.0.abs() > 0.25 + 2.0 * e.delta.1)
+        })
+        .collect();
+    let small: Vec<usize> = significant
+        .iter()
+        .copied()
+        .filter(|k| !material.contains(k))
+        .collect();
+    let within: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|k| !significant.contains(k))
+        .collect();
+    let list = |ks: &[usize]| if ks.is_empty() { "none".to_string() } else { names(ks) };
     let _ = writeln!(
         r,
-        "\nRead off this table: the estimates whose range moves R_max by more than twice its standard error, largest first: {}. The others move it by less than the seeds' scatter resolves.\n",
-        if significant.is_empty() { "none".to_string() } else { names(&significant) }
+        "\nRead off this table, largest first: the answer rests on {} (an end of the range moves R_max by more than 0.25 m beyond twice its standard error); measurable but smaller (beyond twice the standard error): {}; within the seeds' scatter: {}.\n",
+        list(&material),
+        list(&small),
+        list(&within)
     );
     let _ = writeln!(
         r,

@@ -220,3 +220,53 @@ fn export_osp_makes_its_folder() {
     assert!(ok, "{out}");
     assert!(d.join("new/dir/OspSystemStructure.xml").is_file());
 }
+
+/// `--stop-when-lost` (and `[verdict] stop_when_lost`): the run ends at the
+/// first sample beyond a "lost" bound, its verdict "lost" and its summary
+/// saying when and why; without it the same run goes on to its stop time
+/// with the same verdict; a run that only exceeds its limit is not ended.
+#[test]
+fn a_run_can_end_when_its_verdict_becomes_lost() {
+    let d = scratch("cli_stop_lost");
+    let scenario = |lost: &str, flag: &str| {
+        std::fs::write(
+            d.join("s.toml"),
+            format!(
+                "stop = 10.0\nbase_step = 0.1\n[[instance]]\nname = \"o\"\nfmu = \"{}\"\n[verdict]\n{flag}[[verdict.limit]]\nname = \"x\"\nvariable = \"o.x\"\nabsolute = true\nmax = 0.5\n{lost}",
+                fmu("oscillator").display()
+            ),
+        )
+        .unwrap();
+    };
+    let summary = |o: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join(o).join("summary.json")).unwrap())
+            .unwrap()
+    };
+    scenario("lost = 0.8\n", "");
+    let (ok, out) = master(&d, &["run", "s.toml", "-o", "full"]);
+    assert!(ok, "{out}");
+    let full = summary("full");
+    assert_eq!(full["verdict"]["result"], "lost", "{full}");
+    assert_eq!(full["last_time"], 10.0, "{full}");
+    let (ok, out) = master(&d, &["run", "s.toml", "-o", "early", "--stop-when-lost"]);
+    assert!(ok, "{out}");
+    let early = summary("early");
+    assert_eq!(early["verdict"]["result"], "lost", "{early}");
+    let t_lost = early["verdict"]["limits"][0]["lost_at"].as_f64().unwrap();
+    assert_eq!(early["last_time"].as_f64(), Some(t_lost), "{early}");
+    assert!(t_lost < 10.0, "{early}");
+    let ended = early["ended"].as_str().unwrap();
+    assert!(ended.contains("master") && ended.contains("lost"), "{ended}");
+    // The scenario's own key does the same.
+    scenario("lost = 0.8\n", "stop_when_lost = true\n");
+    let (ok, out) = master(&d, &["run", "s.toml", "-o", "key"]);
+    assert!(ok, "{out}");
+    assert_eq!(summary("key")["last_time"].as_f64(), Some(t_lost));
+    // Only over the limit, never lost: the run goes on.
+    scenario("", "stop_when_lost = true\n");
+    let (ok, out) = master(&d, &["run", "s.toml", "-o", "fail"]);
+    assert!(ok, "{out}");
+    let fail = summary("fail");
+    assert_eq!(fail["verdict"]["result"], "fail", "{fail}");
+    assert_eq!(fail["last_time"], 10.0, "{fail}");
+}

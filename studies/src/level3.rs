@@ -1,0 +1,724 @@
+//! DNV-ST-0111 Level 3: the time-domain DP capability. For each direction
+//! the weather comes from (off the bow) and each case (intact, and each
+//! single unit lost from the start in plant and controller), the largest DP
+//! capability number of the standard's Table 2-1 whose weather the vessel
+//! holds within the acceptance limits in every realisation. The weather of
+//! a number: its mean wind with the gust spectrum of the data file's
+//! `[level3]`, long-crested waves of its Hs and Tp (the plant's ITTC
+//! spectrum with T1 = 1.086 Tp / 1.4049, as Level 2), its current; all
+//! from the same direction, the wind's direction variation off.
+//!
+//! Flow: for each (case, direction) a [`Search`] starts at the Level 2
+//! number and steps up while the vessel holds, or down until it does. The
+//! numbers the searches ask for are evaluated together, one round at a
+//! time: each evaluation that has an equilibrium becomes `seeds` runs, and
+//! a round's runs are one campaign (`dp_master::campaign`: parallel child
+//! processes, resumable, the same case list a Slurm job array runs);
+//! without a quasi-static equilibrium of the mean loads (the studies'
+//! `equilibrium` balance with the controller's allocation) an evaluation is
+//! "not held" without simulating. Each run starts at that equilibrium
+//! (pitch, integral terms), counts from `discard` seconds, and ends early
+//! once lost. Spot checks below the number at every 90° flag non-monotone
+//! results.
+
+use crate::capability::{Environment, Plot, Standard};
+use dp_master::scenario::ValueSpec;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The `[level3]` table of the standard's data file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Level3Data {
+    /// Largest radial excursion, m.
+    pub max_position: f64,
+    /// Largest heading deviation, deg.
+    pub max_heading: f64,
+    /// Length of a realisation after the start-up time, h.
+    pub hours: f64,
+    /// Realisations per evaluation.
+    pub seeds: u64,
+    /// Start-up time excluded from the statistics, s.
+    pub discard: f64,
+    /// The gust spectrum.
+    pub gust_spectrum: String,
+    /// Lost bound, m.
+    pub lost: f64,
+    /// Water depth of the runs, m.
+    pub water_depth: f64,
+    /// Whether the values were checked against the standard's text.
+    pub verified: bool,
+    /// Where they come from.
+    pub source: String,
+}
+
+/// The search of one (case, direction): the numbers evaluated so far.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Search {
+    /// The first number evaluated (the Level 2 number).
+    pub start: u32,
+    /// The largest number of the table.
+    pub max: u32,
+    /// Whether to spot-check the two numbers below the result.
+    pub spot: bool,
+    /// Evaluated numbers: held or not.
+    pub results: BTreeMap<u32, bool>,
+}
+
+impl Search {
+    /// A search from `start` (clamped to 1..=max: number 0, no weather, is
+    /// held by definition).
+    pub fn new(start: u32, max: u32, spot: bool) -> Search {
+        Search {
+            start: start.clamp(1, max.max(1)),
+            max,
+            spot,
+            results: BTreeMap::new(),
+        }
+    }
+
+    /// The next number of the walk (up from a held start while held, down
+    /// from a failed one until held), None when it has ended.
+    fn walk_next(&self) -> Option<u32> {
+        let s = self.start;
+        match self.results.get(&s) {
+            None => Some(s),
+            Some(true) => {
+                let mut n = s;
+                while n < self.max {
+                    match self.results.get(&(n + 1)) {
+                        None => return Some(n + 1),
+                        Some(true) => n += 1,
+                        Some(false) => return None,
+                    }
+                }
+                None
+            }
+            Some(false) => {
+                let mut n = s;
+                while n > 1 {
+                    match self.results.get(&(n - 1)) {
+                        None => return Some(n - 1),
+                        Some(false) => n -= 1,
+                        Some(true) => return None,
+                    }
+                }
+                None
+            }
+        }
+    }
+
+    /// The capability number once the walk has ended: the largest number
+    /// held with every number between it and the start held as well.
+    pub fn number(&self) -> Option<u32> {
+        if self.walk_next().is_some() {
+            return None;
+        }
+        let s = self.start;
+        if self.results.get(&s) == Some(&true) {
+            let mut n = s;
+            while self.results.get(&(n + 1)) == Some(&true) {
+                n += 1;
+            }
+            Some(n)
+        } else {
+            let mut n = s;
+            while n > 0 && self.results.get(&n) == Some(&false) {
+                n -= 1;
+            }
+            Some(n)
+        }
+    }
+
+    /// The next number to evaluate: the walk's, then (with `spot`) the two
+    /// below the result; None when done.
+    pub fn next(&self) -> Option<u32> {
+        if let Some(n) = self.walk_next() {
+            return Some(n);
+        }
+        if !self.spot {
+            return None;
+        }
+        let n = self.number()?;
+        (n.saturating_sub(2).max(1)..n).find(|k| !self.results.contains_key(k))
+    }
+
+    /// Record an evaluation.
+    pub fn record(&mut self, n: u32, held: bool) {
+        self.results.insert(n, held);
+    }
+
+    /// A number below the result that was not held: the results are not
+    /// monotone in the weather there.
+    pub fn non_monotone(&self) -> bool {
+        match self.number() {
+            Some(n) => self.results.range(..n).any(|(_, held)| !held),
+            None => false,
+        }
+    }
+}
+
+/// What a Level 3 study runs.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// The base scenario (`scenarios/level3.toml`).
+    pub scenario: PathBuf,
+    /// The controller FMU, in place of the scenario's.
+    pub controller: Option<PathBuf>,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Directions the weather comes from, deg off the bow.
+    pub directions: Vec<f64>,
+    /// The failure cases: None intact, Some(unit).
+    pub cases: Vec<Option<String>>,
+    /// Realisations per evaluation (default: the data file's).
+    pub seeds: Option<u64>,
+    /// Length of a realisation after the start-up, h (default: the data file's).
+    pub hours: Option<f64>,
+    /// Largest radial excursion, m (default: the data file's).
+    pub max_position: Option<f64>,
+    /// Largest heading deviation, deg (default: the data file's).
+    pub max_heading: Option<f64>,
+    /// Parallel runs.
+    pub jobs: usize,
+    /// Show progress.
+    pub progress: bool,
+    /// The dp-master binary that runs the cases.
+    pub master: PathBuf,
+}
+
+/// The limits and run lengths in force, and where they come from.
+#[derive(Clone, Debug)]
+pub struct Limits {
+    /// m.
+    pub max_position: f64,
+    /// deg.
+    pub max_heading: f64,
+    /// h.
+    pub hours: f64,
+    /// Realisations.
+    pub seeds: u64,
+    /// The data file's values, for what was not overridden.
+    pub data: Level3Data,
+}
+
+impl Limits {
+    fn of(o: &Options, data: &Level3Data) -> Result<Limits, String> {
+        let l = Limits {
+            max_position: o.max_position.unwrap_or(data.max_position),
+            max_heading: o.max_heading.unwrap_or(data.max_heading),
+            hours: o.hours.unwrap_or(data.hours),
+            seeds: o.seeds.unwrap_or(data.seeds),
+            data: data.clone(),
+        };
+        for (what, x) in [
+            ("--max-position", l.max_position),
+            ("--max-heading", l.max_heading),
+            ("--hours", l.hours),
+        ] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("level 3: {what} {x}; expected a positive number"));
+            }
+        }
+        if l.seeds == 0 {
+            return Err("level 3: --seeds 0; expected at least one realisation".into());
+        }
+        Ok(l)
+    }
+
+    /// How each value is qualified in the outputs.
+    pub fn status(&self, overridden: bool) -> &'static str {
+        if overridden {
+            "set for this study"
+        } else if self.data.verified {
+            "verified"
+        } else {
+            "unverified"
+        }
+    }
+}
+
+/// One evaluation's runs, once done.
+#[derive(Clone, Debug, Default)]
+pub struct Evaluation {
+    /// Held in every realisation.
+    pub held: bool,
+    /// Without a quasi-static equilibrium (not simulated).
+    pub no_equilibrium: bool,
+    /// Per seed: largest radial error (m; NaN when lost early), largest
+    /// heading error (deg), verdict, saturation shares (props, bow,
+    /// stern), mean power (kW), 20-minute block maxima of the radial
+    /// error, the case folder.
+    pub runs: Vec<Run>,
+}
+
+/// One realisation's figures.
+#[derive(Clone, Debug, Default)]
+pub struct Run {
+    /// Plant seed.
+    pub seed: u64,
+    /// "pass", "fail", "lost", ...
+    pub verdict: String,
+    /// m.
+    pub largest_position: f64,
+    /// deg.
+    pub largest_heading: f64,
+    /// props, bow, stern.
+    pub saturation: [f64; 3],
+    /// kW.
+    pub power: f64,
+    /// 20-minute block maxima of the radial error (complete blocks).
+    pub blocks: Vec<f64>,
+    /// Folder, relative to the study's output.
+    pub folder: String,
+}
+
+/// The weather of a number from `dir_deg` off the bow (ship heading north,
+/// so the weather travels towards dir + 180°), and the case's failures, as
+/// run values.
+pub fn weather(env: &Environment, st: &Standard, dir_deg: f64) -> Vec<(String, String)> {
+    let to = (dir_deg + 180.0).rem_euclid(360.0);
+    let t1 = if env.tp > 0.0 {
+        1.086 * env.tp / st.tz_from_tp()
+    } else {
+        12.0
+    };
+    vec![
+        ("plant.env.wind_speed".into(), format!("{}", env.wind)),
+        ("plant.env.wind_dir".into(), format!("\"{to} deg\"")),
+        ("plant.env.hs".into(), format!("{}", env.hs)),
+        ("plant.env.t_mean".into(), format!("{t1}")),
+        ("plant.env.wave_dir".into(), format!("\"{to} deg\"")),
+        ("plant.env.current_speed".into(), format!("{}", env.current)),
+        ("plant.env.current_dir".into(), format!("\"{to} deg\"")),
+    ]
+}
+
+/// A campaign-file value as the scenario's override.
+fn spec(text: &str) -> Result<ValueSpec, String> {
+    let v: toml::Value = toml::from_str::<toml::Table>(&format!("x = {text}"))
+        .map_err(|e| format!("{text}: {e}"))?
+        .remove("x")
+        .ok_or("no value")?;
+    ValueSpec::from_toml(&v)
+}
+
+/// The start of a run at the quasi-static equilibrium of its mean loads:
+/// pitch per unit and the controller's integral terms (demand less the
+/// wind feed-forward), or None without an equilibrium.
+pub fn equilibrium_start(
+    scenario: &Path,
+    values: &[(String, String)],
+) -> Result<Option<Vec<(String, String)>>, String> {
+    let mut over = values
+        .iter()
+        .map(|(k, v)| Ok((k.clone(), spec(v)?)))
+        .collect::<Result<Vec<_>, String>>()?;
+    over.push(("plant.env.wind_gusts".into(), ValueSpec::Bool(false)));
+    let m = crate::models::from_scenario(scenario, &over, "plant", "controller")?;
+    let p = &m.plant.params;
+    let psi = p.init[2];
+    let e = crate::equilibrium::solve(&m, p, psi);
+    if !e.balanced {
+        return Ok(None);
+    }
+    let cp = &m.controller_params;
+    let ff = if cp.ff_on {
+        m.controller
+            .wind_estimate(p.wind_speed, p.wind_dir - psi)
+            .map(|f| cp.ff_gain * f)
+    } else {
+        [0.0; 3]
+    };
+    let mut out = Vec::new();
+    for (i, u) in m.plant.vessel.propulsor.iter().enumerate() {
+        out.push((format!("plant.init.pd_{}", u.name), format!("{:e}", e.pitch[i])));
+    }
+    for (q, k) in ["x", "y", "psi"].iter().enumerate() {
+        out.push((
+            format!("controller.init.integral_{k}"),
+            format!("{:e}", e.demand[q] - ff[q]),
+        ));
+    }
+    Ok(Some(out))
+}
+
+/// The campaign of one round: its runs (each the values of a case) into
+/// `dir`, run by `o.master`; returns each run's summary.
+fn run_round(
+    o: &Options,
+    scenario: &Path,
+    dir: &Path,
+    runs: &[Vec<(String, String)>],
+) -> Result<Vec<dp_master::run::Summary>, String> {
+    use std::fmt::Write as _;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut t = format!(
+        "# A round of the Level 3 study (dp-studies capability --level 3): one case per run.\nscenario = {:?}\noutput = \".\"\nmax_cases = {}\n",
+        scenario.display().to_string(),
+        runs.len().max(1)
+    );
+    for r in runs {
+        t.push_str("\n[[case]]\n");
+        for (k, v) in r {
+            let _ = writeln!(t, "{k:?} = {v}");
+        }
+    }
+    let file = dir.join("campaign.toml");
+    dp_master::campaign::write_whole(&file, &t).map_err(|e| format!("{}: {e}", file.display()))?;
+    let c = dp_master::campaign::Campaign::load(&file, None).map_err(|e| e.to_string())?;
+    let (_, _, failures) = c.run_all(&o.master, o.jobs, o.progress, false)?;
+    if !failures.is_empty() {
+        return Err(format!(
+            "{}: {} runs failed:\n{}",
+            file.display(),
+            failures.len(),
+            failures.join("\n")
+        ));
+    }
+    c.cases
+        .iter()
+        .map(|case| {
+            let d = c.case_dir(case);
+            let p = d.join("summary.json");
+            let s: dp_master::run::Summary = serde_json::from_str(
+                &std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?,
+            )
+            .map_err(|e| format!("{}: {e}", p.display()))?;
+            Ok(s)
+        })
+        .collect()
+}
+
+/// The 20-minute block maxima of a run's radial error from its table (the
+/// complete blocks after `from`), kept in `blocks.json` beside it; the
+/// table is then removed (a full study would keep hundreds of MB). A
+/// folder already reduced returns its kept blocks.
+fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
+    let kept = dir.join("blocks.json");
+    if let Ok(t) = std::fs::read_to_string(&kept) {
+        return serde_json::from_str(&t).map_err(|e| format!("{}: {e}", kept.display()));
+    }
+    let table = dir.join("results.csv");
+    let mut r = csv::Reader::from_path(&table).map_err(|e| format!("{}: {e}", table.display()))?;
+    let head = r.headers().map_err(|e| format!("{}: {e}", table.display()))?.clone();
+    let col = head
+        .iter()
+        .position(|h| h == "plant.ship.radial_error")
+        .ok_or_else(|| format!("{}: no column plant.ship.radial_error", table.display()))?;
+    const BLOCK: f64 = 1200.0;
+    let mut out: Vec<f64> = Vec::new();
+    let (mut cur, mut k_cur) = (f64::NEG_INFINITY, None::<u64>);
+    let mut last_t = from;
+    for rec in r.records() {
+        let rec = rec.map_err(|e| format!("{}: {e}", table.display()))?;
+        let t: f64 = rec[0].parse().map_err(|_| format!("{}: bad time", table.display()))?;
+        let x: f64 = rec[col].parse().unwrap_or(f64::NAN);
+        if t < from {
+            continue;
+        }
+        let k = ((t - from) / BLOCK).floor() as u64;
+        if k_cur != Some(k) {
+            if k_cur.is_some() {
+                out.push(cur);
+            }
+            cur = f64::NEG_INFINITY;
+            k_cur = Some(k);
+        }
+        cur = cur.max(x);
+        last_t = t;
+    }
+    // The last block only when complete.
+    if let Some(k) = k_cur {
+        if last_t >= from + (k + 1) as f64 * BLOCK - 1e-6 {
+            out.push(cur);
+        }
+    }
+    dp_master::campaign::write_whole(&kept, &serde_json::to_string(&out).unwrap())
+        .map_err(|e| format!("{}: {e}", kept.display()))?;
+    std::fs::remove_file(&table).map_err(|e| format!("{}: {e}", table.display()))?;
+    Ok(out)
+}
+
+/// The scenario of the study: the base scenario with absolute FMU paths
+/// (the controller's replaced when given) and the limits and length in
+/// force, written into the output folder (so the campaigns' fingerprints
+/// cover it).
+fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
+    let f = o.scenario.display();
+    let text = std::fs::read_to_string(&o.scenario).map_err(|e| format!("{f}: {e}"))?;
+    let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e| format!("{f}: {e}"))?;
+    let base = o.scenario.parent().unwrap_or(Path::new("."));
+    if let Some(insts) = doc
+        .get_mut("instance")
+        .and_then(|i| i.as_array_of_tables_mut())
+    {
+        for inst in insts.iter_mut() {
+            let name = inst.get("name").and_then(|n| n.as_str()).unwrap_or("").to_string();
+            let fmu = inst.get("fmu").and_then(|n| n.as_str()).unwrap_or("").to_string();
+            let path = match (&o.controller, name.as_str()) {
+                (Some(c), "controller") => std::path::absolute(c),
+                _ => std::path::absolute(base.join(&fmu)),
+            }
+            .map_err(|e| format!("{f}: {e}"))?;
+            inst["fmu"] = toml_edit::value(path.display().to_string());
+        }
+    }
+    doc["stop"] = toml_edit::value(l.data.discard + l.hours * 3600.0);
+    doc["statistics_from"] = toml_edit::value(l.data.discard);
+    if let Some(limits) = doc
+        .get_mut("verdict")
+        .and_then(|v| v.get_mut("limit"))
+        .and_then(|v| v.as_array_of_tables_mut())
+    {
+        for lim in limits.iter_mut() {
+            match lim.get("name").and_then(|n| n.as_str()) {
+                Some("position") => {
+                    lim["max"] = toml_edit::value(format!("{} m", l.max_position));
+                    lim["lost"] = toml_edit::value(format!("{} m", l.data.lost));
+                }
+                Some("heading") => lim["max"] = toml_edit::value(format!("{} deg", l.max_heading)),
+                _ => {}
+            }
+        }
+    }
+    let plant = doc
+        .get_mut("instance")
+        .and_then(|i| i.as_array_of_tables_mut())
+        .and_then(|a| a.iter_mut().find(|t| t.get("name").and_then(|n| n.as_str()) == Some("plant")))
+        .ok_or_else(|| format!("{f}: no instance \"plant\""))?;
+    let values = plant
+        .entry("values")
+        .or_insert(toml_edit::table())
+        .as_table_mut()
+        .ok_or_else(|| format!("{f}: plant values are not a table"))?;
+    values["env.gust_spectrum"] = toml_edit::value(l.data.gust_spectrum.clone());
+    values["site.water_depth"] = toml_edit::value(l.data.water_depth);
+    std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
+    let out = std::path::absolute(o.out.join("scenario.toml")).map_err(|e| e.to_string())?;
+    dp_master::campaign::write_whole(&out, &doc.to_string())
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out)
+}
+
+/// The study's result.
+pub struct Level3 {
+    /// The limits in force.
+    pub limits: Limits,
+    /// The capability per direction and case, as Levels 1 and 2 give it.
+    pub plot: Plot,
+    /// Per (case index, direction index): the search with its evaluations.
+    pub searches: Vec<Vec<Search>>,
+    /// Per (case, direction, number): the evaluation.
+    pub evaluations: BTreeMap<(usize, usize, u32), Evaluation>,
+    /// Runs simulated, early stops, simulated hours, rounds.
+    pub runs: usize,
+    /// Runs that ended early, lost.
+    pub early: usize,
+    /// Simulated time, h.
+    pub simulated_hours: f64,
+    /// Rounds of campaigns.
+    pub rounds: usize,
+}
+
+/// Run the study: the searches of every (case, direction) from the Level 2
+/// numbers `start` (per case index, per direction), round by round.
+pub fn run(o: &Options, st: &Standard, start: &[Vec<u32>]) -> Result<Level3, String> {
+    let limits = Limits::of(o, &st.level3)?;
+    let scenario = study_scenario(o, &limits)?;
+    let max = (st.environment.len() - 1) as u32;
+    let mut searches: Vec<Vec<Search>> = (0..o.cases.len())
+        .map(|c| {
+            o.directions
+                .iter()
+                .enumerate()
+                .map(|(k, d)| {
+                    let spot = (d.rem_euclid(90.0)).abs() < 1e-9;
+                    Search::new(start[c][k], max, spot)
+                })
+                .collect()
+        })
+        .collect();
+    let mut evaluations = BTreeMap::new();
+    let (mut runs, mut early, mut hours, mut rounds) = (0usize, 0usize, 0.0f64, 0usize);
+    loop {
+        // What the searches ask for; evaluations without an equilibrium
+        // are decided here, without runs.
+        let mut asked: Vec<(usize, usize, u32, Vec<(String, String)>)> = Vec::new();
+        let mut progressed = true;
+        while progressed {
+            progressed = false;
+            for c in 0..o.cases.len() {
+                for k in 0..o.directions.len() {
+                    let s = &searches[c][k];
+                    let Some(n) = s.next() else { continue };
+                    if asked.iter().any(|a| a.0 == c && a.1 == k) {
+                        continue;
+                    }
+                    let mut values = weather(&st.environment[n as usize], st, o.directions[k]);
+                    if let Some(u) = &o.cases[c] {
+                        values.push((format!("plant.avail.{u}"), "false".into()));
+                        values.push((format!("controller.avail.{u}"), "false".into()));
+                    }
+                    match equilibrium_start(&scenario, &values)? {
+                        None => {
+                            searches[c][k].record(n, false);
+                            evaluations.insert(
+                                (c, k, n),
+                                Evaluation {
+                                    held: false,
+                                    no_equilibrium: true,
+                                    runs: vec![],
+                                },
+                            );
+                            progressed = true;
+                        }
+                        Some(init) => {
+                            values.extend(init);
+                            asked.push((c, k, n, values));
+                        }
+                    }
+                }
+            }
+        }
+        if asked.is_empty() {
+            break;
+        }
+        rounds += 1;
+        let mut cases = Vec::new();
+        for (_, _, _, values) in &asked {
+            for seed in 1..=limits.seeds {
+                let mut v = values.clone();
+                v.push(("plant.seed".into(), seed.to_string()));
+                cases.push(v);
+            }
+        }
+        if o.progress {
+            eprintln!(
+                "level 3: round {rounds}: {} evaluations, {} runs",
+                asked.len(),
+                cases.len()
+            );
+        }
+        let dir = o.out.join(format!("round-{rounds:02}"));
+        let summaries = run_round(o, &scenario, &dir, &cases)?;
+        for (a, (c, k, n, _)) in asked.iter().enumerate() {
+            let mut e = Evaluation {
+                held: true,
+                ..Default::default()
+            };
+            for s in 0..limits.seeds as usize {
+                let idx = a * limits.seeds as usize + s;
+                let sm = &summaries[idx];
+                let folder = dir.join("cases").join(format!("case-{idx:04}"));
+                let h = |key: &str| sm.headline.get(key).copied().unwrap_or(f64::NAN);
+                let verdict = sm
+                    .verdict
+                    .as_ref()
+                    .map_or("no verdict".to_string(), |v| v.result.clone());
+                runs += 1;
+                hours += (sm.last_time - 0.0) / 3600.0;
+                if sm.ended.is_some() {
+                    early += 1;
+                }
+                e.held &= verdict == "pass";
+                e.runs.push(Run {
+                    seed: s as u64 + 1,
+                    verdict,
+                    largest_position: h("largest radial error [m]"),
+                    largest_heading: h("largest heading error [deg]"),
+                    saturation: [
+                        h("share of time propellers saturated"),
+                        h("share of time bow group saturated"),
+                        h("share of time stern group saturated"),
+                    ],
+                    power: h("mean power [kW]"),
+                    blocks: blocks(&folder, limits.data.discard)?,
+                    folder: folder
+                        .strip_prefix(&o.out)
+                        .unwrap_or(&folder)
+                        .display()
+                        .to_string(),
+                });
+            }
+            searches[*c][*k].record(*n, e.held);
+            evaluations.insert((*c, *k, *n), e);
+        }
+    }
+    let number = |c: usize| -> Vec<u32> {
+        searches[c]
+            .iter()
+            .map(|s| s.number().unwrap_or(0))
+            .collect()
+    };
+    let intact = o.cases.iter().position(|c| c.is_none());
+    let plot = Plot {
+        dirs: o.directions.clone(),
+        intact: intact.map(number).unwrap_or_default(),
+        failures: o
+            .cases
+            .iter()
+            .enumerate()
+            .filter_map(|(c, u)| u.as_ref().map(|u| (u.clone(), number(c))))
+            .collect(),
+    };
+    Ok(Level3 {
+        limits,
+        plot,
+        searches,
+        evaluations,
+        runs,
+        early,
+        simulated_hours: hours,
+        rounds,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Run a search against an oracle to its end.
+    fn drive(mut s: Search, held: &dyn Fn(u32) -> bool) -> Search {
+        let mut guard = 0;
+        while let Some(n) = s.next() {
+            s.record(n, held(n));
+            guard += 1;
+            assert!(guard < 100);
+        }
+        s
+    }
+
+    /// A monotone oracle (held up to 6): the number is 6 from any start,
+    /// above or below it, and nothing is flagged.
+    #[test]
+    fn the_search_finds_the_number_from_any_start() {
+        for start in 0..=11 {
+            for spot in [false, true] {
+                let s = drive(Search::new(start, 11, spot), &|n| n <= 6);
+                assert_eq!(s.number(), Some(6), "start {start}");
+                assert!(!s.non_monotone(), "start {start}");
+                if spot {
+                    assert!(s.results.contains_key(&5) && s.results.contains_key(&4));
+                }
+            }
+        }
+        // Everything held: the table's top; nothing held: 0.
+        assert_eq!(drive(Search::new(3, 11, false), &|_| true).number(), Some(11));
+        assert_eq!(drive(Search::new(3, 11, false), &|_| false).number(), Some(0));
+    }
+
+    /// A non-monotone oracle (4 fails, 5 and 6 hold): the walk from 6 ends
+    /// at 6 and the spot check below finds the failure at 4 and flags it;
+    /// without spot checks nothing would show it.
+    #[test]
+    fn a_non_monotone_result_is_flagged_by_the_spot_checks() {
+        let held = |n: u32| n <= 6 && n != 4;
+        let s = drive(Search::new(6, 11, true), &held);
+        assert_eq!(s.number(), Some(6));
+        assert!(s.non_monotone(), "{:?}", s.results);
+        let s = drive(Search::new(6, 11, false), &held);
+        assert!(!s.non_monotone());
+    }
+}
