@@ -156,3 +156,23 @@ if ! cmp -s "$OUT/summary.csv" "$work/local/summary.csv"; then
 fi
 rows=$(($(wc -l < "$OUT/summary.csv") - 1))
 echo "== Slurm job array ($cases tasks) + collect job: summary.csv ($rows rows) equals a local campaign run"
+
+# DNV-ST-0111 Level 3 through Slurm, one job array per round, as
+# docs/campaigns.md's `bash level3-slurm` block gives it; the same short
+# study on this machine must give the same table byte for byte.
+studies=$root/target/release/dp-studies
+[[ -x $studies ]] || cargo build --release -q -p dp-studies
+block level3-slurm > "$work/level3.sh"
+[[ -s $work/level3.sh ]] || { echo "slurm-test: no level3-slurm block in docs/campaigns.md" >&2; exit 1; }
+export DP_STUDIES=$studies OUT=$work/level3-slurm
+export LEVEL3_ARGS="--directions 0,90 --cases intact,bow_1 --seeds 1 --hours 0.3333333333333333"
+(cd "$work" && bash level3.sh)
+# shellcheck disable=SC2086
+"$studies" capability --level 3 $LEVEL3_ARGS --out "$work/level3-local" --jobs "$cpus" >/dev/null
+if ! cmp -s "$OUT/level3/level3.csv" "$work/level3-local/level3/level3.csv"; then
+  echo "slurm-test: the Level 3 table through Slurm differs from the local one" >&2
+  diff "$OUT/level3/level3.csv" "$work/level3-local/level3/level3.csv" | head -20 >&2
+  exit 1
+fi
+arrays=$(ls "$work"/logs/level3-*.out | sed 's/.*level3-\([0-9]*\)-.*/\1/' | sort -u | wc -l)
+echo "== DP capability Level 3 through Slurm ($arrays job arrays, one per round): level3.csv equals a local study's"

@@ -123,6 +123,8 @@ pub struct Standard {
     thrust: ThrustCoef,
     /// The vessel's Level 1 inputs.
     pub pelican: Hull,
+    /// Level 3's limits, lengths and their status.
+    pub level3: crate::level3::Level3Data,
 }
 
 /// The data file, compiled in (its one copy is `studies/data/dnv-st-0111.toml`).
@@ -132,6 +134,11 @@ impl Standard {
     /// Parse the data file.
     pub fn load() -> Result<Standard, String> {
         toml::from_str(DATA).map_err(|e| format!("studies/data/dnv-st-0111.toml: {e}"))
+    }
+
+    /// Tp over Tz of the standard's wave spectrum.
+    pub fn tz_from_tp(&self) -> f64 {
+        self.tz_from_tp
     }
 
     /// Level 1 loads (X, Y, N; plant's signs) of weather `env` coming from

@@ -33,6 +33,9 @@ pub struct Equilibrium {
     pub drift: [f64; 3],
     /// What remains unbalanced (N, N, N·m).
     pub residual: [f64; 3],
+    /// The allocation's demand (ship axes; N, N, N·m) that gives the pitch:
+    /// what the controller's integral and feed-forward hold together.
+    pub demand: [f64; 3],
     /// The propulsors balance the loads within their full thrust.
     pub balanced: bool,
 }
@@ -129,6 +132,7 @@ fn solve_parts(
         utilisation,
         drift,
         residual,
+        demand,
         balanced,
     }
 }

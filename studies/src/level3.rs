@@ -186,7 +186,15 @@ pub struct Options {
     pub progress: bool,
     /// The dp-master binary that runs the cases.
     pub master: PathBuf,
+    /// Plan each round's campaign and stop there unless its runs are all
+    /// complete (a cluster runs them as a job array; the same command run
+    /// again goes on to the next round): the error then starts with
+    /// [`PENDING`].
+    pub plan_only: bool,
 }
+
+/// How a `plan_only` study reports a round waiting for its runs.
+pub const PENDING: &str = "level 3: round planned, its runs are not all done";
 
 /// The limits and run lengths in force, and where they come from.
 #[derive(Clone, Debug)]
@@ -333,7 +341,10 @@ pub fn equilibrium_start(
     };
     let mut out = Vec::new();
     for (i, u) in m.plant.vessel.propulsor.iter().enumerate() {
-        out.push((format!("plant.init.pd_{}", u.name), format!("{:e}", e.pitch[i])));
+        out.push((
+            format!("plant.init.pd_{}", u.name),
+            format!("{:e}", e.pitch[i]),
+        ));
     }
     for (q, k) in ["x", "y", "psi"].iter().enumerate() {
         out.push((
@@ -351,7 +362,7 @@ fn run_round(
     scenario: &Path,
     dir: &Path,
     runs: &[Vec<(String, String)>],
-) -> Result<Vec<dp_master::run::Summary>, String> {
+) -> Result<(Vec<dp_master::run::Summary>, usize), String> {
     use std::fmt::Write as _;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut t = format!(
@@ -368,7 +379,17 @@ fn run_round(
     let file = dir.join("campaign.toml");
     dp_master::campaign::write_whole(&file, &t).map_err(|e| format!("{}: {e}", file.display()))?;
     let c = dp_master::campaign::Campaign::load(&file, None).map_err(|e| e.to_string())?;
-    let (_, _, failures) = c.run_all(&o.master, o.jobs, o.progress, false)?;
+    if o.plan_only && !c.cases.iter().all(|k| c.complete(k)) {
+        c.plan()?;
+        return Err(format!(
+            "{PENDING}: {} cases in {} (run them, e.g. as a job array `dp-master campaign run {} --index $SLURM_ARRAY_TASK_ID` with --array=0-{}, then this command again)",
+            c.cases.len(),
+            file.display(),
+            file.display(),
+            c.cases.len() - 1
+        ));
+    }
+    let (_, skipped, failures) = c.run_all(&o.master, o.jobs, o.progress, false)?;
     if !failures.is_empty() {
         return Err(format!(
             "{}: {} runs failed:\n{}",
@@ -377,7 +398,8 @@ fn run_round(
             failures.join("\n")
         ));
     }
-    c.cases
+    let summaries = c
+        .cases
         .iter()
         .map(|case| {
             let d = c.case_dir(case);
@@ -388,7 +410,8 @@ fn run_round(
             .map_err(|e| format!("{}: {e}", p.display()))?;
             Ok(s)
         })
-        .collect()
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok((summaries, skipped))
 }
 
 /// The 20-minute block maxima of a run's radial error from its table (the
@@ -402,7 +425,10 @@ fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
     }
     let table = dir.join("results.csv");
     let mut r = csv::Reader::from_path(&table).map_err(|e| format!("{}: {e}", table.display()))?;
-    let head = r.headers().map_err(|e| format!("{}: {e}", table.display()))?.clone();
+    let head = r
+        .headers()
+        .map_err(|e| format!("{}: {e}", table.display()))?
+        .clone();
     let col = head
         .iter()
         .position(|h| h == "plant.ship.radial_error")
@@ -413,7 +439,9 @@ fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
     let mut last_t = from;
     for rec in r.records() {
         let rec = rec.map_err(|e| format!("{}: {e}", table.display()))?;
-        let t: f64 = rec[0].parse().map_err(|_| format!("{}: bad time", table.display()))?;
+        let t: f64 = rec[0]
+            .parse()
+            .map_err(|_| format!("{}: bad time", table.display()))?;
         let x: f64 = rec[col].parse().unwrap_or(f64::NAN);
         if t < from {
             continue;
@@ -455,8 +483,16 @@ fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
         .and_then(|i| i.as_array_of_tables_mut())
     {
         for inst in insts.iter_mut() {
-            let name = inst.get("name").and_then(|n| n.as_str()).unwrap_or("").to_string();
-            let fmu = inst.get("fmu").and_then(|n| n.as_str()).unwrap_or("").to_string();
+            let name = inst
+                .get("name")
+                .and_then(|n| n.as_str())
+                .unwrap_or("")
+                .to_string();
+            let fmu = inst
+                .get("fmu")
+                .and_then(|n| n.as_str())
+                .unwrap_or("")
+                .to_string();
             let path = match (&o.controller, name.as_str()) {
                 (Some(c), "controller") => std::path::absolute(c),
                 _ => std::path::absolute(base.join(&fmu)),
@@ -486,7 +522,10 @@ fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
     let plant = doc
         .get_mut("instance")
         .and_then(|i| i.as_array_of_tables_mut())
-        .and_then(|a| a.iter_mut().find(|t| t.get("name").and_then(|n| n.as_str()) == Some("plant")))
+        .and_then(|a| {
+            a.iter_mut()
+                .find(|t| t.get("name").and_then(|n| n.as_str()) == Some("plant"))
+        })
         .ok_or_else(|| format!("{f}: no instance \"plant\""))?;
     let values = plant
         .entry("values")
@@ -496,10 +535,30 @@ fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
     values["env.gust_spectrum"] = toml_edit::value(l.data.gust_spectrum.clone());
     values["site.water_depth"] = toml_edit::value(l.data.water_depth);
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
-    let out = std::path::absolute(o.out.join("scenario.toml")).map_err(|e| e.to_string())?;
-    dp_master::campaign::write_whole(&out, &doc.to_string())
-        .map_err(|e| format!("{}: {e}", out.display()))?;
-    Ok(out)
+    let write = |name: &str, d: &toml_edit::DocumentMut| -> Result<PathBuf, String> {
+        let p = std::path::absolute(o.out.join(name)).map_err(|e| e.to_string())?;
+        dp_master::campaign::write_whole(&p, &d.to_string())
+            .map_err(|e| format!("{}: {e}", p.display()))?;
+        Ok(p)
+    };
+    // The footprints' copy records the positions and keeps the plot; the
+    // search's draws nothing.
+    let mut foot = doc.clone();
+    let mut rec = toml_edit::Array::new();
+    for v in [
+        "plant.ship.radial_error",
+        "plant.ship.north",
+        "plant.ship.east",
+        "plant.ship.north_lf",
+        "plant.ship.east_lf",
+    ] {
+        rec.push(v);
+    }
+    foot["record"]["variables"] = toml_edit::value(rec);
+    foot["verdict"]["stop_when_lost"] = toml_edit::value(false);
+    write("footprint.toml", &foot)?;
+    doc.remove("plot");
+    write("scenario.toml", &doc)
 }
 
 /// The study's result.
@@ -520,6 +579,91 @@ pub struct Level3 {
     pub simulated_hours: f64,
     /// Rounds of campaigns.
     pub rounds: usize,
+    /// Runs found complete in their folders (a resumed study), not run again.
+    pub reused: usize,
+}
+
+/// An evaluation a search asks for, with the values of its runs (weather,
+/// failure, equilibrium start).
+struct Asked {
+    case: usize,
+    dir: usize,
+    number: u32,
+    values: Vec<(String, String)>,
+}
+
+/// The evaluations the searches ask for next. Each one's equilibrium start
+/// is computed (in parallel, `o.jobs` threads); one without an
+/// equilibrium is recorded as not held at once and its search asked again,
+/// until every open search waits for runs.
+fn ask(
+    o: &Options,
+    st: &Standard,
+    scenario: &Path,
+    searches: &mut [Vec<Search>],
+    evaluations: &mut BTreeMap<(usize, usize, u32), Evaluation>,
+) -> Result<Vec<Asked>, String> {
+    let mut asked: Vec<Asked> = Vec::new();
+    loop {
+        let mut todo = Vec::new();
+        for (c, row) in searches.iter().enumerate() {
+            for (k, s) in row.iter().enumerate() {
+                let Some(n) = s.next() else { continue };
+                if asked.iter().any(|a| a.case == c && a.dir == k) {
+                    continue;
+                }
+                let mut values = weather(&st.environment[n as usize], st, o.directions[k]);
+                if let Some(u) = &o.cases[c] {
+                    values.push((format!("plant.avail.{u}"), "false".into()));
+                    values.push((format!("controller.avail.{u}"), "false".into()));
+                }
+                todo.push(Asked {
+                    case: c,
+                    dir: k,
+                    number: n,
+                    values,
+                });
+            }
+        }
+        if todo.is_empty() {
+            return Ok(asked);
+        }
+        let queue = std::sync::Mutex::new(todo.into_iter());
+        let done = std::sync::Mutex::new(Vec::new());
+        std::thread::scope(|sc| {
+            for _ in 0..o.jobs.max(1) {
+                sc.spawn(|| loop {
+                    let Some(a) = queue.lock().unwrap().next() else {
+                        break;
+                    };
+                    let r = equilibrium_start(scenario, &a.values);
+                    done.lock().unwrap().push((a, r));
+                });
+            }
+        });
+        let mut done = done.into_inner().unwrap();
+        // The same order whatever the threads did.
+        done.sort_by_key(|(a, _)| (a.case, a.dir));
+        for (mut a, r) in done {
+            match r? {
+                None => {
+                    searches[a.case][a.dir].record(a.number, false);
+                    evaluations.insert(
+                        (a.case, a.dir, a.number),
+                        Evaluation {
+                            held: false,
+                            no_equilibrium: true,
+                            runs: vec![],
+                        },
+                    );
+                }
+                Some(init) => {
+                    a.values.extend(init);
+                    asked.push(a);
+                }
+            }
+        }
+    }
 }
 
 /// Run the study: the searches of every (case, direction) from the Level 2
@@ -541,69 +685,48 @@ pub fn run(o: &Options, st: &Standard, start: &[Vec<u32>]) -> Result<Level3, Str
         })
         .collect();
     let mut evaluations = BTreeMap::new();
-    let (mut runs, mut early, mut hours, mut rounds) = (0usize, 0usize, 0.0f64, 0usize);
+    let (mut runs, mut early, mut hours, mut rounds, mut reused) =
+        (0usize, 0usize, 0.0f64, 0usize, 0usize);
     loop {
         // What the searches ask for; evaluations without an equilibrium
         // are decided here, without runs.
-        let mut asked: Vec<(usize, usize, u32, Vec<(String, String)>)> = Vec::new();
-        let mut progressed = true;
-        while progressed {
-            progressed = false;
-            for c in 0..o.cases.len() {
-                for k in 0..o.directions.len() {
-                    let s = &searches[c][k];
-                    let Some(n) = s.next() else { continue };
-                    if asked.iter().any(|a| a.0 == c && a.1 == k) {
-                        continue;
-                    }
-                    let mut values = weather(&st.environment[n as usize], st, o.directions[k]);
-                    if let Some(u) = &o.cases[c] {
-                        values.push((format!("plant.avail.{u}"), "false".into()));
-                        values.push((format!("controller.avail.{u}"), "false".into()));
-                    }
-                    match equilibrium_start(&scenario, &values)? {
-                        None => {
-                            searches[c][k].record(n, false);
-                            evaluations.insert(
-                                (c, k, n),
-                                Evaluation {
-                                    held: false,
-                                    no_equilibrium: true,
-                                    runs: vec![],
-                                },
-                            );
-                            progressed = true;
-                        }
-                        Some(init) => {
-                            values.extend(init);
-                            asked.push((c, k, n, values));
-                        }
-                    }
-                }
-            }
-        }
+        let asked = ask(o, st, &scenario, &mut searches, &mut evaluations)?;
         if asked.is_empty() {
             break;
         }
         rounds += 1;
         let mut cases = Vec::new();
-        for (_, _, _, values) in &asked {
+        for Asked { values, .. } in &asked {
             for seed in 1..=limits.seeds {
                 let mut v = values.clone();
                 v.push(("plant.seed".into(), seed.to_string()));
                 cases.push(v);
             }
         }
-        if o.progress {
-            eprintln!(
-                "level 3: round {rounds}: {} evaluations, {} runs",
-                asked.len(),
-                cases.len()
-            );
-        }
+        eprintln!(
+            "level 3: round {rounds}: {} evaluations ({} searches still open), {} runs of {} h",
+            asked.len(),
+            searches
+                .iter()
+                .flatten()
+                .filter(|s| s.next().is_some())
+                .count(),
+            cases.len(),
+            limits.hours
+        );
         let dir = o.out.join(format!("round-{rounds:02}"));
-        let summaries = run_round(o, &scenario, &dir, &cases)?;
-        for (a, (c, k, n, _)) in asked.iter().enumerate() {
+        let (summaries, skipped) = run_round(o, &scenario, &dir, &cases)?;
+        reused += skipped;
+        for (
+            a,
+            Asked {
+                case: c,
+                dir: k,
+                number: n,
+                ..
+            },
+        ) in asked.iter().enumerate()
+        {
             let mut e = Evaluation {
                 held: true,
                 ..Default::default()
@@ -672,7 +795,512 @@ pub fn run(o: &Options, st: &Standard, start: &[Vec<u32>]) -> Result<Level3, Str
         early,
         simulated_hours: hours,
         rounds,
+        reused,
     })
+}
+
+/// The extreme-value figures of an evaluation: the 3-hour maximum's P50
+/// and P90 from a Gumbel fit of its 20-minute block maxima over the seeds,
+/// raised to the realisation's length, and the probability that a
+/// realisation exceeds `limit` with its 95 % interval (Wilson's interval of
+/// the share of blocks over the limit, raised the same way).
+pub fn extremes(e: &Evaluation, limit: f64, hours: f64) -> Option<(f64, f64, f64, (f64, f64))> {
+    let b: Vec<f64> = e
+        .runs
+        .iter()
+        .flat_map(|r| r.blocks.iter().copied())
+        .collect();
+    if b.len() < 3 || b.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let m = hours * 3.0;
+    let g = crate::stats::Gumbel::fit(&b)?.of_blocks(m);
+    let over = b.iter().filter(|x| **x > limit).count() as u64;
+    let (lo, hi) = crate::stats::wilson(over, b.len() as u64);
+    let raise = |p: f64| 1.0 - (1.0 - p).powf(m);
+    Some((
+        g.quantile(0.5),
+        g.quantile(0.9),
+        g.exceedance(limit),
+        (raise(lo), raise(hi)),
+    ))
+}
+
+/// The case names as the outputs print them.
+pub fn case_name(c: &Option<String>) -> String {
+    c.clone().unwrap_or_else(|| "intact".into())
+}
+
+/// Write the study's outputs into `o.out`: `level3.csv` (per direction),
+/// `level3.md` (the summary numbers of the three levels, the limits and
+/// their status, the per-direction table, the flags), the polars of Levels
+/// 1–3 intact and worst single failure, and footprints at the limiting
+/// number for up to four directions (every 90°, intact). Returns the
+/// Markdown.
+pub fn write(
+    o: &Options,
+    st: &Standard,
+    l1: &Plot,
+    l2: &Plot,
+    r: &Level3,
+    wall: f64,
+) -> Result<String, String> {
+    use std::fmt::Write as _;
+    let l = &r.limits;
+    let dirs = &o.directions;
+    // Level 1 and 2 at the study's directions.
+    let at = |p: &Plot, d: f64, case: &Option<String>| -> u32 {
+        let k = p.dirs.iter().position(|x| (x - d).abs() < 1e-9);
+        match (k, case) {
+            (None, _) => 0,
+            (Some(k), None) => p.intact[k],
+            (Some(k), Some(u)) => p.failures.iter().find(|f| &f.0 == u).map_or(0, |f| f.1[k]),
+        }
+    };
+    let sub = |p: &Plot| Plot {
+        dirs: dirs.clone(),
+        intact: dirs.iter().map(|d| at(p, *d, &None)).collect(),
+        failures: o
+            .cases
+            .iter()
+            .flatten()
+            .map(|u| {
+                (
+                    u.clone(),
+                    dirs.iter().map(|d| at(p, *d, &Some(u.clone()))).collect(),
+                )
+            })
+            .collect(),
+    };
+    let (s1, s2) = (sub(l1), sub(l2));
+    // The polars.
+    let worst = |p: &Plot| -> Vec<u32> { p.worst().iter().map(|w| w.0).collect() };
+    let trace = |label: &str, v: &[u32]| dp_plot::Trace {
+        label: label.into(),
+        points: dirs.iter().zip(v).map(|(d, n)| (*d, *n as f64)).collect(),
+    };
+    let polar = |file: &str, title: &str, v: [Vec<u32>; 3]| {
+        dp_plot::polar(
+            &o.out.join(file),
+            &dp_plot::Polar {
+                title: title.into(),
+                traces: vec![
+                    trace("Level 1", &v[0]),
+                    trace("Level 2", &v[1]),
+                    trace("Level 3", &v[2]),
+                ],
+                unit: "DP capability number, Beaufort".into(),
+                closed: dirs.len() > 2,
+                mark: None,
+                r_max: Some(11.0),
+            },
+        )
+    };
+    if !r.plot.intact.is_empty() {
+        polar(
+            "level3-intact.svg",
+            "DP capability, intact: Levels 1, 2 and 3 (weather from off the bow)",
+            [s1.intact.clone(), s2.intact.clone(), r.plot.intact.clone()],
+        )?;
+    }
+    if !r.plot.failures.is_empty() {
+        polar(
+            "level3-worst-failure.svg",
+            "DP capability, worst single failure: Levels 1, 2 and 3",
+            [worst(&s1), worst(&s2), worst(&r.plot)],
+        )?;
+    }
+    // The table per direction.
+    let mut head: Vec<String> = vec!["from_deg".into()];
+    for c in &o.cases {
+        head.push(format!("l3_{}", case_name(c)));
+    }
+    for h in [
+        "l3_worst",
+        "l3_worst_case",
+        "l1_intact",
+        "l2_intact",
+        "limiting_seed",
+        "largest_position_m",
+        "largest_heading_deg",
+        "sat_props",
+        "sat_bow",
+        "sat_stern",
+        "mean_power_kw",
+        "p50_m",
+        "p90_m",
+        "p_exceed",
+        "p_exceed_lo",
+        "p_exceed_hi",
+        "non_monotone",
+        "folder",
+    ] {
+        head.push(h.into());
+    }
+    let mut csv = dp_master::table::Table::new(head);
+    let intact = o.cases.iter().position(|c| c.is_none());
+    let w3 = r.plot.worst();
+    let num = |x: f64| {
+        if x.is_finite() {
+            format!("{x}")
+        } else {
+            String::new()
+        }
+    };
+    let mut md = String::new();
+    let _ = writeln!(md, "# DP capability Level 3 (DNV-ST-0111, time domain)\n");
+    let status = |over: bool| l.status(over);
+    let _ = writeln!(
+        md,
+        "For each direction the weather comes from (off the bow) and each case (intact; each single unit lost from the start in plant and controller), the largest DP capability number of the standard's Table 2-1 whose weather — mean wind with the {} gust spectrum, long-crested waves (Hs, Tp), current, all from that direction — the vessel holds in every one of {} realisations of {} h (after {} s of start-up, excluded) within the acceptance limits. Each run starts at the quasi-static equilibrium of its mean loads (the studies' balance with the controller's allocation); an evaluation without one is not held, not simulated. The search starts at the Level 2 number and steps up or down; at every 90° the two numbers below the result are run as a check of monotonicity.\n",
+        l.data.gust_spectrum, l.seeds, l.hours, l.data.discard
+    );
+    let _ = writeln!(
+        md,
+        "Limits and lengths (`studies/data/dnv-st-0111.toml` [level3]; source: {}):\n",
+        l.data.source
+    );
+    let _ = writeln!(md, "| value | used | status |\n|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| largest radial excursion of the CoG | {} m | {} |",
+        l.max_position,
+        status(o.max_position.is_some())
+    );
+    let _ = writeln!(
+        md,
+        "| largest heading deviation | {}° | {} |",
+        l.max_heading,
+        status(o.max_heading.is_some())
+    );
+    let _ = writeln!(
+        md,
+        "| realisations per case | {} | {} |",
+        l.seeds,
+        status(o.seeds.is_some())
+    );
+    let _ = writeln!(
+        md,
+        "| length of a realisation | {} h | {} |",
+        l.hours,
+        status(o.hours.is_some())
+    );
+    let _ = writeln!(
+        md,
+        "| lost (the run ends there) | {} m | the project's bound |",
+        l.data.lost
+    );
+    let _ = writeln!(
+        md,
+        "| controller FMU | `{}` | |",
+        o.controller
+            .as_ref()
+            .map_or("the base scenario's".to_string(), |c| c
+                .display()
+                .to_string())
+    );
+    let nums = |p: &Plot| p.numbers();
+    let (n1, n2, n3) = (nums(&s1), nums(&s2), nums(&r.plot));
+    let _ = writeln!(md, "\n| | A (±30° of the bow, intact) | B (all directions, intact) | C (±30°, worst single failure) | D (all, worst single failure) |\n|---|---|---|---|---|");
+    for (name, n) in [
+        ("DP capability-L1", n1),
+        ("DP capability-L2", n2),
+        ("DP capability-L3", n3),
+    ] {
+        let _ = writeln!(md, "| {name} | {} | {} | {} | {} |", n[0], n[1], n[2], n[3]);
+    }
+    let _ = writeln!(
+        md,
+        "\n(Over the directions of this study: {}. Level 2 carries the standard's dynamic allowance × {}, Level 3 none: its dynamics are simulated.)\n",
+        dirs.iter().map(|d| format!("{d:.0}°")).collect::<Vec<_>>().join(", "),
+        st.dynamic_factor
+    );
+    if !r.plot.intact.is_empty() {
+        let _ = writeln!(md, "![intact](level3-intact.svg)");
+    }
+    if !r.plot.failures.is_empty() {
+        let _ = writeln!(md, "![worst single failure](level3-worst-failure.svg)");
+    }
+    let _ = writeln!(
+        md,
+        "\nPer direction (intact at its number: the largest excursion and heading deviation over the seeds, saturation and power their means; P50/P90 of the 3-hour maximum from a Gumbel fit of the 20-minute block maxima over the seeds; P(exceed): the probability that a realisation exceeds the position limit, with its 95 % interval; the limiting seed is the first not held at the next number):\n"
+    );
+    let mut hdr = "| from [°] |".to_string();
+    for c in &o.cases {
+        let _ = write!(hdr, " {} |", case_name(c));
+    }
+    let _ = writeln!(
+        md,
+        "{hdr} L1 | L2 | largest R [m] | largest ψ [°] | P50 / P90 [m] | P(exceed) | runs |"
+    );
+    let _ = writeln!(md, "|{}", "---|".repeat(o.cases.len() + 8));
+    let mut flags = Vec::new();
+    for (k, d) in dirs.iter().enumerate() {
+        let mut row: Vec<String> = vec![format!("{d}")];
+        let mut line = format!("| {d:.0} |");
+        for (c, _) in o.cases.iter().enumerate() {
+            let s = &r.searches[c][k];
+            let n = s.number().unwrap_or(0);
+            if s.non_monotone() {
+                flags.push(format!(
+                    "{} at {d:.0}°: {:?}",
+                    case_name(&o.cases[c]),
+                    s.results
+                ));
+            }
+            row.push(n.to_string());
+            let _ = write!(line, " {n}{} |", if s.non_monotone() { " (!)" } else { "" });
+        }
+        row.push(w3[k].0.to_string());
+        row.push(w3[k].1.to_string());
+        row.push(at(l1, *d, &None).to_string());
+        row.push(at(l2, *d, &None).to_string());
+        // The intact case at its number, and the seed that limits it.
+        let (mut fig, mut folder) = (vec![String::new(); 10], String::new());
+        let mut interval = (String::new(), String::new());
+        let mut cells = [
+            "—".to_string(),
+            "—".into(),
+            "—".into(),
+            "—".into(),
+            "—".into(),
+        ];
+        let mut non_mono = false;
+        if let Some(c) = intact {
+            let s = &r.searches[c][k];
+            non_mono = s.non_monotone();
+            let n = s.number().unwrap_or(0);
+            let limiting = r
+                .evaluations
+                .get(&(c, k, n + 1))
+                .and_then(|e| e.runs.iter().find(|x| x.verdict != "pass"))
+                .map(|x| x.seed.to_string())
+                .unwrap_or_default();
+            fig[0] = limiting;
+            if let Some(e) = r.evaluations.get(&(c, k, n)) {
+                let maxf = |f: &dyn Fn(&Run) -> f64| {
+                    e.runs.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+                };
+                let meanf = |f: &dyn Fn(&Run) -> f64| {
+                    e.runs.iter().map(f).sum::<f64>() / e.runs.len().max(1) as f64
+                };
+                let lp = maxf(&|x| x.largest_position);
+                let lh = maxf(&|x| x.largest_heading);
+                fig[1] = num(lp);
+                fig[2] = num(lh);
+                fig[3] = num(meanf(&|x| x.saturation[0]));
+                fig[4] = num(meanf(&|x| x.saturation[1]));
+                fig[5] = num(meanf(&|x| x.saturation[2]));
+                fig[6] = num(meanf(&|x| x.power));
+                cells[0] = format!("{lp:.2}");
+                cells[1] = format!("{lh:.2}");
+                if let Some((p50, p90, pe, (lo, hi))) = extremes(e, l.max_position, l.hours) {
+                    fig[7] = num(p50);
+                    fig[8] = num(p90);
+                    fig[9] = num(pe);
+                    interval = (num(lo), num(hi));
+                    cells[2] = format!("{p50:.2} / {p90:.2}");
+                    cells[3] = format!(
+                        "{:.0} % ({:.0}–{:.0} %)",
+                        100.0 * pe,
+                        100.0 * lo,
+                        100.0 * hi
+                    );
+                }
+                folder = e.runs.first().map(|x| x.folder.clone()).unwrap_or_default();
+                cells[4] = e
+                    .runs
+                    .iter()
+                    .map(|x| format!("[{}]({}/summary.json)", x.seed, x.folder))
+                    .collect::<Vec<_>>()
+                    .join(" ");
+            } else if n == 0 {
+                cells[4] = "none held".into();
+            }
+        }
+        row.extend(fig.iter().cloned());
+        row.push(interval.0);
+        row.push(interval.1);
+        row.push(non_mono.to_string());
+        row.push(folder);
+        csv.row(row);
+        let _ = writeln!(
+            md,
+            "{line} {} | {} | {} | {} | {} | {} | {} |",
+            at(l1, *d, &None),
+            at(l2, *d, &None),
+            cells[0],
+            cells[1],
+            cells[2],
+            cells[3],
+            cells[4]
+        );
+    }
+    // Failure cases above intact are flagged, not asserted away.
+    if let Some(c0) = intact {
+        for (c, u) in o.cases.iter().enumerate().filter(|(_, u)| u.is_some()) {
+            for (k, d) in dirs.iter().enumerate() {
+                let (a, b) = (r.searches[c0][k].number(), r.searches[c][k].number());
+                if b > a {
+                    flags.push(format!(
+                        "{} lost at {d:.0}° holds {} against {} intact: the run-to-run spread of the realisations' maxima near the limit (see the P(exceed) column) is larger than the unit's share",
+                        case_name(u),
+                        b.unwrap_or(0),
+                        a.unwrap_or(0)
+                    ));
+                }
+            }
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\nFlags (non-monotone results `(!)`, failure cases above intact): {}\n",
+        if flags.is_empty() {
+            "none.".to_string()
+        } else {
+            format!("\n\n- {}", flags.join("\n- "))
+        }
+    );
+    let _ = writeln!(
+        md,
+        "Runs: {} ({} rounds of campaigns, {} ended early when lost, {} found complete from an earlier run of the study), {:.0} simulated hours, {:.0} s wall time on {} parallel runs. Each run's folder holds its summary and case; `round-NN/campaign.toml` is the round's case list (a Slurm job array runs it with `dp-master campaign run --index`).\n",
+        r.runs, r.rounds, r.early, r.reused, r.simulated_hours, wall, o.jobs
+    );
+    let p = o.out.join("level3.csv");
+    dp_master::campaign::write_whole(&p, &csv.finish())
+        .map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok(md)
+}
+
+/// Footprints at the limiting number: seed 1 of the intact case at up to
+/// four directions (those at multiples of 90°), rerun with the positions
+/// recorded, into `footprint-<dir>/`. Returns the Markdown lines.
+pub fn footprints(o: &Options, st: &Standard, r: &Level3) -> Result<String, String> {
+    use std::fmt::Write as _;
+    let Some(c) = o.cases.iter().position(|c| c.is_none()) else {
+        return Ok(String::new());
+    };
+    let sc = dp_master::scenario::Scenario::load(&o.out.join("footprint.toml"))?;
+    let mut md = String::new();
+    for (k, d) in o
+        .directions
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.rem_euclid(90.0) < 1e-9)
+        .take(4)
+    {
+        let n = r.searches[c][k].number().unwrap_or(0);
+        if n == 0 {
+            continue;
+        }
+        let mut values = weather(&st.environment[n as usize], st, *d);
+        let Some(init) = equilibrium_start(&o.out.join("scenario.toml"), &values)? else {
+            continue;
+        };
+        values.extend(init);
+        values.push(("plant.seed".into(), "1".into()));
+        let over = values
+            .iter()
+            .map(|(k, v)| Ok((k.clone(), spec(v)?)))
+            .collect::<Result<Vec<_>, String>>()?;
+        let dir = o.out.join(format!("footprint-{d:03.0}"));
+        dp_master::run::run_scenario(&sc, &over, &dir)?;
+        let _ = write!(
+            md,
+            "![footprint {d:.0}°, number {n}](footprint-{d:03.0}/footprint.svg) "
+        );
+    }
+    Ok(md)
+}
+
+/// The whole study: Levels 1 and 2 of the base scenario's models, Level 3
+/// from the Level 2 numbers, the outputs into `o.out` (`level3.md` with
+/// the footprints). Returns the Markdown.
+pub fn study(o: &Options) -> Result<(String, Level3), String> {
+    let t0 = std::time::Instant::now();
+    if o.directions.is_empty() || o.cases.is_empty() {
+        return Err("level 3: no directions or no cases".into());
+    }
+    if let Some(d) = o
+        .directions
+        .iter()
+        .find(|d| !(d.is_finite() && (0.0..360.0).contains(*d)))
+    {
+        return Err(format!(
+            "level 3: --directions {d}; expected degrees in 0..360"
+        ));
+    }
+    let st = Standard::load()?;
+    let m = crate::models::from_scenario(&o.scenario, &[], "plant", "controller")?;
+    if let Some(u) = o
+        .cases
+        .iter()
+        .flatten()
+        .find(|u| !m.plant.vessel.propulsor.iter().any(|p| &p.name == *u))
+    {
+        return Err(format!(
+            "level 3: --cases {u}: no such unit (the vessel's: {})",
+            m.plant
+                .vessel
+                .propulsor
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    let l1 = crate::capability::level1(&st, &m.plant.vessel, 10.0);
+    let l2 = crate::capability::level2(&st, &m, 10.0)?;
+    let start: Vec<Vec<u32>> = o
+        .cases
+        .iter()
+        .map(|c| {
+            o.directions
+                .iter()
+                .map(|d| {
+                    let k = l2.dirs.iter().position(|x| (x - d).abs() < 1e-9);
+                    match (k, c) {
+                        (None, _) => 1,
+                        (Some(k), None) => l2.intact[k],
+                        (Some(k), Some(u)) => {
+                            l2.failures.iter().find(|f| &f.0 == u).map_or(1, |f| f.1[k])
+                        }
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let r = run(o, &st, &start)?;
+    let mut md = write(o, &st, &l1, &l2, &r, t0.elapsed().as_secs_f64())?;
+    let foot = footprints(o, &st, &r)?;
+    if !foot.is_empty() {
+        md.push_str("Footprints at the limiting number (intact, seed 1; total and low-frequency motion against the position limit):\n\n");
+        md.push_str(&foot);
+        md.push('\n');
+    }
+    let p = o.out.join("level3.md");
+    dp_master::campaign::write_whole(&p, &md).map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok((md, r))
+}
+
+/// The dp-master binary beside this one (or one folder up, as from a test
+/// binary in `target/*/deps/`), else `$DP_MASTER`.
+pub fn master_exe() -> Result<PathBuf, String> {
+    if let Ok(p) = std::env::var("DP_MASTER") {
+        return Ok(PathBuf::from(p));
+    }
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let name = format!("dp-master{}", std::env::consts::EXE_SUFFIX);
+    for dir in exe.ancestors().skip(1).take(2) {
+        let p = dir.join(&name);
+        if p.is_file() {
+            return Ok(p);
+        }
+    }
+    Err(format!(
+        "level 3: no dp-master beside {} (cargo build --release -p dp-master, or set DP_MASTER)",
+        exe.display()
+    ))
 }
 
 #[cfg(test)]
@@ -705,8 +1333,14 @@ mod tests {
             }
         }
         // Everything held: the table's top; nothing held: 0.
-        assert_eq!(drive(Search::new(3, 11, false), &|_| true).number(), Some(11));
-        assert_eq!(drive(Search::new(3, 11, false), &|_| false).number(), Some(0));
+        assert_eq!(
+            drive(Search::new(3, 11, false), &|_| true).number(),
+            Some(11)
+        );
+        assert_eq!(
+            drive(Search::new(3, 11, false), &|_| false).number(),
+            Some(0)
+        );
     }
 
     /// A non-monotone oracle (4 fails, 5 and 6 hold): the walk from 6 ends

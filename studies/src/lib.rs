@@ -12,6 +12,7 @@
 
 pub mod capability;
 pub mod equilibrium;
+pub mod level3;
 pub mod loop_analysis;
 pub mod models;
 pub mod report;

@@ -99,6 +99,41 @@ enum Cmd {
         /// Output folder.
         #[arg(long, default_value = "out/capability")]
         out: PathBuf,
+        /// 3: the time-domain Level 3 as well (into OUT/level3/; its base
+        /// scenario is --base); 1 or 2 (the default): Levels 1 and 2 only.
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=3))]
+        level: u8,
+        /// Level 3: the base scenario (vessel heading north, the weather set per run).
+        #[arg(long, default_value = "scenarios/level3.toml", value_parser = scenario_path)]
+        base: PathBuf,
+        /// Level 3: the controller FMU (default: the base scenario's, the paper's controller).
+        #[arg(long)]
+        controller: Option<PathBuf>,
+        /// Level 3: directions the weather comes from, deg off the bow (comma-separated; default every 10°).
+        #[arg(long, value_delimiter = ',')]
+        directions: Vec<f64>,
+        /// Level 3: the cases (comma-separated: intact and unit names; default intact and each unit).
+        #[arg(long, value_delimiter = ',')]
+        cases: Vec<String>,
+        /// Level 3: realisations per case (default: the standard's data file, 3).
+        #[arg(long)]
+        seeds: Option<u64>,
+        /// Level 3: length of each realisation after its start-up, h (default 3).
+        #[arg(long)]
+        hours: Option<f64>,
+        /// Level 3: position limit, m (default: the data file's 5 m, unverified).
+        #[arg(long)]
+        max_position: Option<f64>,
+        /// Level 3: heading limit, deg (default: the data file's 3°, unverified).
+        #[arg(long)]
+        max_heading: Option<f64>,
+        /// Parallel runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Level 3: write each round's campaign and stop (exit code 3) until
+        /// its runs are done elsewhere (a Slurm job array), then run again.
+        #[arg(long)]
+        plan_only: bool,
     },
     /// Wave-frequency motions (paper 4.3, figures 28-30): significant
     /// double amplitudes of surge, sway and yaw against wave direction in
@@ -236,12 +271,78 @@ fn real_main() -> Result<()> {
             print!("{md}");
             println!("wrote {}", out.join("equilibrium.md").display());
         }
-        Cmd::Capability { scenario, out } => {
+        Cmd::Capability {
+            scenario,
+            out,
+            level,
+            base,
+            controller,
+            directions,
+            cases,
+            seeds,
+            hours,
+            max_position,
+            max_heading,
+            jobs,
+            plan_only,
+        } => {
             let m = dp_studies::models::from_scenario(&scenario, &[], "plant", "controller")
                 .map_err(anyhow::Error::msg)?;
             let md = dp_studies::capability::study(&m, &out).map_err(anyhow::Error::msg)?;
             print!("{md}");
             println!("wrote {}", out.join("capability.md").display());
+            if level == 3 {
+                let units: Vec<String> = m
+                    .plant
+                    .vessel
+                    .propulsor
+                    .iter()
+                    .map(|u| u.name.clone())
+                    .collect();
+                let cases = if cases.is_empty() {
+                    std::iter::once(None)
+                        .chain(units.into_iter().map(Some))
+                        .collect()
+                } else {
+                    cases
+                        .into_iter()
+                        .map(|c| if c == "intact" { None } else { Some(c) })
+                        .collect()
+                };
+                let o = dp_studies::level3::Options {
+                    scenario: base,
+                    controller,
+                    out: out.join("level3"),
+                    directions: if directions.is_empty() {
+                        (0..36).map(|k| 10.0 * k as f64).collect()
+                    } else {
+                        directions
+                    },
+                    cases,
+                    seeds,
+                    hours,
+                    max_position,
+                    max_heading,
+                    jobs: jobs.unwrap_or_else(|| {
+                        std::thread::available_parallelism()
+                            .map(|n| n.get())
+                            .unwrap_or(1)
+                    }),
+                    progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+                    master: dp_studies::level3::master_exe().map_err(anyhow::Error::msg)?,
+                    plan_only,
+                };
+                let (md, _) = match dp_studies::level3::study(&o) {
+                    Ok(x) => x,
+                    Err(e) if e.starts_with(dp_studies::level3::PENDING) => {
+                        eprintln!("{e}");
+                        std::process::exit(3);
+                    }
+                    Err(e) => return Err(anyhow::Error::msg(e)),
+                };
+                print!("{md}");
+                println!("wrote {}", o.out.join("level3.md").display());
+            }
         }
         Cmd::WaveMotions { scenario, out } => {
             let m = dp_studies::models::from_scenario(&scenario, &[], "plant", "controller")

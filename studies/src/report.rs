@@ -1521,7 +1521,13 @@ fn sensitivity(
         .copied()
         .filter(|k| !significant.contains(k))
         .collect();
-    let list = |ks: &[usize]| if ks.is_empty() { "none".to_string() } else { names(ks) };
+    let list = |ks: &[usize]| {
+        if ks.is_empty() {
+            "none".to_string()
+        } else {
+            names(ks)
+        }
+    };
     let _ = writeln!(
         r,
         "\nRead off this table, largest first: the answer rests on {} (an end of the range moves R_max by more than 0.25 m beyond twice its standard error); measurable but smaller (beyond twice the standard error): {}; within the seeds' scatter: {}.\n",

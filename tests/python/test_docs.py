@@ -9,7 +9,7 @@ The documents give commands in fenced blocks with a language:
 - ``python``: run with this venv's Python from the same folder;
 - ``toml``: parsed (a fragment of a scenario must be valid TOML);
 - ``text``: output shown, not run;
-- ``bash slurm-array`` / ``bash slurm-submit``: the cluster job, run by
+- ``bash slurm-array`` / ``bash slurm-submit`` / ``bash level3-slurm``: the cluster jobs, run by
   scripts/slurm-test.sh on a one-node Slurm (part of the test command);
 - ``<lang> skip: <reason>``: cannot run here, said so in the document.
 
@@ -28,7 +28,7 @@ import pytest
 from conftest import ROOT
 
 DOCS = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
-RUN_ELSEWHERE = {"slurm-array", "slurm-submit"}
+RUN_ELSEWHERE = {"slurm-array", "slurm-submit", "level3-slurm"}
 
 
 def blocks(path):
@@ -109,7 +109,7 @@ def test_the_blocks_that_cannot_run_here_are_named():
     # Kubernetes manifest; nothing else is skipped.
     assert len(skipped) == 4, skipped
     elsewhere = [info for _, _, info, _ in ALL if info.split(maxsplit=1)[1:] and info.split(maxsplit=1)[1] in RUN_ELSEWHERE]
-    assert len(elsewhere) == 2, "the Slurm blocks scripts/slurm-test.sh runs"
+    assert len(elsewhere) == 3, "the Slurm blocks scripts/slurm-test.sh runs"
 
 
 @pytest.fixture(scope="module")

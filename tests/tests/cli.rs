@@ -256,7 +256,10 @@ fn a_run_can_end_when_its_verdict_becomes_lost() {
     assert_eq!(early["last_time"].as_f64(), Some(t_lost), "{early}");
     assert!(t_lost < 10.0, "{early}");
     let ended = early["ended"].as_str().unwrap();
-    assert!(ended.contains("master") && ended.contains("lost"), "{ended}");
+    assert!(
+        ended.contains("master") && ended.contains("lost"),
+        "{ended}"
+    );
     // The scenario's own key does the same.
     scenario("lost = 0.8\n", "stop_when_lost = true\n");
     let (ok, out) = master(&d, &["run", "s.toml", "-o", "key"]);
