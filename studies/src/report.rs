@@ -1903,7 +1903,10 @@ fn sources(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Res
             o.heading_seeds
         ));
     }
-    flags.push_str(&format!(" --design-seeds {}", o.design_seeds));
+    flags.push_str(&format!(
+        " --design-seeds {} --sensitivity-seeds {} --tuning-seeds {}",
+        o.design_seeds, o.sensitivity_seeds, o.tuning_seeds
+    ));
     let _ = writeln!(r, "- Counts: each with its 95 % Wilson score interval (`studies/src/stats.rs`), the share of storms of that configuration that keep station.");
     let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}{flags}` ({} runs, {:.0} s wall time).",
         o.scenario.display(),

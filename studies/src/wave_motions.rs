@@ -75,7 +75,8 @@ fn rao(v: &Vessel, we: f64, mu: f64) -> [(f64, f64); 3] {
 }
 
 /// Standard deviations (m, m, rad) of surge, sway, yaw at relative
-/// direction `mu` (deg), by the spectral integral over `lo`..`hi` rad/s.
+/// direction `mu` (deg), by the spectral integral over `lo`..`hi` rad/s,
+/// with the RAOs scaled by the plant's finite-depth factor coth kh.
 pub fn sigma(v: &Vessel, sea: &Sea, mu: f64, lo: f64, hi: f64) -> [f64; 3] {
     let s = IttcSpectrum::new(sea.hs, sea.t1, PeriodDef::T1);
     let n = 4000;
@@ -87,7 +88,9 @@ pub fn sigma(v: &Vessel, sea: &Sea, mu: f64, lo: f64, hi: f64) -> [f64; 3] {
         let k = wave_number(w, sea.depth, v.ship.g);
         let we = (w + k * sea.current * sea.current_angle.cos()).max(1e-3);
         let h = rao(v, we, mu);
-        let sw = s.density(w) * dw * wt;
+        // The plant's finite-depth factor of the motions (coth kh).
+        let (fm, _) = dp_plant::weather::depth_factors(k, sea.depth);
+        let sw = s.density(w) * dw * wt * fm * fm;
         for q in 0..3 {
             var[q] += sw * (h[q].0 * h[q].0 + h[q].1 * h[q].1);
         }
@@ -137,8 +140,11 @@ pub fn study(v: &Vessel, hs: f64, depth: f64, out: &std::path::Path) -> Result<S
             )
         })
         .collect();
+    // The finite-depth factor at the storm sea's peak, for the text.
+    let peak = IttcSpectrum::new(hs, seas[0].0, PeriodDef::T1).peak();
+    let (fm, _) = dp_plant::weather::depth_factors(wave_number(peak, depth, v.ship.g), depth);
     let mut md = format!(
-        "# Wave-frequency motions\n\nSignificant double amplitudes (4σ) in long-crested ITTC seas of Hs {hs} m, water depth {depth} m, no current, from the vessel's RAOs (`{}`) by σ² = ∫ S(ω)|H(ω, μ)|² dω. μ: the direction the waves travel relative to the heading, as the plant defines it (0: following seas, from astern; 90: travelling to starboard, from the port beam; 180: head seas).\n\n| μ [deg] |",
+        "# Wave-frequency motions\n\nSignificant double amplitudes (4σ) in long-crested ITTC seas of Hs {hs} m, water depth {depth} m, no current, from the vessel's RAOs (`{}`) by σ² = ∫ S(ω) coth²(kh) |H(ω, μ)|² dω (the RAOs are deep-water values; coth kh is the plant's finite-depth factor of the surface orbit, {fm:.2} at the storm sea's peak in {depth} m). μ: the direction the waves travel relative to the heading, as the plant defines it (0: following seas, from astern; 90: travelling to starboard, from the port beam; 180: head seas).\n\n| μ [deg] |",
         v.name
     );
     for (_, label) in &seas {
