@@ -212,7 +212,7 @@ pub struct Limits {
 }
 
 impl Limits {
-    fn of(o: &Options, data: &Level3Data) -> Result<Limits, String> {
+    pub(crate) fn of(o: &Options, data: &Level3Data) -> Result<Limits, String> {
         let l = Limits {
             max_position: o.max_position.unwrap_or(data.max_position),
             max_heading: o.max_heading.unwrap_or(data.max_heading),
@@ -357,7 +357,7 @@ pub fn equilibrium_start(
 
 /// The campaign of one round: its runs (each the values of a case) into
 /// `dir`, run by `o.master`; returns each run's summary.
-fn run_round(
+pub(crate) fn run_round(
     o: &Options,
     scenario: &Path,
     dir: &Path,
@@ -418,7 +418,7 @@ fn run_round(
 /// complete blocks after `from`), kept in `blocks.json` beside it; the
 /// table is then removed (a full study would keep hundreds of MB). A
 /// folder already reduced returns its kept blocks.
-fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
+pub(crate) fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
     let kept = dir.join("blocks.json");
     if let Ok(t) = std::fs::read_to_string(&kept) {
         return serde_json::from_str(&t).map_err(|e| format!("{}: {e}", kept.display()));
@@ -473,7 +473,11 @@ fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
 /// (the controller's replaced when given) and the limits and length in
 /// force, written into the output folder (so the campaigns' fingerprints
 /// cover it).
-fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
+/// For a Level 3-site study (`site`): the scenario's own weather, depth,
+/// criterion and record are kept but for the length, the start-up time,
+/// the early end when lost and the one recorded variable the block maxima
+/// need; no plot.
+pub(crate) fn study_scenario(o: &Options, l: &Limits, site: bool) -> Result<PathBuf, String> {
     let f = o.scenario.display();
     let text = std::fs::read_to_string(&o.scenario).map_err(|e| format!("{f}: {e}"))?;
     let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e| format!("{f}: {e}"))?;
@@ -532,8 +536,10 @@ fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
         .or_insert(toml_edit::table())
         .as_table_mut()
         .ok_or_else(|| format!("{f}: plant values are not a table"))?;
-    values["env.gust_spectrum"] = toml_edit::value(l.data.gust_spectrum.clone());
-    values["site.water_depth"] = toml_edit::value(l.data.water_depth);
+    if !site {
+        values["env.gust_spectrum"] = toml_edit::value(l.data.gust_spectrum.clone());
+        values["site.water_depth"] = toml_edit::value(l.data.water_depth);
+    }
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
     let write = |name: &str, d: &toml_edit::DocumentMut| -> Result<PathBuf, String> {
         let p = std::path::absolute(o.out.join(name)).map_err(|e| e.to_string())?;
@@ -541,6 +547,17 @@ fn study_scenario(o: &Options, l: &Limits) -> Result<PathBuf, String> {
             .map_err(|e| format!("{}: {e}", p.display()))?;
         Ok(p)
     };
+    if site {
+        doc["verdict"]["stop_when_lost"] = toml_edit::value(true);
+        let mut rec = toml_edit::Table::new();
+        rec["interval"] = toml_edit::value(1.0);
+        let mut vars = toml_edit::Array::new();
+        vars.push("plant.ship.radial_error");
+        rec["variables"] = toml_edit::value(vars);
+        doc["record"] = toml_edit::Item::Table(rec);
+        doc.remove("plot");
+        return write("scenario.toml", &doc);
+    }
     // The footprints' copy records the positions and keeps the plot; the
     // search's draws nothing.
     let mut foot = doc.clone();
@@ -670,7 +687,7 @@ fn ask(
 /// numbers `start` (per case index, per direction), round by round.
 pub fn run(o: &Options, st: &Standard, start: &[Vec<u32>]) -> Result<Level3, String> {
     let limits = Limits::of(o, &st.level3)?;
-    let scenario = study_scenario(o, &limits)?;
+    let scenario = study_scenario(o, &limits, false)?;
     let max = (st.environment.len() - 1) as u32;
     let mut searches: Vec<Vec<Search>> = (0..o.cases.len())
         .map(|c| {

@@ -13,6 +13,7 @@
 pub mod capability;
 pub mod equilibrium;
 pub mod level3;
+pub mod level3_site;
 pub mod loop_analysis;
 pub mod models;
 pub mod report;

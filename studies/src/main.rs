@@ -134,6 +134,17 @@ enum Cmd {
         /// its runs are done elsewhere (a Slurm job array), then run again.
         #[arg(long)]
         plan_only: bool,
+        /// Level 3-site instead: this scenario's own weather, depth and
+        /// criterion, the wind turned to each direction, the limiting wind
+        /// speed per direction by bisection (into OUT/level3-site/).
+        #[arg(long, value_parser = scenario_path)]
+        site: Option<PathBuf>,
+        /// Level 3-site: the bisection's resolution and top, m/s.
+        #[arg(long, default_value_t = 0.1)]
+        site_resolution: f64,
+        /// See --site-resolution.
+        #[arg(long, default_value_t = 50.0)]
+        site_top: f64,
     },
     /// Wave-frequency motions (paper 4.3, figures 28-30): significant
     /// double amplitudes of surge, sway and yaw against wave direction in
@@ -285,6 +296,9 @@ fn real_main() -> Result<()> {
             max_heading,
             jobs,
             plan_only,
+            site,
+            site_resolution,
+            site_top,
         } => {
             let m = dp_studies::models::from_scenario(&scenario, &[], "plant", "controller")
                 .map_err(anyhow::Error::msg)?;
@@ -309,10 +323,11 @@ fn real_main() -> Result<()> {
                         .map(|c| if c == "intact" { None } else { Some(c) })
                         .collect()
                 };
+                let site_study = site.is_some();
                 let o = dp_studies::level3::Options {
-                    scenario: base,
+                    scenario: site.unwrap_or(base),
                     controller,
-                    out: out.join("level3"),
+                    out: out.join(if site_study { "level3-site" } else { "level3" }),
                     directions: if directions.is_empty() {
                         (0..36).map(|k| 10.0 * k as f64).collect()
                     } else {
@@ -332,6 +347,16 @@ fn real_main() -> Result<()> {
                     master: dp_studies::level3::master_exe().map_err(anyhow::Error::msg)?,
                     plan_only,
                 };
+                if site_study {
+                    if !(site_resolution > 0.0 && site_top > site_resolution) {
+                        anyhow::bail!("--site-resolution {site_resolution} and --site-top {site_top}: expected 0 < resolution < top");
+                    }
+                    let (md, _) = dp_studies::level3_site::study(&o, site_top, site_resolution)
+                        .map_err(anyhow::Error::msg)?;
+                    print!("{md}");
+                    println!("wrote {}", o.out.join("site.md").display());
+                    return Ok(());
+                }
                 let (md, _) = match dp_studies::level3::study(&o) {
                     Ok(x) => x,
                     Err(e) if e.starts_with(dp_studies::level3::PENDING) => {

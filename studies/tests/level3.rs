@@ -217,3 +217,38 @@ fn level3_rounds_run_elsewhere_give_the_local_table() {
         std::fs::read(local.out.join("level3.csv")).unwrap()
     );
 }
+
+/// Level 3-site on the storm: per direction the bisection brackets the
+/// limiting wind speed within its resolution (held below, not held above),
+/// and a beam wind is limited well below a wind from the bow (the
+/// Pelican's lateral wind area is 3.3 × its frontal one and the turned
+/// current goes with it: the report's heading sweep loses the ship within
+/// 40° of the storm's heading).
+#[test]
+fn level3_site_brackets_the_limiting_wind() {
+    let d = tempfile::tempdir().unwrap();
+    let o = Options {
+        scenario: root().join("scenarios/storm.toml"),
+        ..short(d.path(), &[0.0, 90.0], &[None])
+    };
+    let (md, s) = dp_studies::level3_site::study(&o, 50.0, 1.0).unwrap();
+    assert!(md.contains("Pierson–Moskowitz"), "{md}");
+    for (dir, b) in s.dirs.iter().zip(&s.bisections) {
+        let hi = b
+            .not_held
+            .expect("a wind the ship does not hold below 50 m/s");
+        assert!(hi > b.held && hi - b.held <= 1.0 + 1e-9, "{dir}°: {b:?}");
+        assert!(
+            b.results
+                .iter()
+                .all(|(u, h)| if *h { *u <= b.held } else { *u >= hi }),
+            "{b:?}"
+        );
+    }
+    assert!(
+        s.bisections[1].held + 5.0 < s.bisections[0].held,
+        "{:?}",
+        s.bisections
+    );
+    assert!(d.path().join("site.csv").is_file() && d.path().join("site.svg").is_file());
+}
