@@ -105,9 +105,9 @@ RUNNABLE = runnable()
 def test_the_blocks_that_cannot_run_here_are_named():
     skipped = [(p.name, line, info) for p, line, info, _ in ALL if "skip:" in info]
     print("skipped by name:\n" + "\n".join(f"  {n}:{l}: {i}" for n, l, i in skipped))
-    # The test command itself, the long report, the Windows build and the
-    # Kubernetes manifest; nothing else is skipped.
-    assert len(skipped) == 4, skipped
+    # The test command itself, the long report, the long Level 3 study, the
+    # Windows build and the Kubernetes manifest; nothing else is skipped.
+    assert len(skipped) == 5, skipped
     elsewhere = [info for _, _, info, _ in ALL if info.split(maxsplit=1)[1:] and info.split(maxsplit=1)[1] in RUN_ELSEWHERE]
     assert len(elsewhere) == 3, "the Slurm blocks scripts/slurm-test.sh runs"
 
