@@ -353,8 +353,10 @@ fn storm_cases(o: &ReportOptions, depth0: f64, base: &Scenario) -> Vec<Case> {
             ("comp1600", "plant.env.wave_components", 1600.0),
             ("comp3200", "plant.env.wave_components", 3200.0),
         ];
+        // Both halves of the seeds, so an effect of a variant can be told
+        // from the sampling of its sea: a real one repeats on other seeds.
         for (tag, var, x) in variants {
-            for seed in 1..=o.seeds {
+            for seed in 1..=2 * o.seeds {
                 cases.push(Case {
                     set: vec![(var.to_string(), ValueSpec::Num(x, None))],
                     ..Case::new(format!("conv-{tag}-seed{seed:02}"), &o.scenario, seed)
@@ -1781,7 +1783,33 @@ fn numerical_convergence(
                 crate::stats::count(pass(rows) as u64, rows.len() as u64)
             );
         };
-        row(r, "default", a);
+        let n = o.seeds;
+        let half = |prefix: &str, second: bool| -> Vec<&Done> {
+            done.iter()
+                .filter(|d| d.case.name.starts_with(prefix) && (d.case.seed > n) == second)
+                .collect()
+        };
+        let halves = |second: bool| {
+            if second {
+                format!("seeds {}–{}", n + 1, 2 * n)
+            } else {
+                format!("seeds 1–{n}")
+            }
+        };
+        let mean_r = |rows: &[&Done]| {
+            let mr: Vec<f64> = rows
+                .iter()
+                .map(|d| fig(&d.summary, "mean radial error [m]"))
+                .collect();
+            let (m, var) = crate::stats::mean_var(&mr);
+            (m, (var / mr.len().max(1) as f64).sqrt())
+        };
+        row(r, &format!("default, {}", halves(false)), a);
+        let second = half("a-", true);
+        if !second.is_empty() {
+            row(r, &format!("default, {}", halves(true)), &second);
+        }
+        let mut verdicts = Vec::new();
         for (tag, label) in [
             ("dt005", "plant step 0.05 s"),
             ("comp200", "200 wave components"),
@@ -1789,17 +1817,47 @@ fn numerical_convergence(
             ("comp1600", "1600 wave components"),
             ("comp3200", "3200 wave components"),
         ] {
-            let rows: Vec<&Done> = done
-                .iter()
-                .filter(|d| d.case.name.starts_with(&format!("conv-{tag}-")))
-                .collect();
-            row(r, label, &rows);
+            let prefix = format!("conv-{tag}-");
+            let mut repeat = Vec::new();
+            for sec in [false, true] {
+                let rows = half(&prefix, sec);
+                let base = if sec { second.clone() } else { a.clone() };
+                if rows.is_empty() || base.is_empty() {
+                    continue;
+                }
+                row(r, &format!("{label}, {}", halves(sec)), &rows);
+                let ((m, s), (m0, s0)) = (mean_r(&rows), mean_r(&base));
+                repeat.push((m - m0, (s * s + s0 * s0).sqrt()));
+            }
+            if repeat.len() == 2 {
+                let beyond = |(d, se): (f64, f64)| d.abs() > 2.0 * se;
+                let same_sign = repeat[0].0.signum() == repeat[1].0.signum();
+                verdicts.push(format!(
+                    "{label}: {:+.3} and {:+.3} m on the two halves ({})",
+                    repeat[0].0,
+                    repeat[1].0,
+                    if beyond(repeat[0]) && beyond(repeat[1]) && same_sign {
+                        "repeats beyond twice the standard error: an effect of the variant"
+                    } else if beyond(repeat[0]) || beyond(repeat[1]) {
+                        "beyond twice the standard error on one half only: the sampling of the sea, not the variant"
+                    } else {
+                        "within the sampling"
+                    }
+                ));
+            }
         }
         let all: Vec<&Done> = done
             .iter()
             .filter(|d| d.case.name.starts_with("a-"))
             .collect();
-        row(r, &format!("seeds 1–{}", 2 * o.seeds), &all);
+        row(r, &format!("default, seeds 1–{}", 2 * n), &all);
+        if !verdicts.is_empty() {
+            let _ = writeln!(
+                r,
+                "\nThe mean radial error's change from the default on each half of the seeds (each variant's sea is drawn anew, so a change that is the variant's repeats on other seeds; the same seeds, paired only by number): {}.\n",
+                verdicts.join("; ")
+            );
+        }
     }
     Ok(())
 }

@@ -92,8 +92,9 @@ fn a_short_report_traces_every_number_to_a_case() {
         assert!(out.join("cases/a-seed01").join(f).is_file(), "{f}");
     }
     // The 300 m row: the limit (6 %), the acoustic noise (0.3 m at 100 m,
-    // in proportion to depth), the peak wave's k·h in deep water (above π)
-    // and both seeds within 18 m.
+    // in proportion to depth), the peak wave's k·h in deep water (above π),
+    // the finite-depth factors there (1.00: deep water) and both seeds
+    // within 18 m.
     let row = md
         .lines()
         .find(|l| l.starts_with("| 300 | 18.0 |"))
@@ -102,15 +103,40 @@ fn a_short_report_traces_every_number_to_a_case() {
     assert_eq!(cells[3], "0.90", "{row}");
     let kh: f64 = cells[4].parse().unwrap();
     assert!(kh > std::f64::consts::PI, "{row}");
-    assert_eq!(cells[5], dp_studies::stats::count(2, 2), "{row}");
+    assert_eq!((cells[5], cells[6]), ("1.00", "1.00"), "{row}");
+    assert_eq!(cells[7], dp_studies::stats::count(2, 2), "{row}");
     assert!(md.contains("Command: `dp-studies report"));
+    // The tuning search: a grid with margins, the chosen point within them,
+    // confirmed on the seeds after those of the search, against the
+    // previous default.
+    let tune = &md[md.find("## Tuning by design").expect("tuning section")..];
     assert!(
-        md.contains("## Numerical convergence") && md.contains("| plant step 0.05 s | 2 |"),
+        tune.contains("| no | not run |"),
+        "candidates outside the margins are not run"
+    );
+    assert!(tune.contains("Confirmed on seeds 3–4"), "{tune}");
+    assert!(
+        tune.contains("| previous default: ω_x 0.03, ω_y 0.03, zone C × 1.5 |"),
+        "{tune}"
+    );
+    let chosen = tune
+        .split("smallest phase margin ")
+        .nth(1)
+        .and_then(|t| t.split('°').next())
+        .and_then(|x| x.parse::<f64>().ok())
+        .expect("the chosen point's margin");
+    // Every zone asks for 20° at least (30° in A and B).
+    assert!(chosen >= 20.0, "{chosen}");
+    assert!(
+        md.contains("## Numerical convergence")
+            && md.contains("| plant step 0.05 s, seeds 1–2 | 2 |")
+            && md.contains("| plant step 0.05 s, seeds 3–4 | 2 |")
+            && md.contains("on the two halves"),
         "{md}"
     );
     assert!(
         md.contains("## Design parameters")
-            && md.contains("| position bandwidth × 1.5 (ω_n 0.0450 rad/s) |")
+            && md.contains("| position bandwidth × 1.5 (surge and sway ω_n) |")
             && md.contains("| sampling period 1.0 s |"),
         "{md}"
     );
