@@ -292,6 +292,11 @@ fn positive(file: &str, name: &str, x: f64) -> Result<(), String> {
 }
 
 impl Vessel {
+    /// The propulsors' names, in the data set's order.
+    pub fn unit_names(&self) -> Vec<String> {
+        self.propulsor.iter().map(|u| u.name.clone()).collect()
+    }
+
     /// Read and check a data set.
     pub fn load(path: &Path) -> Result<Vessel, String> {
         let file = path.display().to_string();

@@ -978,30 +978,30 @@ pub fn write(
         l.data.source
     );
     let _ = writeln!(md, "| value | used | status |\n|---|---|---|");
-    let _ = writeln!(
-        md,
-        "| largest radial excursion of the CoG | {} m | {} |",
-        l.max_position,
-        status(o.max_position.is_some())
-    );
-    let _ = writeln!(
-        md,
-        "| largest heading deviation | {}° | {} |",
-        l.max_heading,
-        status(o.max_heading.is_some())
-    );
-    let _ = writeln!(
-        md,
-        "| realisations per case | {} | {} |",
-        l.seeds,
-        status(o.seeds.is_some())
-    );
-    let _ = writeln!(
-        md,
-        "| length of a realisation | {} h | {} |",
-        l.hours,
-        status(o.hours.is_some())
-    );
+    for (what, used, set) in [
+        (
+            "largest radial excursion of the CoG",
+            format!("{} m", l.max_position),
+            o.max_position.is_some(),
+        ),
+        (
+            "largest heading deviation",
+            format!("{}°", l.max_heading),
+            o.max_heading.is_some(),
+        ),
+        (
+            "realisations per case",
+            l.seeds.to_string(),
+            o.seeds.is_some(),
+        ),
+        (
+            "length of a realisation",
+            format!("{} h", l.hours),
+            o.hours.is_some(),
+        ),
+    ] {
+        let _ = writeln!(md, "| {what} | {used} | {} |", status(set));
+    }
     let _ = writeln!(
         md,
         "| lost (the run ends there) | {} m | the project's bound |",

@@ -306,13 +306,7 @@ fn real_main() -> Result<()> {
             print!("{md}");
             println!("wrote {}", out.join("capability.md").display());
             if level == 3 {
-                let units: Vec<String> = m
-                    .plant
-                    .vessel
-                    .propulsor
-                    .iter()
-                    .map(|u| u.name.clone())
-                    .collect();
+                let units = m.plant.vessel.unit_names();
                 let cases = if cases.is_empty() {
                     std::iter::once(None)
                         .chain(units.into_iter().map(Some))

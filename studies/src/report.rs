@@ -972,13 +972,7 @@ fn answer(r: &mut String, o: &ReportOptions, f: &Findings, sets: &Sets) -> Resul
     extremes(r, a, 0.06 * depth0, o.duration);
     {
         let st = &models.plant_state;
-        let names: Vec<String> = models
-            .plant
-            .vessel
-            .propulsor
-            .iter()
-            .map(|u| u.name.clone())
-            .collect();
+        let names = models.plant.vessel.unit_names();
         let u = utilisation(models, &|n: &str| {
             names
                 .iter()
