@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_controller" guid="{506af1e8-5ab8-18ea-a79b-356d0000d3c3}" description="Digital position and heading controller of the drilling vessel Pelican: wave filters, zoned PID, wind feed-forward, thrust allocation with heading priority" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_controller" guid="{1a0ca36f-0c61-1bfe-0f71-8db9b4c3a3d7}" description="Digital position and heading controller of the drilling vessel Pelican: wave filters, zoned PID, wind feed-forward, thrust allocation with heading priority" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -55,22 +55,22 @@
       <Real start="0.5" unit="s" min="0.01" max="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.k_a" valueReference="2" description="x channel gain K, zone A (and B)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="23878.1" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="15282.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.ti_a" valueReference="3" description="x channel integral time tau_i, zones A and B (zone C keeps K/tau_i)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="266.667" unit="s" min="0.1" max="1000000.0"/>
+      <Real start="333.333" unit="s" min="0.1" max="1000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.td_a" valueReference="4" description="x channel derivative time tau_d, zone A" causality="parameter" variability="tunable" initial="exact">
-      <Real start="42.6667" unit="s" min="0.0" max="10000.0"/>
+      <Real start="53.3333" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.td_b" valueReference="5" description="x channel derivative time tau_d, zone B" causality="parameter" variability="tunable" initial="exact">
-      <Real start="53.3333" unit="s" min="0.0" max="10000.0"/>
+      <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.k_c" valueReference="6" description="x channel gain K, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="23878.1" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="22923.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.x.td_c" valueReference="7" description="x channel derivative time tau_d, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="53.3333" unit="s" min="0.0" max="10000.0"/>
+      <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.k_a" valueReference="8" description="y channel gain K, zone A (and B)" causality="parameter" variability="tunable" initial="exact">
       <Real start="26910.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
@@ -85,7 +85,7 @@
       <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.k_c" valueReference="12" description="y channel gain K, zone C" causality="parameter" variability="tunable" initial="exact">
-      <Real start="26910.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
+      <Real start="40365.0" unit="N/m" displayUnit="kN/m" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="pid.y.td_c" valueReference="13" description="y channel derivative time tau_d, zone C" causality="parameter" variability="tunable" initial="exact">
       <Real start="66.6667" unit="s" min="0.0" max="10000.0"/>

@@ -527,7 +527,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
     } else {
         vec![]
     };
-    for (k, c) in candidates.iter().enumerate().filter(|(_, c)| c.feasible) {
+    for (k, c) in candidates.iter().enumerate().filter(|(_, c)| c.phase_only) {
         for seed in 1..=o.tuning_seeds.min(o.seeds) {
             cases.push(Case {
                 set: c.set.clone(),
@@ -538,13 +538,14 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
     let mut done = run_cases(&cases, o)?;
     // The tuning's confirmation on seeds not used to choose it: the chosen
     // candidate, the previous default and the FMU's defaults (situation A's runs).
-    let chosen = choose_tuning(&candidates, &done);
+    let chosen = choose_tuning(&candidates, &done, |c| c.feasible);
+    let fast = choose_tuning(&candidates, &done, |c| c.phase_only).filter(|k| Some(*k) != chosen);
     if let Some(best) = chosen {
-        let paper = candidates.iter().position(|c| c.is_previous_default());
+        let default = candidates.iter().position(|c| c.is_default());
         let mut more = Vec::new();
         for seed in o.seeds + 1..=2 * o.seeds {
-            for (tag, k) in [("best", Some(best)), ("paper", paper)] {
-                if let Some(k) = k {
+            for (tag, k) in [("best", Some(best)), ("default", default), ("fast", fast)] {
+                if let Some(k) = k.filter(|k| Some(*k) != default || tag == "default") {
                     more.push(Case {
                         set: candidates[k].set.clone(),
                         ..Case::new(format!("tune-{tag}-seed{seed:02}"), &o.scenario, seed)
@@ -569,7 +570,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             equilibria: &equilibria,
             designs: &designs,
             sensitivity: &sensitivity,
-            tuning: (&candidates, chosen),
+            tuning: (&candidates, chosen, fast),
             models: &models,
             loops: &loops,
         },
@@ -896,8 +897,9 @@ struct Findings<'a> {
     ),
     models: &'a crate::models::Models,
     loops: &'a [crate::loop_analysis::Case],
-    /// The tuning search's candidates and the chosen one's index.
-    tuning: (&'a [crate::tuning::Candidate], Option<usize>),
+    /// The tuning search's candidates, the chosen one's index, and the one
+    /// the search would choose with the phase margins only.
+    tuning: (&'a [crate::tuning::Candidate], Option<usize>, Option<usize>),
 }
 
 /// The runs each section reads: situation A at the scenario's depth (the
@@ -1558,10 +1560,15 @@ fn tuning_runs(done: &[Done], k: usize) -> Vec<&Done> {
         .collect()
 }
 
-/// The best feasible candidate of the search: the most seeds within the
-/// limit; among equals the larger smallest phase margin (the more robust),
-/// then the smaller mean power, then the smaller mean largest radial error.
-fn choose_tuning(c: &[crate::tuning::Candidate], done: &[Done]) -> Option<usize> {
+/// The best candidate of the search among those `allowed`: the most seeds
+/// within the limit; among equals the larger smallest phase margin (the
+/// more robust), then the smaller mean power, then the smaller mean
+/// largest radial error.
+fn choose_tuning(
+    c: &[crate::tuning::Candidate],
+    done: &[Done],
+    allowed: impl Fn(&crate::tuning::Candidate) -> bool,
+) -> Option<usize> {
     let score = |k: usize| {
         let rows = tuning_runs(done, k);
         (
@@ -1571,7 +1578,7 @@ fn choose_tuning(c: &[crate::tuning::Candidate], done: &[Done]) -> Option<usize>
             -mean_fig(&rows, "largest radial error [m]"),
         )
     };
-    (0..c.len()).filter(|k| c[*k].feasible).max_by(|a, b| {
+    (0..c.len()).filter(|k| allowed(&c[*k])).max_by(|a, b| {
         let (sa, sb) = (score(*a), score(*b));
         sa.0.cmp(&sb.0)
             .then(sa.1.total_cmp(&sb.1))
@@ -1585,7 +1592,7 @@ fn choose_tuning(c: &[crate::tuning::Candidate], done: &[Done]) -> Option<usize>
 /// and the mean power), the chosen point and its confirmation on seeds
 /// not used to choose it.
 fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Result<(), String> {
-    let (cands, chosen) = f.tuning;
+    let (cands, chosen, fast) = f.tuning;
     let Some(best) = chosen else {
         return Ok(());
     };
@@ -1595,10 +1602,10 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
     let _ = writeln!(r, "\n## Tuning by design\n");
     let _ = writeln!(
         r,
-        "The position loop's gains searched as the paper meant its simulation to be used (`studies/src/tuning.rs`): surge and sway bandwidths ω_x, ω_y and the zone-C gain ratio c on a grid, the gains by the data set's pole placement (K = M ω_n², τ_d = 1.6/ω_n, τ_i = 10/ω_n; zone B τ_d × 1.25; zone C K × c, τ_d × 1.25). Margins from the loop analysis in the mean weather (phase margin per axis and zone, deg); required: {}° in zones A and B, {}° in zone C, stable everywhere. Each candidate within them runs seeds 1–{n} of situation A (its warm start the default one: the integral terms are forces, the same for any gains).\n",
-        req.phase_ab, req.phase_c
+        "The position loop's gains searched as the paper meant its simulation to be used (`studies/src/tuning.rs`): surge and sway bandwidths ω_x, ω_y and the zone-C gain ratio c on a grid, the gains by the data set's pole placement (K = M ω_n², τ_d = 1.6/ω_n, τ_i = 10/ω_n; zone B τ_d × 1.25; zone C K × c, τ_d × 1.25). Margins from the loop analysis in the mean weather (per axis and zone: phase margin in degrees and upper gain margin); required: {}° and × {} in zones A and B, {}° and × {} in zone C, stable everywhere (the loop analysis test's minima). Each candidate within them runs seeds 1–{n} of situation A (its warm start the default one: the integral terms are forces, the same for any gains).\n",
+        req.phase_ab, req.gain_ab, req.phase_c, req.gain_c
     );
-    let _ = writeln!(r, "| ω_x | ω_y | c | x A / B / C | y A / B / C | within margins | seeds within limit | mean R_max [m] | mean power [kW] | Pareto |\n|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(r, "| ω_x | ω_y | c | x A / B / C [°, ×] | y A / B / C [°, ×] | within margins | seeds within limit | mean R_max [m] | mean power [kW] | Pareto |\n|---|---|---|---|---|---|---|---|---|---|");
     let stat = |k: usize| {
         let rows = tuning_runs(f.done, k);
         (
@@ -1626,18 +1633,19 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
         let pm = |a: char| -> String {
             c.phase
                 .iter()
-                .filter(|p| p.0 == a)
-                .map(|p| {
+                .zip(&c.gain)
+                .filter(|(p, _)| p.0 == a)
+                .map(|(p, g)| {
                     if p.2.is_nan() {
                         "unstable".into()
                     } else {
-                        format!("{:.0}", p.2)
+                        format!("{:.0}, {:.2}", p.2, g.2)
                     }
                 })
                 .collect::<Vec<_>>()
                 .join(" / ")
         };
-        let (res, mean_r, power) = if c.feasible {
+        let (res, mean_r, power) = if c.phase_only {
             let (p, m, rr, w) = stat(k);
             (
                 crate::stats::count(p as u64, m as u64),
@@ -1647,22 +1655,33 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
         } else {
             ("not run".into(), "—".into(), "—".into())
         };
+        let within = match (c.feasible, c.phase_only) {
+            (true, _) => "yes",
+            (false, true) => "phase only",
+            _ => "no",
+        };
+        let mark = match (
+            k == best,
+            Some(k) == fast,
+            front.contains(&k),
+            c.is_default(),
+        ) {
+            (true, _, _, true) => "chosen (the default)",
+            (true, _, _, false) => "chosen",
+            (_, true, _, _) => "best on phase margins only",
+            (_, _, true, true) => "front (the default)",
+            (_, _, true, false) => "front",
+            (_, _, false, true) => "the default",
+            _ => "",
+        };
         let _ = writeln!(
             r,
-            "| {:.4} | {:.4} | {} | {} | {} | {} | {res} | {mean_r} | {power} | {} |",
+            "| {:.4} | {:.4} | {} | {} | {} | {within} | {res} | {mean_r} | {power} | {mark} |",
             c.wx,
             c.wy,
             c.zone_c,
             pm('x'),
             pm('y'),
-            if c.feasible { "yes" } else { "no" },
-            match (front.contains(&k), k == best, c.is_previous_default()) {
-                (_, true, _) => "chosen",
-                (true, _, true) => "front (previous default)",
-                (true, _, _) => "front",
-                (_, _, true) => "previous default",
-                _ => "",
-            }
         );
     }
     // The confirmation on held-out seeds.
@@ -1672,26 +1691,49 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
             .filter(|d| d.case.name.starts_with(prefix) && d.case.seed > o.seeds)
             .collect()
     };
-    let best_rows = held("tune-best-");
-    let paper_rows = held("tune-paper-");
-    let default_rows = held("a-seed");
+    let default = cands.iter().position(|c| c.is_default());
+    let default_rows = held("tune-default-");
+    let best_rows = if Some(best) == default {
+        default_rows.clone()
+    } else {
+        held("tune-best-")
+    };
+    let fast_rows = held("tune-fast-");
     let _ = writeln!(
         r,
-        "\nChosen (most seeds within the limit; among equals the larger smallest phase margin, then the smaller mean power and R_max): **{}**, smallest phase margin {:.0}°. Confirmed on seeds {}–{}, which did not take part in the choice:\n",
+        "\nChosen within both margins (most seeds within the limit; among equals the larger smallest phase margin, then the smaller mean power and R_max): **{}**{}, smallest phase margin {:.0}°. Confirmed on seeds {}–{}, which did not take part in the choice, beside the data set's default and the point the search would choose on the phase margins alone (what the gain margins cost):\n",
         cands[best].label(),
+        if Some(best) == default { " (the data set's default)" } else { "" },
         cands[best].min_phase(),
         o.seeds + 1,
         2 * o.seeds
     );
     let _ = writeln!(r, "| tuning | seeds within limit | mean R_max [m] | worst [m] | props sat. | mean power [kW] |\n|---|---|---|---|---|---|");
-    for (label, rows) in [
-        (format!("chosen: {}", cands[best].label()), &best_rows),
-        (
-            "previous default: ω_x 0.03, ω_y 0.03, zone C × 1.5".to_string(),
-            &paper_rows,
-        ),
-        ("the controller FMU's defaults".to_string(), &default_rows),
-    ] {
+    let mut lines: Vec<(String, &Vec<&Done>)> = Vec::new();
+    if Some(best) != default {
+        lines.push((format!("chosen: {}", cands[best].label()), &best_rows));
+    }
+    if let Some(k) = default {
+        lines.push((
+            format!("the data set's default: {}", cands[k].label()),
+            &default_rows,
+        ));
+    }
+    if let Some(k) = fast {
+        lines.push((
+            format!(
+                "phase margins only: {} (upper gain margins down to × {:.2})",
+                cands[k].label(),
+                cands[k]
+                    .gain
+                    .iter()
+                    .map(|g| g.2)
+                    .fold(f64::INFINITY, f64::min)
+            ),
+            &fast_rows,
+        ));
+    }
+    for (label, rows) in lines {
         if rows.is_empty() {
             continue;
         }
@@ -1705,29 +1747,55 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
             mean_fig(rows, "mean power [kW]")
         );
     }
-    // Paired change of R_max, chosen against the previous default.
-    let d: Vec<f64> = best_rows
-        .iter()
-        .filter_map(|b| {
-            paper_rows
-                .iter()
-                .find(|p| p.case.seed == b.case.seed)
-                .map(|p| fig(&b.summary, key) - fig(&p.summary, key))
-        })
-        .collect();
-    if !d.is_empty() {
+    // Paired changes of R_max against the default.
+    let paired = |a: &[&Done], b: &[&Done]| -> Option<(f64, f64)> {
+        let d: Vec<f64> = a
+            .iter()
+            .filter_map(|x| {
+                b.iter()
+                    .find(|y| y.case.seed == x.case.seed)
+                    .map(|y| fig(&x.summary, key) - fig(&y.summary, key))
+            })
+            .collect();
+        if d.is_empty() {
+            return None;
+        }
         let (m, var) = crate::stats::mean_var(&d);
-        let se = (var / d.len() as f64).sqrt();
+        Some((m, (var / d.len() as f64).sqrt()))
+    };
+    let word = |(m, se): (f64, f64)| {
+        if m < -2.0 * se {
+            "smaller, beyond the seeds' scatter"
+        } else if m > 2.0 * se {
+            "larger, beyond the seeds' scatter"
+        } else {
+            "not distinguishable from the seeds' scatter"
+        }
+    };
+    let mut said = Vec::new();
+    if Some(best) != default {
+        if let Some(p) = paired(&best_rows, &default_rows) {
+            said.push(format!(
+                "the chosen tuning changes R_max by {:+.2} ± {:.2} m against the default ({})",
+                p.0,
+                p.1,
+                word(p)
+            ));
+        }
+    }
+    if let Some(p) = paired(&fast_rows, &default_rows) {
+        said.push(format!(
+            "the phase-margin-only point by {:+.2} ± {:.2} m ({})",
+            p.0,
+            p.1,
+            word(p)
+        ));
+    }
+    if !said.is_empty() {
         let _ = writeln!(
             r,
-            "\nPaired over those seeds, the chosen tuning changes R_max by {m:+.2} ± {se:.2} m (mean ± standard error) against the previous default: {}.\n",
-            if m < -2.0 * se {
-                "smaller, beyond the seeds' scatter"
-            } else if m > 2.0 * se {
-                "larger, beyond the seeds' scatter"
-            } else {
-                "not distinguishable from the seeds' scatter"
-            }
+            "\nPaired over those seeds (mean ± standard error): {}.\n",
+            said.join("; ")
         );
     }
     Ok(())

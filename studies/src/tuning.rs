@@ -8,30 +8,38 @@
 //! documents (`controller.toml`, [pid]): on the low-frequency mass M of the
 //! axis (rigid body plus added mass of the plant's data), K = M ω_n²,
 //! τ_d = 2ζ/ω_n with ζ 0.8, τ_i = 10/ω_n; zone B τ_d × 1.25; zone C K × c
-//! and τ_d × 1.25. The data set's previous default is ω_n 0.03 rad/s in
-//! both axes with c = 1.5.
+//! and τ_d × 1.25. The data set's default is ω_n 0.03 rad/s in both axes
+//! with c = 1.5.
 
 use crate::loop_analysis::Channel;
 use dp_master::scenario::ValueSpec;
 use std::path::Path;
 
-/// The margins a candidate must keep (phase margin per zone, deg) and be
-/// stable in every zone.
+/// The margins a candidate must keep in every zone of surge and sway:
+/// phase margin (deg) and upper gain margin (factor), and stable.
 #[derive(Clone, Copy, Debug)]
 pub struct Required {
-    /// Zones A and B.
+    /// Phase margin in zones A and B.
     pub phase_ab: f64,
-    /// Zone C (the fast-recovery zone, far from the set point).
+    /// Phase margin in zone C (the fast-recovery zone, far from the set point).
     pub phase_c: f64,
+    /// Upper gain margin in zones A and B.
+    pub gain_ab: f64,
+    /// Upper gain margin in zone C.
+    pub gain_c: f64,
 }
 
 impl Default for Required {
-    /// 30° in zones A and B, where the ship spends its time; 20° in zone C,
-    /// which it enters only in large excursions and leaves again.
+    /// A control engineer's usual minima, the loop analysis test's: 30°
+    /// and × 2 in zones A and B, where the ship spends its time; 20° and
+    /// × 1.4 in zone C, which it enters only in large excursions and
+    /// leaves again.
     fn default() -> Self {
         Required {
             phase_ab: 30.0,
             phase_c: 20.0,
+            gain_ab: 2.0,
+            gain_c: 1.4,
         }
     }
 }
@@ -49,8 +57,13 @@ pub struct Candidate {
     pub set: Vec<(String, ValueSpec)>,
     /// Phase margin per (axis x/y, zone A/B/C), deg (NaN: unstable).
     pub phase: Vec<(char, char, f64)>,
+    /// Upper gain margin per (axis, zone) (NaN: unstable or none).
+    pub gain: Vec<(char, char, f64)>,
     /// Within the required margins.
     pub feasible: bool,
+    /// Within the required phase margins (the gain margins waived): what
+    /// the search would choose without them, run to show what they cost.
+    pub phase_only: bool,
 }
 
 impl Candidate {
@@ -70,9 +83,8 @@ impl Candidate {
         )
     }
 
-    /// The controller's previous default tuning (before the search chose
-    /// the present one; `scenarios/storm-previous-tuning.toml`).
-    pub fn is_previous_default(&self) -> bool {
+    /// The controller data set's default tuning.
+    pub fn is_default(&self) -> bool {
         (self.wx - 0.03).abs() < 1e-9 && (self.wy - 0.03).abs() < 1e-9 && self.zone_c == 1.5
     }
 }
@@ -131,30 +143,50 @@ pub fn candidates(scenario: &Path, req: Required) -> Result<Vec<Candidate>, Stri
         .map(|(wx, wy, c)| {
             let set = gains(mx, my, wx, wy, c);
             let m = crate::models::from_scenario(scenario, &over(&set), "plant", "controller")?;
-            let phase: Vec<(char, char, f64)> = crate::loop_analysis::analyse(&m)
-                .iter()
+            let loops: Vec<_> = crate::loop_analysis::analyse(&m)
+                .into_iter()
                 .filter(|k| k.channel != Channel::Psi)
+                .collect();
+            let axis =
+                |k: &crate::loop_analysis::Case| if k.channel == Channel::X { 'x' } else { 'y' };
+            let phase: Vec<(char, char, f64)> = loops
+                .iter()
                 .map(|k| {
-                    let axis = if k.channel == Channel::X { 'x' } else { 'y' };
                     let pm = if k.margins.stable {
                         k.margins.phase_margin
                     } else {
                         f64::NAN
                     };
-                    (axis, k.zone, pm)
+                    (axis(k), k.zone, pm)
                 })
                 .collect();
-            let feasible = phase.iter().all(|(_, z, pm)| {
-                let need = if *z == 'C' { req.phase_c } else { req.phase_ab };
-                !pm.is_nan() && *pm >= need
-            });
+            let gain: Vec<(char, char, f64)> = loops
+                .iter()
+                .map(|k| {
+                    let gm = match (k.margins.stable, k.margins.gain_up) {
+                        (true, Some((g, _))) => g,
+                        _ => f64::NAN,
+                    };
+                    (axis(k), k.zone, gm)
+                })
+                .collect();
+            let c_zone = |z: char, c: f64, ab: f64| if z == 'C' { c } else { ab };
+            let phase_only = phase
+                .iter()
+                .all(|(_, z, pm)| !pm.is_nan() && *pm >= c_zone(*z, req.phase_c, req.phase_ab));
+            let feasible = phase_only
+                && gain
+                    .iter()
+                    .all(|(_, z, gm)| !gm.is_nan() && *gm >= c_zone(*z, req.gain_c, req.gain_ab));
             Ok(Candidate {
                 wx,
                 wy,
                 zone_c: c,
                 set,
                 phase,
+                gain,
                 feasible,
+                phase_only,
             })
         })
         .collect()
@@ -164,12 +196,11 @@ pub fn candidates(scenario: &Path, req: Required) -> Result<Vec<Candidate>, Stri
 mod tests {
     use super::*;
 
-    /// The previous default's point of the grid reproduces its gains
-    /// (scenarios/storm-previous-tuning.toml: x k_a 15282, ti_a 333.333,
-    /// td_a 53.3333, td_b 66.6667, k_c 22923) on the Pelican's surge mass
-    /// 16.98e6 kg.
+    /// The default's point of the grid reproduces the data set's gains
+    /// (controller.toml [pid.x]: k_a 15282, ti_a 333.333, td_a 53.3333,
+    /// td_b 66.6667, k_c 22923) on the Pelican's surge mass 16.98e6 kg.
     #[test]
-    fn the_previous_default_point_gives_its_gains() {
+    fn the_default_point_gives_the_data_sets_gains() {
         let g = gains(15.6e6 + 1.38e6, 15.6e6 + 1.43e7, 0.03, 0.03, 1.5);
         let get = |n: &str| match g.iter().find(|(k, _)| k == n).map(|(_, v)| v) {
             Some(ValueSpec::Num(x, None)) => *x,

@@ -126,11 +126,11 @@ fn hf_std(x: &[f64], dt: f64, f_min: f64) -> f64 {
 #[test]
 fn the_wave_filter_keeps_wave_frequency_thrust_fluctuations_small() {
     let rec = ["controller.demand.fy", "controller.demand.fx"];
-    // The default tuning, and the previous one the 50 kN bound below was
-    // measured with: the demand's wave-frequency part grows with the gains
-    // (the faster surge loop of the present default has 1.56 x the surge
-    // gain and puts 55 kN through the same filter).
-    for file in ["storm.toml", "storm-previous-tuning.toml"] {
+    // The default tuning, and the faster surge loop: the demand's
+    // wave-frequency part grows with the gains (1.56 x the surge gain puts
+    // 55 kN through the same filter; the 50 kN bound below is the default
+    // tuning's).
+    for file in ["storm.toml", "storm-fast-surge.toml"] {
         let (_, h, on) = storm(file, 1800.0, &[], &rec);
         let (_, _, off) = storm(
             file,
@@ -157,7 +157,7 @@ fn the_wave_filter_keeps_wave_frequency_thrust_fluctuations_small() {
             // designed with (the 0.5 rad/s notch let 60-75 kN through). Sway
             // stays about the same: what is left there above 0.05 Hz is
             // mostly the gusts' feed-forward.
-            if n.ends_with("fx") && file == "storm-previous-tuning.toml" {
+            if n.ends_with("fx") && file == "storm.toml" {
                 assert!(a < 50e3, "{n}: {a} N above 0.05 Hz");
             }
         }

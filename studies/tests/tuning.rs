@@ -8,14 +8,14 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// `storm-previous-tuning.toml` is `storm.toml` with the previous default's
+/// `storm-fast-surge.toml` is `storm.toml` with the faster surge loop's
 /// gains and nothing else changed (weather, warm start, criteria), and
-/// those gains are the search grid's previous-default point: the variant
-/// measures the tuning alone.
+/// those gains are the search grid's point ω_x 0.0375, ω_y 0.03, zone C
+/// × 1: the variant measures the tuning alone.
 #[test]
-fn the_previous_tuning_variant_differs_from_the_storm_only_in_its_gains() {
+fn the_fast_surge_variant_differs_from_the_storm_only_in_its_gains() {
     let a = Scenario::load(&root().join("scenarios/storm.toml")).unwrap();
-    let b = Scenario::load(&root().join("scenarios/storm-previous-tuning.toml")).unwrap();
+    let b = Scenario::load(&root().join("scenarios/storm-fast-surge.toml")).unwrap();
     assert_eq!(a.system.instances.len(), b.system.instances.len());
     for (ia, ib) in a.system.instances.iter().zip(&b.system.instances) {
         let rest = |v: &[(String, ValueSpec)]| -> Vec<String> {
@@ -47,7 +47,7 @@ fn the_previous_tuning_variant_differs_from_the_storm_only_in_its_gains() {
     )
     .unwrap();
     let mm = m.plant.mass_matrix();
-    let want = dp_studies::tuning::gains(mm[0][0], mm[1][1], 0.03, 0.03, 1.5);
+    let want = dp_studies::tuning::gains(mm[0][0], mm[1][1], 0.0375, 0.03, 1.0);
     assert_eq!(want.len(), 12);
     for (k, v) in &want {
         let k = k.strip_prefix("controller.").unwrap();
@@ -85,7 +85,13 @@ fn the_search_keeps_only_candidates_within_the_margins() {
         })
         .expect("the FMU's default tuning is a point of the grid");
     assert!(at_default.feasible, "{:?}", at_default.phase);
-    assert!(c.iter().any(|k| k.is_previous_default() && k.feasible));
+    assert!(c.iter().any(|k| k.is_default() && k.feasible));
+    // The fast-surge variant's point: within the phase margins, not the gain margins.
+    let fast = c
+        .iter()
+        .find(|k| k.wx == 0.0375 && k.wy == 0.03 && k.zone_c == 1.0)
+        .unwrap();
+    assert!(fast.phase_only && !fast.feasible, "{:?}", fast.gain);
     assert!(c.iter().any(|k| !k.feasible) && c.iter().filter(|k| k.feasible).count() >= 5);
     for k in c.iter().filter(|k| k.feasible) {
         for (_, zone, pm) in &k.phase {
@@ -96,11 +102,18 @@ fn the_search_keeps_only_candidates_within_the_margins() {
             );
         }
     }
+    for k in c.iter().filter(|k| k.feasible) {
+        for (_, zone, gm) in &k.gain {
+            let need = if *zone == 'C' { 1.4 } else { 2.0 };
+            assert!(*gm >= need, "{}: {zone} × {gm}", k.label());
+        }
+    }
     let tight = candidates(
         &storm,
         Required {
             phase_ab: 40.0,
             phase_c: 40.0,
+            ..Required::default()
         },
     )
     .unwrap();

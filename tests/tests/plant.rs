@@ -197,12 +197,28 @@ fn waves_have_the_asked_height_period_and_motions() {
         let j = r.mu_deg.iter().position(|m| *m == mu).unwrap();
         tab.iter().map(|row| row[j]).collect()
     };
+    // The RAOs are deep-water values; in the plant's default 100 m of water
+    // the surface orbit's horizontal axis is coth(kh) times the deep-water
+    // one (k from ω² = g k tanh kh, solved here by bisection).
+    let coth_kh = |w: f64| {
+        let (g, h) = (9.81f64, 100.0f64);
+        let (mut lo, mut hi) = (1e-6f64, 10.0f64);
+        for _ in 0..200 {
+            let k = 0.5 * (lo + hi);
+            if g * k * (k * h).tanh() > w * w {
+                hi = k;
+            } else {
+                lo = k;
+            }
+        }
+        1.0 / (0.5 * (lo + hi) * h).tanh()
+    };
     let sigma = |amp: Vec<f64>, tz: bool, seed_run: &[f64]| {
         let mut var = 0.0;
         let (lo, hi, nn) = (0.15, 3.0, 20000);
         for i in 0..nn {
             let w = lo + (hi - lo) * (i as f64 + 0.5) / nn as f64;
-            let h = dp_plant::data::interp(&r.omega, &amp, w);
+            let h = dp_plant::data::interp(&r.omega, &amp, w) * coth_kh(w);
             var += h * h * ittc(4.9, 12.0, tz, w) * (hi - lo) / nn as f64;
         }
         (var.sqrt(), std(seed_run))
