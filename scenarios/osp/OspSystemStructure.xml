@@ -26,25 +26,25 @@
                 <InitialValue variable="env.wind_dir_var"><Real value="0.3490658503988659"/></InitialValue>
                 <InitialValue variable="env.wind_speed"><Real value="23.150000000000002"/></InitialValue>
                 <InitialValue variable="init.heading"><Real value="5.759586531581287"/></InitialValue>
-                <InitialValue variable="init.pd_bow_1"><Real value="0.6134075"/></InitialValue>
-                <InitialValue variable="init.pd_bow_2"><Real value="0.6134075"/></InitialValue>
-                <InitialValue variable="init.pd_bow_3"><Real value="0.6134075"/></InitialValue>
-                <InitialValue variable="init.pd_prop_1"><Real value="0.6768804"/></InitialValue>
-                <InitialValue variable="init.pd_prop_2"><Real value="0.6768804"/></InitialValue>
-                <InitialValue variable="init.pd_stern_1"><Real value="0.8561433"/></InitialValue>
-                <InitialValue variable="init.pd_stern_2"><Real value="0.8561433"/></InitialValue>
+                <InitialValue variable="init.pd_bow_1"><Real value="0.6139718"/></InitialValue>
+                <InitialValue variable="init.pd_bow_2"><Real value="0.6139718"/></InitialValue>
+                <InitialValue variable="init.pd_bow_3"><Real value="0.6139718"/></InitialValue>
+                <InitialValue variable="init.pd_prop_1"><Real value="0.6768877"/></InitialValue>
+                <InitialValue variable="init.pd_prop_2"><Real value="0.6768877"/></InitialValue>
+                <InitialValue variable="init.pd_stern_1"><Real value="0.8565342"/></InitialValue>
+                <InitialValue variable="init.pd_stern_2"><Real value="0.8565342"/></InitialValue>
                 <InitialValue variable="seed"><Integer value="1"/></InitialValue>
                 <InitialValue variable="site.water_depth"><Real value="100.0"/></InitialValue>
             </InitialValues>
         </Simulator>
         <Simulator name="controller" source="../../target/fmu/dp_controller.fmu" stepSize="0.5">
             <InitialValues>
-                <InitialValue variable="alloc.loss_bow"><Real value="0.1009361"/></InitialValue>
-                <InitialValue variable="alloc.loss_prop"><Real value="0.1308727"/></InitialValue>
-                <InitialValue variable="alloc.loss_stern"><Real value="0.2778335"/></InitialValue>
-                <InitialValue variable="init.integral_psi"><Real value="1977124.0"/></InitialValue>
-                <InitialValue variable="init.integral_x"><Real value="119841.9"/></InitialValue>
-                <InitialValue variable="init.integral_y"><Real value="416399.0"/></InitialValue>
+                <InitialValue variable="alloc.loss_bow"><Real value="0.09935557"/></InitialValue>
+                <InitialValue variable="alloc.loss_prop"><Real value="0.1308707"/></InitialValue>
+                <InitialValue variable="alloc.loss_stern"><Real value="0.2773504"/></InitialValue>
+                <InitialValue variable="init.integral_psi"><Real value="1984668.0"/></InitialValue>
+                <InitialValue variable="init.integral_x"><Real value="119841.7"/></InitialValue>
+                <InitialValue variable="init.integral_y"><Real value="417109.2"/></InitialValue>
                 <InitialValue variable="ref.heading"><Real value="5.759586531581287"/></InitialValue>
             </InitialValues>
         </Simulator>

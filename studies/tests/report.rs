@@ -107,16 +107,20 @@ fn a_short_report_traces_every_number_to_a_case() {
     assert_eq!(cells[7], dp_studies::stats::count(2, 2), "{row}");
     assert!(md.contains("Command: `dp-studies report"));
     // The tuning search: a grid with margins, the chosen point within them,
-    // confirmed on the seeds after those of the search, against the
-    // previous default.
+    // confirmed on the seeds after those of the search beside the data
+    // set's default and the point the phase margins alone would choose.
     let tune = &md[md.find("## Tuning by design").expect("tuning section")..];
     assert!(
         tune.contains("| no | not run |"),
         "candidates outside the margins are not run"
     );
+    assert!(
+        tune.contains("| phase only | "),
+        "candidates within the phase margins only are run and marked"
+    );
     assert!(tune.contains("Confirmed on seeds 3–4"), "{tune}");
     assert!(
-        tune.contains("| previous default: ω_x 0.03, ω_y 0.03, zone C × 1.5 |"),
+        tune.contains("| the data set's default: ω_x 0.0300, ω_y 0.0300, zone C × 1.5 |"),
         "{tune}"
     );
     let chosen = tune
