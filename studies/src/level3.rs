@@ -1153,18 +1153,50 @@ pub fn write(
             cells[4]
         );
     }
-    // Failure cases above intact are flagged, not asserted away.
+    // Failure cases above intact are flagged, not asserted away: with the
+    // largest excursions of both at the number the failure case holds and
+    // intact does not, so a reader sees how near the limit both are.
     if let Some(c0) = intact {
+        let largest = |c: usize, k: usize, n: u32| -> String {
+            match r.evaluations.get(&(c, k, n)) {
+                Some(e) if e.no_equilibrium => "no equilibrium".into(),
+                Some(e) => e
+                    .runs
+                    .iter()
+                    .map(|x| {
+                        if x.largest_position.is_finite() {
+                            format!("{:.2} m ({})", x.largest_position, x.verdict)
+                        } else {
+                            x.verdict.clone()
+                        }
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                None => "not run".into(),
+            }
+        };
         for (c, u) in o.cases.iter().enumerate().filter(|(_, u)| u.is_some()) {
             for (k, d) in dirs.iter().enumerate() {
                 let (a, b) = (r.searches[c0][k].number(), r.searches[c][k].number());
-                if b > a {
-                    flags.push(format!(
-                        "{} lost at {d:.0}° holds {} against {} intact: the run-to-run spread of the realisations' maxima near the limit (see the P(exceed) column) is larger than the unit's share",
-                        case_name(u),
-                        b.unwrap_or(0),
-                        a.unwrap_or(0)
-                    ));
+                if let (Some(a), Some(b)) = (a, b) {
+                    if b > a {
+                        flags.push(format!(
+                            "{} lost at {d:.0}° holds {b} against {a} intact. At number {}, per seed: intact {}; {} lost {} (limit {} m). Level 2: {} with the unit lost, {} intact{}",
+                            case_name(u),
+                            a + 1,
+                            largest(c0, k, a + 1),
+                            case_name(u),
+                            largest(c, k, a + 1),
+                            l.max_position,
+                            at(l2, *d, u),
+                            at(l2, *d, &None),
+                            if at(l2, *d, u) <= at(l2, *d, &None) {
+                                ": the balance does not hold more with the unit lost, so the difference is in the realisations' maxima near the limit"
+                            } else {
+                                ""
+                            }
+                        ));
+                    }
                 }
             }
         }

@@ -1898,12 +1898,11 @@ fn numerical_convergence(
                     "{label}: {:+.3} and {:+.3} m on the two halves ({})",
                     repeat[0].0,
                     repeat[1].0,
-                    if beyond(repeat[0]) && beyond(repeat[1]) && same_sign {
-                        "repeats beyond twice the standard error: an effect of the variant"
-                    } else if beyond(repeat[0]) || beyond(repeat[1]) {
-                        "beyond twice the standard error on one half only: the sampling of the sea, not the variant"
-                    } else {
-                        "within the sampling"
+                    match (beyond(repeat[0]) as u8 + beyond(repeat[1]) as u8, same_sign) {
+                        (2, true) => "repeats beyond twice the standard error: an effect of the variant",
+                        (1, true) => "the same sign on both halves, beyond twice the standard error on one: a small effect of the variant is not excluded",
+                        (_, false) if beyond(repeat[0]) || beyond(repeat[1]) => "beyond twice the standard error on one half, the other way on the other: the sampling of the sea, not the variant",
+                        _ => "within the sampling",
                     }
                 ));
             }
