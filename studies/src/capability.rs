@@ -105,6 +105,32 @@ pub struct Hull {
     pub aw_laft: f64,
 }
 
+/// The `[level3]` table of the standard's data file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Level3Data {
+    /// Largest radial excursion, m.
+    pub max_position: f64,
+    /// Largest heading deviation, deg.
+    pub max_heading: f64,
+    /// Length of a realisation after the start-up time, h.
+    pub hours: f64,
+    /// Realisations per evaluation.
+    pub seeds: u64,
+    /// Start-up time excluded from the statistics, s.
+    pub discard: f64,
+    /// The gust spectrum.
+    pub gust_spectrum: String,
+    /// Lost bound, m.
+    pub lost: f64,
+    /// Water depth of the runs, m.
+    pub water_depth: f64,
+    /// Whether the values were checked against the standard's text.
+    pub verified: bool,
+    /// Where they come from.
+    pub source: String,
+}
+
 /// The standard's values (`data/dnv-st-0111.toml`).
 #[derive(Clone, Debug, Deserialize)]
 pub struct Standard {
@@ -124,7 +150,7 @@ pub struct Standard {
     /// The vessel's Level 1 inputs.
     pub pelican: Hull,
     /// Level 3's limits, lengths and their status.
-    pub level3: crate::level3::Level3Data,
+    pub level3: Level3Data,
 }
 
 /// The data file, compiled in (its one copy is `studies/data/dnv-st-0111.toml`).

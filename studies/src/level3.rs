@@ -23,35 +23,10 @@
 
 use crate::capability::{Environment, Plot, Standard};
 use dp_master::scenario::ValueSpec;
-use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The `[level3]` table of the standard's data file.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Level3Data {
-    /// Largest radial excursion, m.
-    pub max_position: f64,
-    /// Largest heading deviation, deg.
-    pub max_heading: f64,
-    /// Length of a realisation after the start-up time, h.
-    pub hours: f64,
-    /// Realisations per evaluation.
-    pub seeds: u64,
-    /// Start-up time excluded from the statistics, s.
-    pub discard: f64,
-    /// The gust spectrum.
-    pub gust_spectrum: String,
-    /// Lost bound, m.
-    pub lost: f64,
-    /// Water depth of the runs, m.
-    pub water_depth: f64,
-    /// Whether the values were checked against the standard's text.
-    pub verified: bool,
-    /// Where they come from.
-    pub source: String,
-}
+pub use crate::capability::Level3Data;
 
 /// The search of one (case, direction): the numbers evaluated so far.
 #[derive(Clone, Debug, PartialEq)]
@@ -280,6 +255,41 @@ pub struct Run {
     pub blocks: Vec<f64>,
     /// Folder, relative to the study's output.
     pub folder: String,
+}
+
+impl Run {
+    /// A realisation's figures from its summary and folder (`out`: the
+    /// study's folder, which the recorded path is relative to).
+    fn of(
+        sm: &dp_master::run::Summary,
+        seed: u64,
+        folder: &Path,
+        out: &Path,
+        discard: f64,
+    ) -> Result<Run, String> {
+        let h = |key: &str| sm.headline.get(key).copied().unwrap_or(f64::NAN);
+        Ok(Run {
+            seed,
+            verdict: sm
+                .verdict
+                .as_ref()
+                .map_or("no verdict".to_string(), |v| v.result.clone()),
+            largest_position: h("largest radial error [m]"),
+            largest_heading: h("largest heading error [deg]"),
+            saturation: [
+                h("share of time propellers saturated"),
+                h("share of time bow group saturated"),
+                h("share of time stern group saturated"),
+            ],
+            power: h("mean power [kW]"),
+            blocks: blocks(folder, discard)?,
+            folder: folder
+                .strip_prefix(out)
+                .unwrap_or(folder)
+                .display()
+                .to_string(),
+        })
+    }
 }
 
 /// The weather of a number from `dir_deg` off the bow (ship heading north,
@@ -752,35 +762,12 @@ pub fn run(o: &Options, st: &Standard, start: &[Vec<u32>]) -> Result<Level3, Str
                 let idx = a * limits.seeds as usize + s;
                 let sm = &summaries[idx];
                 let folder = dir.join("cases").join(format!("case-{idx:04}"));
-                let h = |key: &str| sm.headline.get(key).copied().unwrap_or(f64::NAN);
-                let verdict = sm
-                    .verdict
-                    .as_ref()
-                    .map_or("no verdict".to_string(), |v| v.result.clone());
                 runs += 1;
-                hours += (sm.last_time - 0.0) / 3600.0;
-                if sm.ended.is_some() {
-                    early += 1;
-                }
-                e.held &= verdict == "pass";
-                e.runs.push(Run {
-                    seed: s as u64 + 1,
-                    verdict,
-                    largest_position: h("largest radial error [m]"),
-                    largest_heading: h("largest heading error [deg]"),
-                    saturation: [
-                        h("share of time propellers saturated"),
-                        h("share of time bow group saturated"),
-                        h("share of time stern group saturated"),
-                    ],
-                    power: h("mean power [kW]"),
-                    blocks: blocks(&folder, limits.data.discard)?,
-                    folder: folder
-                        .strip_prefix(&o.out)
-                        .unwrap_or(&folder)
-                        .display()
-                        .to_string(),
-                });
+                hours += sm.last_time / 3600.0;
+                early += usize::from(sm.ended.is_some());
+                let run = Run::of(sm, s as u64 + 1, &folder, &o.out, limits.data.discard)?;
+                e.held &= run.verdict == "pass";
+                e.runs.push(run);
             }
             searches[*c][*k].record(*n, e.held);
             evaluations.insert((*c, *k, *n), e);
@@ -848,35 +835,23 @@ pub fn case_name(c: &Option<String>) -> String {
     c.clone().unwrap_or_else(|| "intact".into())
 }
 
-/// Write the study's outputs into `o.out`: `level3.csv` (per direction),
-/// `level3.md` (the summary numbers of the three levels, the limits and
-/// their status, the per-direction table, the flags), the polars of Levels
-/// 1–3 intact and worst single failure, and footprints at the limiting
-/// number for up to four directions (every 90°, intact). Returns the
-/// Markdown.
-pub fn write(
-    o: &Options,
-    st: &Standard,
-    l1: &Plot,
-    l2: &Plot,
-    r: &Level3,
-    wall: f64,
-) -> Result<String, String> {
-    use std::fmt::Write as _;
-    let l = &r.limits;
+/// A level's number at direction `d` for `case` (None: intact), 0 where
+/// the plot has no such direction.
+fn level_at(p: &Plot, d: f64, case: &Option<String>) -> u32 {
+    let k = p.dirs.iter().position(|x| (x - d).abs() < 1e-9);
+    match (k, case) {
+        (None, _) => 0,
+        (Some(k), None) => p.intact[k],
+        (Some(k), Some(u)) => p.failures.iter().find(|f| &f.0 == u).map_or(0, |f| f.1[k]),
+    }
+}
+
+/// A Level 1 or 2 plot at the study's directions and cases.
+fn at_study(p: &Plot, o: &Options) -> Plot {
     let dirs = &o.directions;
-    // Level 1 and 2 at the study's directions.
-    let at = |p: &Plot, d: f64, case: &Option<String>| -> u32 {
-        let k = p.dirs.iter().position(|x| (x - d).abs() < 1e-9);
-        match (k, case) {
-            (None, _) => 0,
-            (Some(k), None) => p.intact[k],
-            (Some(k), Some(u)) => p.failures.iter().find(|f| &f.0 == u).map_or(0, |f| f.1[k]),
-        }
-    };
-    let sub = |p: &Plot| Plot {
+    Plot {
         dirs: dirs.clone(),
-        intact: dirs.iter().map(|d| at(p, *d, &None)).collect(),
+        intact: dirs.iter().map(|d| level_at(p, *d, &None)).collect(),
         failures: o
             .cases
             .iter()
@@ -884,13 +859,18 @@ pub fn write(
             .map(|u| {
                 (
                     u.clone(),
-                    dirs.iter().map(|d| at(p, *d, &Some(u.clone()))).collect(),
+                    dirs.iter()
+                        .map(|d| level_at(p, *d, &Some(u.clone())))
+                        .collect(),
                 )
             })
             .collect(),
-    };
-    let (s1, s2) = (sub(l1), sub(l2));
-    // The polars.
+    }
+}
+
+/// The polars of Levels 1–3, intact and worst single failure.
+fn polars(o: &Options, s1: &Plot, s2: &Plot, r: &Level3) -> Result<(), String> {
+    let dirs = &o.directions;
     let worst = |p: &Plot| -> Vec<u32> { p.worst().iter().map(|w| w.0).collect() };
     let trace = |label: &str, v: &[u32]| dp_plot::Trace {
         label: label.into(),
@@ -924,46 +904,18 @@ pub fn write(
         polar(
             "level3-worst-failure.svg",
             "DP capability, worst single failure: Levels 1, 2 and 3",
-            [worst(&s1), worst(&s2), worst(&r.plot)],
+            [worst(s1), worst(s2), worst(&r.plot)],
         )?;
     }
-    // The table per direction.
-    let mut head: Vec<String> = vec!["from_deg".into()];
-    for c in &o.cases {
-        head.push(format!("l3_{}", case_name(c)));
-    }
-    for h in [
-        "l3_worst",
-        "l3_worst_case",
-        "l1_intact",
-        "l2_intact",
-        "limiting_seed",
-        "largest_position_m",
-        "largest_heading_deg",
-        "sat_props",
-        "sat_bow",
-        "sat_stern",
-        "mean_power_kw",
-        "p50_m",
-        "p90_m",
-        "p_exceed",
-        "p_exceed_lo",
-        "p_exceed_hi",
-        "non_monotone",
-        "folder",
-    ] {
-        head.push(h.into());
-    }
-    let mut csv = dp_master::table::Table::new(head);
-    let intact = o.cases.iter().position(|c| c.is_none());
-    let w3 = r.plot.worst();
-    let num = |x: f64| {
-        if x.is_finite() {
-            format!("{x}")
-        } else {
-            String::new()
-        }
-    };
+    Ok(())
+}
+
+/// The Markdown's head: what the study is, the limits and their status,
+/// the summary numbers of the three levels, the polars.
+fn head_md(o: &Options, st: &Standard, s1: &Plot, s2: &Plot, r: &Level3) -> String {
+    use std::fmt::Write as _;
+    let l = &r.limits;
+    let dirs = &o.directions;
     let mut md = String::new();
     let _ = writeln!(md, "# DP capability Level 3 (DNV-ST-0111, time domain)\n");
     let status = |over: bool| l.status(over);
@@ -1017,7 +969,7 @@ pub fn write(
                 .to_string())
     );
     let nums = |p: &Plot| p.numbers();
-    let (n1, n2, n3) = (nums(&s1), nums(&s2), nums(&r.plot));
+    let (n1, n2, n3) = (nums(s1), nums(s2), nums(&r.plot));
     let _ = writeln!(md, "\n| | A (±30° of the bow, intact) | B (all directions, intact) | C (±30°, worst single failure) | D (all, worst single failure) |\n|---|---|---|---|---|");
     for (name, n) in [
         ("DP capability-L1", n1),
@@ -1038,8 +990,110 @@ pub fn write(
     if !r.plot.failures.is_empty() {
         let _ = writeln!(md, "![worst single failure](level3-worst-failure.svg)");
     }
+    md
+}
+
+/// The intact case at its number at one direction, for the table: the
+/// CSV figures (limiting seed, largest excursions, saturation, power,
+/// P50, P90, P(exceed)), the interval, the first run's folder, the
+/// Markdown cells (largest R and ψ, P50/P90, P(exceed), runs).
+struct IntactAt {
+    fig: Vec<String>,
+    interval: (String, String),
+    folder: String,
+    cells: [String; 5],
+    non_mono: bool,
+}
+
+fn intact_at(r: &Level3, intact: Option<usize>, k: usize) -> IntactAt {
+    let l = &r.limits;
+    let num = |x: f64| {
+        if x.is_finite() {
+            format!("{x}")
+        } else {
+            String::new()
+        }
+    };
+    let mut out = IntactAt {
+        fig: vec![String::new(); 10],
+        interval: (String::new(), String::new()),
+        folder: String::new(),
+        cells: std::array::from_fn(|_| "—".to_string()),
+        non_mono: false,
+    };
+    let Some(c) = intact else {
+        return out;
+    };
+    let s = &r.searches[c][k];
+    out.non_mono = s.non_monotone();
+    let n = s.number().unwrap_or(0);
+    out.fig[0] = r
+        .evaluations
+        .get(&(c, k, n + 1))
+        .and_then(|e| e.runs.iter().find(|x| x.verdict != "pass"))
+        .map(|x| x.seed.to_string())
+        .unwrap_or_default();
+    let Some(e) = r.evaluations.get(&(c, k, n)) else {
+        if n == 0 {
+            out.cells[4] = "none held".into();
+        }
+        return out;
+    };
+    let maxf = |f: &dyn Fn(&Run) -> f64| e.runs.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+    let meanf =
+        |f: &dyn Fn(&Run) -> f64| e.runs.iter().map(f).sum::<f64>() / e.runs.len().max(1) as f64;
+    let lp = maxf(&|x| x.largest_position);
+    let lh = maxf(&|x| x.largest_heading);
+    out.fig[1] = num(lp);
+    out.fig[2] = num(lh);
+    out.fig[3] = num(meanf(&|x| x.saturation[0]));
+    out.fig[4] = num(meanf(&|x| x.saturation[1]));
+    out.fig[5] = num(meanf(&|x| x.saturation[2]));
+    out.fig[6] = num(meanf(&|x| x.power));
+    out.cells[0] = format!("{lp:.2}");
+    out.cells[1] = format!("{lh:.2}");
+    if let Some((p50, p90, pe, (lo, hi))) = extremes(e, l.max_position, l.hours) {
+        out.fig[7] = num(p50);
+        out.fig[8] = num(p90);
+        out.fig[9] = num(pe);
+        out.interval = (num(lo), num(hi));
+        out.cells[2] = format!("{p50:.2} / {p90:.2}");
+        out.cells[3] = format!(
+            "{:.0} % ({:.0}–{:.0} %)",
+            100.0 * pe,
+            100.0 * lo,
+            100.0 * hi
+        );
+    }
+    out.folder = e.runs.first().map(|x| x.folder.clone()).unwrap_or_default();
+    out.cells[4] = e
+        .runs
+        .iter()
+        .map(|x| format!("[{}]({}/summary.json)", x.seed, x.folder))
+        .collect::<Vec<_>>()
+        .join(" ");
+    out
+}
+
+/// The per-direction table (Markdown rows into `md`, CSV into `csv`):
+/// each case's number, the Level 1 and 2 numbers, and the intact case at
+/// its number (largest excursions, saturation, power, extremes, the
+/// limiting seed, its runs). Returns the non-monotone flags.
+fn direction_table(
+    o: &Options,
+    l1: &Plot,
+    l2: &Plot,
+    r: &Level3,
+    md: &mut String,
+    csv: &mut dp_master::table::Table,
+) -> Vec<String> {
+    use std::fmt::Write as _;
+    let dirs = &o.directions;
+    let at = level_at;
+    let intact = o.cases.iter().position(|c| c.is_none());
+    let w3 = r.plot.worst();
     let _ = writeln!(
-        md,
+        *md,
         "\nPer direction (intact at its number: the largest excursion and heading deviation over the seeds, saturation and power their means; P50/P90 of the 3-hour maximum from a Gumbel fit of the 20-minute block maxima over the seeds; P(exceed): the probability that a realisation exceeds the position limit, with its 95 % interval; the limiting seed is the first not held at the next number):\n"
     );
     let mut hdr = "| from [°] |".to_string();
@@ -1073,68 +1127,13 @@ pub fn write(
         row.push(at(l1, *d, &None).to_string());
         row.push(at(l2, *d, &None).to_string());
         // The intact case at its number, and the seed that limits it.
-        let (mut fig, mut folder) = (vec![String::new(); 10], String::new());
-        let mut interval = (String::new(), String::new());
-        let mut cells = [
-            "—".to_string(),
-            "—".into(),
-            "—".into(),
-            "—".into(),
-            "—".into(),
-        ];
-        let mut non_mono = false;
-        if let Some(c) = intact {
-            let s = &r.searches[c][k];
-            non_mono = s.non_monotone();
-            let n = s.number().unwrap_or(0);
-            let limiting = r
-                .evaluations
-                .get(&(c, k, n + 1))
-                .and_then(|e| e.runs.iter().find(|x| x.verdict != "pass"))
-                .map(|x| x.seed.to_string())
-                .unwrap_or_default();
-            fig[0] = limiting;
-            if let Some(e) = r.evaluations.get(&(c, k, n)) {
-                let maxf = |f: &dyn Fn(&Run) -> f64| {
-                    e.runs.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
-                };
-                let meanf = |f: &dyn Fn(&Run) -> f64| {
-                    e.runs.iter().map(f).sum::<f64>() / e.runs.len().max(1) as f64
-                };
-                let lp = maxf(&|x| x.largest_position);
-                let lh = maxf(&|x| x.largest_heading);
-                fig[1] = num(lp);
-                fig[2] = num(lh);
-                fig[3] = num(meanf(&|x| x.saturation[0]));
-                fig[4] = num(meanf(&|x| x.saturation[1]));
-                fig[5] = num(meanf(&|x| x.saturation[2]));
-                fig[6] = num(meanf(&|x| x.power));
-                cells[0] = format!("{lp:.2}");
-                cells[1] = format!("{lh:.2}");
-                if let Some((p50, p90, pe, (lo, hi))) = extremes(e, l.max_position, l.hours) {
-                    fig[7] = num(p50);
-                    fig[8] = num(p90);
-                    fig[9] = num(pe);
-                    interval = (num(lo), num(hi));
-                    cells[2] = format!("{p50:.2} / {p90:.2}");
-                    cells[3] = format!(
-                        "{:.0} % ({:.0}–{:.0} %)",
-                        100.0 * pe,
-                        100.0 * lo,
-                        100.0 * hi
-                    );
-                }
-                folder = e.runs.first().map(|x| x.folder.clone()).unwrap_or_default();
-                cells[4] = e
-                    .runs
-                    .iter()
-                    .map(|x| format!("[{}]({}/summary.json)", x.seed, x.folder))
-                    .collect::<Vec<_>>()
-                    .join(" ");
-            } else if n == 0 {
-                cells[4] = "none held".into();
-            }
-        }
+        let IntactAt {
+            fig,
+            interval,
+            folder,
+            cells,
+            non_mono,
+        } = intact_at(r, intact, k);
         row.extend(fig.iter().cloned());
         row.push(interval.0);
         row.push(interval.1);
@@ -1153,9 +1152,18 @@ pub fn write(
             cells[4]
         );
     }
-    // Failure cases above intact are flagged, not asserted away: with the
-    // largest excursions of both at the number the failure case holds and
-    // intact does not, so a reader sees how near the limit both are.
+    flags
+}
+
+/// A failure case holding more than intact is flagged, not asserted away:
+/// with the largest excursions of both at the number the failure case
+/// holds and intact does not, so a reader sees how near the limit both are.
+fn failure_flags(o: &Options, l2: &Plot, r: &Level3) -> Vec<String> {
+    let l = &r.limits;
+    let dirs = &o.directions;
+    let at = level_at;
+    let intact = o.cases.iter().position(|c| c.is_none());
+    let mut flags = Vec::new();
     if let Some(c0) = intact {
         let largest = |c: usize, k: usize, n: u32| -> String {
             match r.evaluations.get(&(c, k, n)) {
@@ -1201,6 +1209,55 @@ pub fn write(
             }
         }
     }
+    flags
+}
+
+/// Write the study's outputs into `o.out`: `level3.csv` (per direction),
+/// `level3.md` (the summary numbers of the three levels, the limits and
+/// their status, the per-direction table, the flags), the polars of Levels
+/// 1–3 intact and worst single failure. Returns the Markdown.
+pub fn write(
+    o: &Options,
+    st: &Standard,
+    l1: &Plot,
+    l2: &Plot,
+    r: &Level3,
+    wall: f64,
+) -> Result<String, String> {
+    use std::fmt::Write as _;
+    let (s1, s2) = (at_study(l1, o), at_study(l2, o));
+    polars(o, &s1, &s2, r)?;
+    // The table per direction.
+    let mut head: Vec<String> = vec!["from_deg".into()];
+    for c in &o.cases {
+        head.push(format!("l3_{}", case_name(c)));
+    }
+    for h in [
+        "l3_worst",
+        "l3_worst_case",
+        "l1_intact",
+        "l2_intact",
+        "limiting_seed",
+        "largest_position_m",
+        "largest_heading_deg",
+        "sat_props",
+        "sat_bow",
+        "sat_stern",
+        "mean_power_kw",
+        "p50_m",
+        "p90_m",
+        "p_exceed",
+        "p_exceed_lo",
+        "p_exceed_hi",
+        "non_monotone",
+        "folder",
+    ] {
+        head.push(h.into());
+    }
+    let mut csv = dp_master::table::Table::new(head);
+    let mut md = head_md(o, st, &s1, &s2, r);
+    let mut flags = direction_table(o, l1, l2, r, &mut md, &mut csv);
+    flags.extend(failure_flags(o, l2, r));
     let _ = writeln!(
         md,
         "\nFlags (non-monotone results `(!)`, failure cases above intact): {}\n",

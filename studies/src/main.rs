@@ -92,60 +92,9 @@ enum Cmd {
     },
     /// DP capability as DNV-ST-0111 defines it: Level 1 (the standard's
     /// formulas) and Level 2 (the plant's loads and thrust losses), intact
-    /// and with each unit lost; polar plots and the capability numbers.
-    Capability {
-        #[arg(default_value = "scenarios/storm.toml", value_parser = scenario_path)]
-        scenario: PathBuf,
-        /// Output folder.
-        #[arg(long, default_value = "out/capability")]
-        out: PathBuf,
-        /// 3: the time-domain Level 3 as well (into OUT/level3/; its base
-        /// scenario is --base); 1 or 2 (the default): Levels 1 and 2 only.
-        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=3))]
-        level: u8,
-        /// Level 3: the base scenario (vessel heading north, the weather set per run).
-        #[arg(long, default_value = "scenarios/level3.toml", value_parser = scenario_path)]
-        base: PathBuf,
-        /// Level 3: the controller FMU (default: the base scenario's, the paper's controller).
-        #[arg(long)]
-        controller: Option<PathBuf>,
-        /// Level 3: directions the weather comes from, deg off the bow (comma-separated; default every 10°).
-        #[arg(long, value_delimiter = ',')]
-        directions: Vec<f64>,
-        /// Level 3: the cases (comma-separated: intact and unit names; default intact and each unit).
-        #[arg(long, value_delimiter = ',')]
-        cases: Vec<String>,
-        /// Level 3: realisations per case (default: the standard's data file, 3).
-        #[arg(long)]
-        seeds: Option<u64>,
-        /// Level 3: length of each realisation after its start-up, h (default 3).
-        #[arg(long)]
-        hours: Option<f64>,
-        /// Level 3: position limit, m (default: the data file's 5 m, unverified).
-        #[arg(long)]
-        max_position: Option<f64>,
-        /// Level 3: heading limit, deg (default: the data file's 3°, unverified).
-        #[arg(long)]
-        max_heading: Option<f64>,
-        /// Parallel runs (default: all cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Level 3: write each round's campaign and stop (exit code 3) until
-        /// its runs are done elsewhere (a Slurm job array), then run again.
-        #[arg(long)]
-        plan_only: bool,
-        /// Level 3-site instead: this scenario's own weather, depth and
-        /// criterion, the wind turned to each direction, the limiting wind
-        /// speed per direction by bisection (into OUT/level3-site/).
-        #[arg(long, value_parser = scenario_path)]
-        site: Option<PathBuf>,
-        /// Level 3-site: the bisection's resolution and top, m/s.
-        #[arg(long, default_value_t = 0.1)]
-        site_resolution: f64,
-        /// See --site-resolution.
-        #[arg(long, default_value_t = 50.0)]
-        site_top: f64,
-    },
+    /// and with each unit lost; with --level 3 also Level 3 (time-domain
+    /// runs), or Level 3-site with --site; polar plots and the numbers.
+    Capability(CapabilityArgs),
     /// Wave-frequency motions (paper 4.3, figures 28-30): significant
     /// double amplitudes of surge, sway and yaw against wave direction in
     /// two long-crested seas, from the RAOs and the spectrum.
@@ -190,6 +139,62 @@ enum Cmd {
 /// A scenario path as given, or, when it is not there and is relative,
 /// the same path in the repository this binary was built from (so that
 /// the defaults work from any folder); an error says where it looked.
+/// The options of `capability`.
+#[derive(clap::Args)]
+struct CapabilityArgs {
+    #[arg(default_value = "scenarios/storm.toml", value_parser = scenario_path)]
+    scenario: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "out/capability")]
+    out: PathBuf,
+    /// 3: the time-domain Level 3 as well (into OUT/level3/; its base
+    /// scenario is --base); 1 or 2 (the default): Levels 1 and 2 only.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=3))]
+    level: u8,
+    /// Level 3: the base scenario (vessel heading north, the weather set per run).
+    #[arg(long, default_value = "scenarios/level3.toml", value_parser = scenario_path)]
+    base: PathBuf,
+    /// Level 3: the controller FMU (default: the base scenario's, the paper's controller).
+    #[arg(long)]
+    controller: Option<PathBuf>,
+    /// Level 3: directions the weather comes from, deg off the bow (comma-separated; default every 10°).
+    #[arg(long, value_delimiter = ',')]
+    directions: Vec<f64>,
+    /// Level 3: the cases (comma-separated: intact and unit names; default intact and each unit).
+    #[arg(long, value_delimiter = ',')]
+    cases: Vec<String>,
+    /// Level 3: realisations per case (default: the standard's data file, 3).
+    #[arg(long)]
+    seeds: Option<u64>,
+    /// Level 3: length of each realisation after its start-up, h (default 3).
+    #[arg(long)]
+    hours: Option<f64>,
+    /// Level 3: position limit, m (default: the data file's 5 m, unverified).
+    #[arg(long)]
+    max_position: Option<f64>,
+    /// Level 3: heading limit, deg (default: the data file's 3°, unverified).
+    #[arg(long)]
+    max_heading: Option<f64>,
+    /// Parallel runs (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Level 3: write each round's campaign and stop (exit code 3) until
+    /// its runs are done elsewhere (a Slurm job array), then run again.
+    #[arg(long)]
+    plan_only: bool,
+    /// Level 3-site instead: this scenario's own weather, depth and
+    /// criterion, the wind turned to each direction, the limiting wind
+    /// speed per direction by bisection (into OUT/level3-site/).
+    #[arg(long, value_parser = scenario_path)]
+    site: Option<PathBuf>,
+    /// Level 3-site: the bisection's resolution and top, m/s.
+    #[arg(long, default_value_t = 0.1)]
+    site_resolution: f64,
+    /// See --site-resolution.
+    #[arg(long, default_value_t = 50.0)]
+    site_top: f64,
+}
+
 fn scenario_path(s: &str) -> Result<PathBuf, String> {
     let p = PathBuf::from(s);
     if p.exists() || p.is_absolute() {
@@ -216,6 +221,92 @@ fn main() {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
+}
+
+/// `capability`: Levels 1 and 2, and with `--level 3` Level 3 (or
+/// Level 3-site with `--site`).
+fn capability_cmd(a: CapabilityArgs) -> Result<()> {
+    let CapabilityArgs {
+        scenario,
+        out,
+        level,
+        base,
+        controller,
+        directions,
+        cases,
+        seeds,
+        hours,
+        max_position,
+        max_heading,
+        jobs,
+        plan_only,
+        site,
+        site_resolution,
+        site_top,
+    } = a;
+    let m = dp_studies::models::from_scenario(&scenario, &[], "plant", "controller")
+        .map_err(anyhow::Error::msg)?;
+    let md = dp_studies::capability::study(&m, &out).map_err(anyhow::Error::msg)?;
+    print!("{md}");
+    println!("wrote {}", out.join("capability.md").display());
+    if level == 3 {
+        let units = m.plant.vessel.unit_names();
+        let cases = if cases.is_empty() {
+            std::iter::once(None)
+                .chain(units.into_iter().map(Some))
+                .collect()
+        } else {
+            cases
+                .into_iter()
+                .map(|c| if c == "intact" { None } else { Some(c) })
+                .collect()
+        };
+        let site_study = site.is_some();
+        let o = dp_studies::level3::Options {
+            scenario: site.unwrap_or(base),
+            controller,
+            out: out.join(if site_study { "level3-site" } else { "level3" }),
+            directions: if directions.is_empty() {
+                (0..36).map(|k| 10.0 * k as f64).collect()
+            } else {
+                directions
+            },
+            cases,
+            seeds,
+            hours,
+            max_position,
+            max_heading,
+            jobs: jobs.unwrap_or_else(|| {
+                std::thread::available_parallelism()
+                    .map(|n| n.get())
+                    .unwrap_or(1)
+            }),
+            progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+            master: dp_studies::level3::master_exe().map_err(anyhow::Error::msg)?,
+            plan_only,
+        };
+        if site_study {
+            if !(site_resolution > 0.0 && site_top > site_resolution) {
+                anyhow::bail!("--site-resolution {site_resolution} and --site-top {site_top}: expected 0 < resolution < top");
+            }
+            let (md, _) = dp_studies::level3_site::study(&o, site_top, site_resolution)
+                .map_err(anyhow::Error::msg)?;
+            print!("{md}");
+            println!("wrote {}", o.out.join("site.md").display());
+            return Ok(());
+        }
+        let (md, _) = match dp_studies::level3::study(&o) {
+            Ok(x) => x,
+            Err(e) if e.starts_with(dp_studies::level3::PENDING) => {
+                eprintln!("{e}");
+                std::process::exit(3);
+            }
+            Err(e) => return Err(anyhow::Error::msg(e)),
+        };
+        print!("{md}");
+        println!("wrote {}", o.out.join("level3.md").display());
+    }
+    Ok(())
 }
 
 fn real_main() -> Result<()> {
@@ -282,87 +373,7 @@ fn real_main() -> Result<()> {
             print!("{md}");
             println!("wrote {}", out.join("equilibrium.md").display());
         }
-        Cmd::Capability {
-            scenario,
-            out,
-            level,
-            base,
-            controller,
-            directions,
-            cases,
-            seeds,
-            hours,
-            max_position,
-            max_heading,
-            jobs,
-            plan_only,
-            site,
-            site_resolution,
-            site_top,
-        } => {
-            let m = dp_studies::models::from_scenario(&scenario, &[], "plant", "controller")
-                .map_err(anyhow::Error::msg)?;
-            let md = dp_studies::capability::study(&m, &out).map_err(anyhow::Error::msg)?;
-            print!("{md}");
-            println!("wrote {}", out.join("capability.md").display());
-            if level == 3 {
-                let units = m.plant.vessel.unit_names();
-                let cases = if cases.is_empty() {
-                    std::iter::once(None)
-                        .chain(units.into_iter().map(Some))
-                        .collect()
-                } else {
-                    cases
-                        .into_iter()
-                        .map(|c| if c == "intact" { None } else { Some(c) })
-                        .collect()
-                };
-                let site_study = site.is_some();
-                let o = dp_studies::level3::Options {
-                    scenario: site.unwrap_or(base),
-                    controller,
-                    out: out.join(if site_study { "level3-site" } else { "level3" }),
-                    directions: if directions.is_empty() {
-                        (0..36).map(|k| 10.0 * k as f64).collect()
-                    } else {
-                        directions
-                    },
-                    cases,
-                    seeds,
-                    hours,
-                    max_position,
-                    max_heading,
-                    jobs: jobs.unwrap_or_else(|| {
-                        std::thread::available_parallelism()
-                            .map(|n| n.get())
-                            .unwrap_or(1)
-                    }),
-                    progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
-                    master: dp_studies::level3::master_exe().map_err(anyhow::Error::msg)?,
-                    plan_only,
-                };
-                if site_study {
-                    if !(site_resolution > 0.0 && site_top > site_resolution) {
-                        anyhow::bail!("--site-resolution {site_resolution} and --site-top {site_top}: expected 0 < resolution < top");
-                    }
-                    let (md, _) = dp_studies::level3_site::study(&o, site_top, site_resolution)
-                        .map_err(anyhow::Error::msg)?;
-                    print!("{md}");
-                    println!("wrote {}", o.out.join("site.md").display());
-                    return Ok(());
-                }
-                let (md, _) = match dp_studies::level3::study(&o) {
-                    Ok(x) => x,
-                    Err(e) if e.starts_with(dp_studies::level3::PENDING) => {
-                        eprintln!("{e}");
-                        std::process::exit(3);
-                    }
-                    Err(e) => return Err(anyhow::Error::msg(e)),
-                };
-                print!("{md}");
-                println!("wrote {}", o.out.join("level3.md").display());
-            }
-        }
+        Cmd::Capability(a) => capability_cmd(a)?,
         Cmd::WaveMotions { scenario, out } => {
             let m = dp_studies::models::from_scenario(&scenario, &[], "plant", "controller")
                 .map_err(anyhow::Error::msg)?;

@@ -481,6 +481,55 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             });
         }
     }
+    let sensitivity = sensitivity_cases(o, &base, &fmus, &mut cases)?;
+    let candidates = if o.tuning_seeds > 0 {
+        crate::tuning::candidates(&o.scenario, crate::tuning::Required::default())?
+    } else {
+        vec![]
+    };
+    for (k, c) in candidates.iter().enumerate().filter(|(_, c)| c.phase_only) {
+        for seed in 1..=o.tuning_seeds.min(o.seeds) {
+            cases.push(Case {
+                set: c.set.clone(),
+                ..Case::new(format!("tune{k:02}-seed{seed:02}"), &o.scenario, seed)
+            });
+        }
+    }
+    let mut done = run_cases(&cases, o)?;
+    let (chosen, fast) = tuning_confirmation(o, &candidates, &mut done)?;
+    done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
+    write_report(
+        o,
+        &Findings {
+            depth0,
+            done: &done,
+            wall: t0.elapsed().as_secs_f64(),
+            guids: &guids,
+            equilibria: &equilibria,
+            designs: &designs,
+            sensitivity: &sensitivity,
+            tuning: (&candidates, chosen, fast),
+            models: &models,
+            loops: &loops,
+        },
+    )
+}
+
+/// The sensitivity study's variants (none without `sensitivity_seeds`)
+/// and their cases, added to `cases`.
+#[allow(clippy::type_complexity)]
+fn sensitivity_cases(
+    o: &ReportOptions,
+    base: &Scenario,
+    fmus: &[std::sync::Arc<fmi2_import::Fmu>],
+    cases: &mut Vec<Case>,
+) -> Result<
+    (
+        Vec<crate::sensitivity::Estimate>,
+        Vec<crate::sensitivity::Variant>,
+    ),
+    String,
+> {
     let sensitivity = if o.sensitivity_seeds > 0 {
         let pi = base
             .system
@@ -522,24 +571,20 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             });
         }
     }
-    let candidates = if o.tuning_seeds > 0 {
-        crate::tuning::candidates(&o.scenario, crate::tuning::Required::default())?
-    } else {
-        vec![]
-    };
-    for (k, c) in candidates.iter().enumerate().filter(|(_, c)| c.phase_only) {
-        for seed in 1..=o.tuning_seeds.min(o.seeds) {
-            cases.push(Case {
-                set: c.set.clone(),
-                ..Case::new(format!("tune{k:02}-seed{seed:02}"), &o.scenario, seed)
-            });
-        }
-    }
-    let mut done = run_cases(&cases, o)?;
-    // The tuning's confirmation on seeds not used to choose it: the chosen
-    // candidate, the previous default and the FMU's defaults (situation A's runs).
-    let chosen = choose_tuning(&candidates, &done, |c| c.feasible);
-    let fast = choose_tuning(&candidates, &done, |c| c.phase_only).filter(|k| Some(*k) != chosen);
+    Ok(sensitivity)
+}
+
+/// The tuning's confirmation on seeds not used to choose it: the chosen
+/// candidate, the data set's default and the best on the phase margins
+/// alone, run on seeds N+1..2N (added to `done`). Returns the chosen and
+/// the phase-margin-only candidates.
+fn tuning_confirmation(
+    o: &ReportOptions,
+    candidates: &[crate::tuning::Candidate],
+    done: &mut Vec<Done>,
+) -> Result<(Option<usize>, Option<usize>), String> {
+    let chosen = choose_tuning(candidates, done, |c| c.feasible);
+    let fast = choose_tuning(candidates, done, |c| c.phase_only).filter(|k| Some(*k) != chosen);
     if let Some(best) = chosen {
         let default = candidates.iter().position(|c| c.is_default());
         let mut more = Vec::new();
@@ -559,22 +604,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         }
         done.extend(run_cases(&more, o)?);
     }
-    done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
-    write_report(
-        o,
-        &Findings {
-            depth0,
-            done: &done,
-            wall: t0.elapsed().as_secs_f64(),
-            guids: &guids,
-            equilibria: &equilibria,
-            designs: &designs,
-            sensitivity: &sensitivity,
-            tuning: (&candidates, chosen, fast),
-            models: &models,
-            loops: &loops,
-        },
-    )
+    Ok((chosen, fast))
 }
 
 /// The design-parameter study as a dot chart: one row per variant, the
@@ -1440,22 +1470,7 @@ fn sensitivity(
         "Each input the vessel data marks *estimate*, scaled to the two ends of the range its data file states (`estimates.toml` beside the vessel data in the plant FMU's resources; the plant's data only, the controller's own copies unchanged; an end at factor 1 is the data as it is and not run again), each end warm-started at its own equilibrium and run on seeds 1–{n} of situation A. Ranked by the larger change of the storms' largest radial error R_max against the same seeds with the data as it is, written and warm-started the same way (paired: mean change ± its standard error; the first row). Seeds within {limit:.1} m: count with Wilson's 95 % interval. Balance: the share of effective thrust per group at the scenario's heading (quasi-static, `equilibrium::solve`), and the least-loaded heading of that balance (every 2°) with its largest share.\n"
     );
     let (e0, opt0) = (&reference.equilibrium, reference.optimum);
-    let shares = |e: &crate::equilibrium::Equilibrium| {
-        if e.balanced {
-            format!(
-                "{:.0} / {:.0} / {:.0}",
-                100.0 * e.utilisation[0],
-                100.0 * e.utilisation[1],
-                100.0 * e.utilisation[2]
-            )
-        } else {
-            "no equilibrium".into()
-        }
-    };
-    let heading = |o: Option<(f64, f64)>| match o {
-        Some((h, u)) => format!("{h:.0}° ({:.0} %)", 100.0 * u),
-        None => "none".into(),
-    };
+    let (shares, heading) = (group_shares, least_loaded_md);
     let _ = writeln!(r, "| rank | estimate | factor | seeds within {limit:.1} m | change of R_max [m] | props / bow / stern [%] | least-loaded heading |\n|---|---|---|---|---|---|---|");
     let _ = writeln!(
         r,
@@ -1492,6 +1507,84 @@ fn sensitivity(
             );
         }
     }
+    // Per estimate, its ends' paired changes (mean, SE).
+    let effects: Vec<Vec<(f64, f64)>> = (0..estimates.len())
+        .map(|k| {
+            ends.iter()
+                .filter(|e| e.v.estimate == Some(k))
+                .map(|e| e.delta)
+                .collect()
+        })
+        .collect();
+    sensitivity_reading(r, estimates, &order, &significant, &effects);
+    Ok(())
+}
+
+/// An equilibrium's share of effective thrust per group, as the tables
+/// print it ("66 / 60 / 86"), or that there is none.
+fn group_shares(e: &crate::equilibrium::Equilibrium) -> String {
+    if e.balanced {
+        format!(
+            "{:.0} / {:.0} / {:.0}",
+            100.0 * e.utilisation[0],
+            100.0 * e.utilisation[1],
+            100.0 * e.utilisation[2]
+        )
+    } else {
+        "no equilibrium".into()
+    }
+}
+
+/// A least-loaded heading with its largest share ("344° (60 %)").
+fn least_loaded_md(o: Option<(f64, f64)>) -> String {
+    match o {
+        Some((h, u)) => format!("{h:.0}° ({:.0} %)", 100.0 * u),
+        None => "none".into(),
+    }
+}
+
+/// The paired change of R_max of runs `a` against `b` over the seeds both
+/// have: (mean, standard error), None without common seeds.
+fn paired_change(a: &[&Done], b: &[&Done]) -> Option<(f64, f64)> {
+    let key = "largest radial error [m]";
+    let d: Vec<f64> = a
+        .iter()
+        .filter_map(|x| {
+            b.iter()
+                .find(|y| y.case.seed == x.case.seed)
+                .map(|y| fig(&x.summary, key) - fig(&y.summary, key))
+        })
+        .collect();
+    if d.is_empty() {
+        return None;
+    }
+    let (m, var) = crate::stats::mean_var(&d);
+    Some((m, (var / d.len() as f64).sqrt()))
+}
+
+/// How a paired change compares with twice its standard error.
+fn scatter_word((m, se): (f64, f64)) -> &'static str {
+    if m < -2.0 * se {
+        "smaller, beyond the seeds' scatter"
+    } else if m > 2.0 * se {
+        "larger, beyond the seeds' scatter"
+    } else {
+        "not distinguishable from the seeds' scatter"
+    }
+}
+
+/// The sensitivity table read off: the estimates the answer rests on (an
+/// end moves R_max by more than 0.25 m beyond twice its standard error),
+/// those measurable but smaller, those within the scatter (`order`: by
+/// effect; `significant`: beyond twice the SE; `effects`: per estimate its
+/// ends' paired changes), then the ranges with their reasons.
+fn sensitivity_reading(
+    r: &mut String,
+    estimates: &[crate::sensitivity::Estimate],
+    order: &[usize],
+    significant: &[usize],
+    effects: &[Vec<(f64, f64)>],
+) {
     let names = |ks: &[usize]| -> String {
         ks.iter()
             .map(|k| estimates[*k].name.clone())
@@ -1503,11 +1596,7 @@ fn sensitivity(
     let material: Vec<usize> = order
         .iter()
         .copied()
-        .filter(|k| {
-            ends.iter()
-                .filter(|e| e.v.estimate == Some(*k))
-                .any(|e| e.delta.0.abs() > 0.25 + 2.0 * e.delta.1)
-        })
+        .filter(|k| effects[*k].iter().any(|(m, se)| m.abs() > 0.25 + 2.0 * se))
         .collect();
     let small: Vec<usize> = significant
         .iter()
@@ -1549,7 +1638,6 @@ fn sensitivity(
             e.why
         );
     }
-    Ok(())
 }
 
 /// The runs of tuning candidate `k` in the search.
@@ -1684,6 +1772,21 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
             pm('y'),
         );
     }
+    tuning_held_out(r, o, f, best, fast);
+    Ok(())
+}
+
+/// The tuning's confirmation on the held-out seeds: the chosen, the
+/// default and the phase-margin-only point, with the paired changes.
+fn tuning_held_out(
+    r: &mut String,
+    o: &ReportOptions,
+    f: &Findings,
+    best: usize,
+    fast: Option<usize>,
+) {
+    let cands = f.tuning.0;
+    let key = "largest radial error [m]";
     // The confirmation on held-out seeds.
     let held = |prefix: &str| -> Vec<&Done> {
         f.done
@@ -1747,31 +1850,7 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
             mean_fig(rows, "mean power [kW]")
         );
     }
-    // Paired changes of R_max against the default.
-    let paired = |a: &[&Done], b: &[&Done]| -> Option<(f64, f64)> {
-        let d: Vec<f64> = a
-            .iter()
-            .filter_map(|x| {
-                b.iter()
-                    .find(|y| y.case.seed == x.case.seed)
-                    .map(|y| fig(&x.summary, key) - fig(&y.summary, key))
-            })
-            .collect();
-        if d.is_empty() {
-            return None;
-        }
-        let (m, var) = crate::stats::mean_var(&d);
-        Some((m, (var / d.len() as f64).sqrt()))
-    };
-    let word = |(m, se): (f64, f64)| {
-        if m < -2.0 * se {
-            "smaller, beyond the seeds' scatter"
-        } else if m > 2.0 * se {
-            "larger, beyond the seeds' scatter"
-        } else {
-            "not distinguishable from the seeds' scatter"
-        }
-    };
+    let (paired, word) = (paired_change, scatter_word);
     let mut said = Vec::new();
     if Some(best) != default {
         if let Some(p) = paired(&best_rows, &default_rows) {
@@ -1798,7 +1877,6 @@ fn tuning(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Resu
             said.join("; ")
         );
     }
-    Ok(())
 }
 
 /// Numerical convergence: step sizes and component counts.
