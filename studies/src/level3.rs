@@ -655,22 +655,10 @@ fn ask(
         if todo.is_empty() {
             return Ok(asked);
         }
-        let queue = std::sync::Mutex::new(todo.into_iter());
-        let done = std::sync::Mutex::new(Vec::new());
-        std::thread::scope(|sc| {
-            for _ in 0..o.jobs.max(1) {
-                sc.spawn(|| loop {
-                    let Some(a) = queue.lock().unwrap().next() else {
-                        break;
-                    };
-                    let r = equilibrium_start(scenario, &a.values);
-                    done.lock().unwrap().push((a, r));
-                });
-            }
+        let done = crate::parallel_map(todo, o.jobs, |a| {
+            let r = equilibrium_start(scenario, &a.values);
+            (a, r)
         });
-        let mut done = done.into_inner().unwrap();
-        // The same order whatever the threads did.
-        done.sort_by_key(|(a, _)| (a.case, a.dir));
         for (mut a, r) in done {
             match r? {
                 None => {

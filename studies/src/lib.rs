@@ -26,6 +26,41 @@ use dp_master::scenario::{Scenario, ValueSpec};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// `f` of every item on `jobs` threads (at least one), the results in the
+/// items' order whatever the threads did: the one work queue of the
+/// studies' parallel steps (the report's runs, the sensitivity variants'
+/// warm starts, Level 3's equilibrium starts).
+pub fn parallel_map<T: Send, R: Send>(
+    items: Vec<T>,
+    jobs: usize,
+    f: impl Fn(T) -> R + Sync,
+) -> Vec<R> {
+    let n = items.len();
+    let queue = std::sync::Mutex::new(items.into_iter().enumerate());
+    let done = std::sync::Mutex::new(Vec::with_capacity(n));
+    std::thread::scope(|s| {
+        for _ in 0..jobs.max(1) {
+            s.spawn(|| loop {
+                let Some((i, item)) = queue.lock().unwrap().next() else {
+                    break;
+                };
+                let r = f(item);
+                done.lock().unwrap().push((i, r));
+            });
+        }
+    });
+    let mut done = done.into_inner().unwrap();
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, r)| r).collect()
+}
+
+/// All the machine's cores (1 when that cannot be read).
+pub fn all_cores() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
 /// Options of [`warm_start`].
 #[derive(Clone, Debug)]
 pub struct WarmStartOptions {

@@ -276,11 +276,7 @@ fn capability_cmd(a: CapabilityArgs) -> Result<()> {
             hours,
             max_position,
             max_heading,
-            jobs: jobs.unwrap_or_else(|| {
-                std::thread::available_parallelism()
-                    .map(|n| n.get())
-                    .unwrap_or(1)
-            }),
+            jobs: jobs.unwrap_or_else(dp_studies::all_cores),
             progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
             master: dp_studies::level3::master_exe().map_err(anyhow::Error::msg)?,
             plan_only,
@@ -341,11 +337,7 @@ fn real_main() -> Result<()> {
                 design_seeds,
                 sensitivity_seeds,
                 tuning_seeds,
-                jobs: jobs.unwrap_or_else(|| {
-                    std::thread::available_parallelism()
-                        .map(|n| n.get())
-                        .unwrap_or(1)
-                }),
+                jobs: jobs.unwrap_or_else(dp_studies::all_cores),
             };
             let p = dp_studies::report::report(&o).map_err(anyhow::Error::msg)?;
             println!("wrote {}", p.display());

@@ -381,27 +381,22 @@ fn storm_cases(o: &ReportOptions, depth0: f64, base: &Scenario) -> Vec<Case> {
 
 /// Run the cases on `o.jobs` threads; every case's summary, or the failures.
 fn run_cases(cases: &[Case], o: &ReportOptions) -> Result<Vec<Done>, String> {
-    let queue = std::sync::Mutex::new(cases.iter().cloned());
-    let done = std::sync::Mutex::new(Vec::new());
-    let errors = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..o.jobs.max(1) {
-            s.spawn(|| loop {
-                let Some(c) = queue.lock().unwrap().next() else {
-                    break;
-                };
-                match run_case(&c, o) {
-                    Ok(summary) => done.lock().unwrap().push(Done { case: c, summary }),
-                    Err(e) => errors.lock().unwrap().push(format!("{}: {e}", c.name)),
-                }
-            });
-        }
+    let results = crate::parallel_map(cases.to_vec(), o.jobs, |c| {
+        let r = run_case(&c, o);
+        (c, r)
     });
-    let errors = errors.into_inner().unwrap();
+    let mut done = Vec::new();
+    let mut errors = Vec::new();
+    for (c, r) in results {
+        match r {
+            Ok(summary) => done.push(Done { case: c, summary }),
+            Err(e) => errors.push(format!("{}: {e}", c.name)),
+        }
+    }
     if !errors.is_empty() {
         return Err(format!("report cases failed:\n{}", errors.join("\n")));
     }
-    Ok(done.into_inner().unwrap())
+    Ok(done)
 }
 
 /// Run everything and write `report.md`; returns its path.

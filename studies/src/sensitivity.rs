@@ -225,52 +225,38 @@ pub fn prepare(
             todo.push((Some(k), high, factor, path));
         }
     }
-    let queue = std::sync::Mutex::new(todo.into_iter());
-    let done = std::sync::Mutex::new(Vec::new());
-    let errors = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..jobs.max(1) {
-            s.spawn(|| loop {
-                let Some((k, high, factor, path)) = queue.lock().unwrap().next() else {
-                    break;
-                };
-                let data = vec![(
-                    "plant.vessel.data".to_string(),
-                    ValueSpec::Text(path.display().to_string()),
-                )];
-                let r =
-                    crate::warm_start_with(scenario, &Default::default(), &data).and_then(|w| {
-                        let mut set = data.clone();
-                        set.extend(w.overrides("plant", "controller"));
-                        let (equilibrium, optimum) = balance(scenario, &set)?;
-                        Ok(Variant {
-                            estimate: k,
-                            high,
-                            factor,
-                            set,
-                            equilibrium,
-                            optimum,
-                        })
-                    });
-                match r {
-                    Ok(v) => done.lock().unwrap().push(v),
-                    Err(e) => errors
-                        .lock()
-                        .unwrap()
-                        .push(format!("{}: {e}", path.display())),
-                }
-            });
-        }
+    let results = crate::parallel_map(todo, jobs, |(k, high, factor, path)| {
+        let data = vec![(
+            "plant.vessel.data".to_string(),
+            ValueSpec::Text(path.display().to_string()),
+        )];
+        crate::warm_start_with(scenario, &Default::default(), &data)
+            .and_then(|w| {
+                let mut set = data.clone();
+                set.extend(w.overrides("plant", "controller"));
+                let (equilibrium, optimum) = balance(scenario, &set)?;
+                Ok(Variant {
+                    estimate: k,
+                    high,
+                    factor,
+                    set,
+                    equilibrium,
+                    optimum,
+                })
+            })
+            .map_err(|e| format!("{}: {e}", path.display()))
     });
-    let errors = errors.into_inner().unwrap();
+    let errors: Vec<String> = results
+        .iter()
+        .filter_map(|r| r.as_ref().err().cloned())
+        .collect();
     if !errors.is_empty() {
         return Err(format!(
             "sensitivity variants failed:\n{}",
             errors.join("\n")
         ));
     }
-    let mut v = done.into_inner().unwrap();
-    v.sort_by_key(|v| (v.estimate, v.high));
+    let v: Vec<Variant> = results.into_iter().filter_map(Result::ok).collect();
     Ok((estimates, v))
 }
 
