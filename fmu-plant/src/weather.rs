@@ -142,7 +142,7 @@ pub fn wave_number(w: f64, depth: f64, g: f64) -> f64 {
 ///   transfer functions are scaled by it;
 /// - the mean drift, 1 + 2kh/sinh(2kh) = 2 c_g/c: the mean force of a fully
 ///   reflected wave on a vertical wall is ½ρg a² (1 + 2kh/sinh 2kh)
-///   (Longuet-Higgins 1967, the momentum flux of the standing wave), ½ρg a²
+///   (Longuet-Higgins 1977, the momentum flux of the standing wave), ½ρg a²
 ///   in deep water; the short-wave drift the tables hold is that reflection.
 ///
 /// Returns (motion, drift). Exactly (1, 1) from k h = 25, where both

@@ -61,26 +61,26 @@ impl EncounterTables {
 /// directions.
 fn interp_shaped(mu_deg: &[f64], row: &[f64], mu: f64, w: fn(f64) -> f64) -> f64 {
     const ZERO: f64 = 1e-9;
-    let n = mu_deg.len();
-    if (0..n).any(|i| w(mu_deg[i]) < ZERO && row[i] != 0.0) {
+    let wt: Vec<f64> = mu_deg.iter().map(|m| w(*m)).collect();
+    let weighted = |i: usize| wt[i] >= ZERO;
+    if (0..wt.len()).any(|i| !weighted(i) && row[i] != 0.0) {
         return interp(mu_deg, row, mu);
     }
-    let s: Vec<f64> = (0..n)
+    let s: Vec<f64> = (0..wt.len())
         .map(|i| {
-            if w(mu_deg[i]) >= ZERO {
-                return row[i] / w(mu_deg[i]);
-            }
-            // The nearer neighbour with a weight (the one on mu's side when both are).
-            let left = (0..i).rev().find(|&k| w(mu_deg[k]) >= ZERO);
-            let right = (i + 1..n).find(|&k| w(mu_deg[k]) >= ZERO);
-            match (left, right) {
-                (Some(l), Some(r)) => {
-                    let k = if mu < mu_deg[i] { l } else { r };
-                    row[k] / w(mu_deg[k])
+            // Where the weight vanishes, the nearer neighbour's (the one on
+            // mu's side when there are two).
+            let k = if weighted(i) {
+                Some(i)
+            } else {
+                let left = (0..i).rev().find(|&k| weighted(k));
+                let right = (i + 1..wt.len()).find(|&k| weighted(k));
+                match (left, right) {
+                    (Some(l), Some(r)) => Some(if mu < mu_deg[i] { l } else { r }),
+                    (l, r) => l.or(r),
                 }
-                (Some(k), None) | (None, Some(k)) => row[k] / w(mu_deg[k]),
-                (None, None) => 0.0,
-            }
+            };
+            k.map_or(0.0, |k| row[k] / wt[k])
         })
         .collect();
     w(mu) * interp(mu_deg, &s, mu)
