@@ -295,31 +295,43 @@ impl Run {
 /// The weather of a number from `dir_deg` off the bow (ship heading north,
 /// so the weather travels towards dir + 180°), and the case's failures, as
 /// run values.
-pub fn weather(env: &Environment, st: &Standard, dir_deg: f64) -> Vec<(String, String)> {
+pub fn weather(env: &Environment, st: &Standard, dir_deg: f64) -> RunValues {
     let to = (dir_deg + 180.0).rem_euclid(360.0);
     let t1 = if env.tp > 0.0 {
         1.086 * env.tp / st.tz_from_tp()
     } else {
         12.0
     };
+    let deg = |x: f64| toml::Value::String(format!("{x} deg"));
     vec![
-        ("plant.env.wind_speed".into(), format!("{}", env.wind)),
-        ("plant.env.wind_dir".into(), format!("\"{to} deg\"")),
-        ("plant.env.hs".into(), format!("{}", env.hs)),
-        ("plant.env.t_mean".into(), format!("{t1}")),
-        ("plant.env.wave_dir".into(), format!("\"{to} deg\"")),
-        ("plant.env.current_speed".into(), format!("{}", env.current)),
-        ("plant.env.current_dir".into(), format!("\"{to} deg\"")),
+        ("plant.env.wind_speed".into(), toml::Value::Float(env.wind)),
+        ("plant.env.wind_dir".into(), deg(to)),
+        ("plant.env.hs".into(), toml::Value::Float(env.hs)),
+        ("plant.env.t_mean".into(), toml::Value::Float(t1)),
+        ("plant.env.wave_dir".into(), deg(to)),
+        (
+            "plant.env.current_speed".into(),
+            toml::Value::Float(env.current),
+        ),
+        ("plant.env.current_dir".into(), deg(to)),
     ]
 }
 
-/// A campaign-file value as the scenario's override.
-fn spec(text: &str) -> Result<ValueSpec, String> {
-    let v: toml::Value = toml::from_str::<toml::Table>(&format!("x = {text}"))
-        .map_err(|e| format!("{text}: {e}"))?
-        .remove("x")
-        .ok_or("no value")?;
-    ValueSpec::from_toml(&v)
+/// The values of a run as a campaign's `[[case]]` holds them (and as the
+/// scenario's overrides read them, `ValueSpec::from_toml`).
+pub type RunValues = Vec<(String, toml::Value)>;
+
+/// The scenario's overrides of a run's values.
+fn overrides(values: &[(String, toml::Value)]) -> Result<Vec<(String, ValueSpec)>, String> {
+    values
+        .iter()
+        .map(|(k, v)| {
+            Ok((
+                k.clone(),
+                ValueSpec::from_toml(v).map_err(|e| format!("{k}: {e}"))?,
+            ))
+        })
+        .collect()
 }
 
 /// The start of a run at the quasi-static equilibrium of its mean loads:
@@ -327,12 +339,9 @@ fn spec(text: &str) -> Result<ValueSpec, String> {
 /// wind feed-forward), or None without an equilibrium.
 pub fn equilibrium_start(
     scenario: &Path,
-    values: &[(String, String)],
-) -> Result<Option<Vec<(String, String)>>, String> {
-    let mut over = values
-        .iter()
-        .map(|(k, v)| Ok((k.clone(), spec(v)?)))
-        .collect::<Result<Vec<_>, String>>()?;
+    values: &[(String, toml::Value)],
+) -> Result<Option<RunValues>, String> {
+    let mut over = overrides(values)?;
     over.push(("plant.env.wind_gusts".into(), ValueSpec::Bool(false)));
     let m = crate::models::from_scenario(scenario, &over, "plant", "controller")?;
     let p = &m.plant.params;
@@ -353,13 +362,13 @@ pub fn equilibrium_start(
     for (i, u) in m.plant.vessel.propulsor.iter().enumerate() {
         out.push((
             format!("plant.init.pd_{}", u.name),
-            format!("{:e}", e.pitch[i]),
+            toml::Value::Float(e.pitch[i]),
         ));
     }
     for (q, k) in ["x", "y", "psi"].iter().enumerate() {
         out.push((
             format!("controller.init.integral_{k}"),
-            format!("{:e}", e.demand[q] - ff[q]),
+            toml::Value::Float(e.demand[q] - ff[q]),
         ));
     }
     Ok(Some(out))
@@ -371,7 +380,7 @@ pub(crate) fn run_round(
     o: &Options,
     scenario: &Path,
     dir: &Path,
-    runs: &[Vec<(String, String)>],
+    runs: &[RunValues],
 ) -> Result<(Vec<dp_master::run::Summary>, usize), String> {
     use std::fmt::Write as _;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -408,17 +417,17 @@ pub(crate) fn run_round(
             failures.join("\n")
         ));
     }
+    // Each case's summary as the campaign reads it (checked to be this
+    // case's, not another's).
     let summaries = c
         .cases
         .iter()
-        .map(|case| {
-            let d = c.case_dir(case);
-            let p = d.join("summary.json");
-            let s: dp_master::run::Summary = serde_json::from_str(
-                &std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?,
-            )
-            .map_err(|e| format!("{}: {e}", p.display()))?;
-            Ok(s)
+        .map(|case| match c.state(case) {
+            dp_master::campaign::CaseState::Done(s) => Ok(*s),
+            _ => Err(format!(
+                "{}: no summary of this case",
+                c.case_dir(case).display()
+            )),
         })
         .collect::<Result<Vec<_>, String>>()?;
     Ok((summaries, skipped))
@@ -428,7 +437,7 @@ pub(crate) fn run_round(
 /// complete blocks after `from`), kept in `blocks.json` beside it; the
 /// table is then removed (a full study would keep hundreds of MB). A
 /// folder already reduced returns its kept blocks.
-pub(crate) fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
+fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
     let kept = dir.join("blocks.json");
     if let Ok(t) = std::fs::read_to_string(&kept) {
         return serde_json::from_str(&t).map_err(|e| format!("{}: {e}", kept.display()));
@@ -483,10 +492,9 @@ pub(crate) fn blocks(dir: &Path, from: f64) -> Result<Vec<f64>, String> {
 /// (the controller's replaced when given) and the limits and length in
 /// force, written into the output folder (so the campaigns' fingerprints
 /// cover it).
-/// For a Level 3-site study (`site`): the scenario's own weather, depth,
-/// criterion and record are kept but for the length, the start-up time,
-/// the early end when lost and the one recorded variable the block maxima
-/// need; no plot.
+/// For a Level 3-site study (`site`): the scenario's own weather, depth
+/// and criterion are kept but for the length, the start-up time and the
+/// early end when lost; nothing is recorded (1-s sampling), no plot.
 pub(crate) fn study_scenario(o: &Options, l: &Limits, site: bool) -> Result<PathBuf, String> {
     let f = o.scenario.display();
     let text = std::fs::read_to_string(&o.scenario).map_err(|e| format!("{f}: {e}"))?;
@@ -559,11 +567,11 @@ pub(crate) fn study_scenario(o: &Options, l: &Limits, site: bool) -> Result<Path
     };
     if site {
         doc["verdict"]["stop_when_lost"] = toml_edit::value(true);
+        // Sampled every second (the verdict's and headlines' sampling),
+        // nothing recorded: the site study reads only the verdicts.
         let mut rec = toml_edit::Table::new();
         rec["interval"] = toml_edit::value(1.0);
-        let mut vars = toml_edit::Array::new();
-        vars.push("plant.ship.radial_error");
-        rec["variables"] = toml_edit::value(vars);
+        rec["variables"] = toml_edit::value(toml_edit::Array::new());
         doc["record"] = toml_edit::Item::Table(rec);
         doc.remove("plot");
         return write("scenario.toml", &doc);
@@ -616,7 +624,7 @@ struct Asked {
     case: usize,
     dir: usize,
     number: u32,
-    values: Vec<(String, String)>,
+    values: RunValues,
 }
 
 /// The evaluations the searches ask for next. Each one's equilibrium start
@@ -641,8 +649,9 @@ fn ask(
                 }
                 let mut values = weather(&st.environment[n as usize], st, o.directions[k]);
                 if let Some(u) = &o.cases[c] {
-                    values.push((format!("plant.avail.{u}"), "false".into()));
-                    values.push((format!("controller.avail.{u}"), "false".into()));
+                    for inst in ["plant", "controller"] {
+                        values.push((format!("{inst}.avail.{u}"), toml::Value::Boolean(false)));
+                    }
                 }
                 todo.push(Asked {
                     case: c,
@@ -714,7 +723,7 @@ pub fn run(o: &Options, st: &Standard, start: &[Vec<u32>]) -> Result<Level3, Str
         for Asked { values, .. } in &asked {
             for seed in 1..=limits.seeds {
                 let mut v = values.clone();
-                v.push(("plant.seed".into(), seed.to_string()));
+                v.push(("plant.seed".into(), toml::Value::Integer(seed as i64)));
                 cases.push(v);
             }
         }
@@ -1292,11 +1301,8 @@ pub fn footprints(o: &Options, st: &Standard, r: &Level3) -> Result<String, Stri
             continue;
         };
         values.extend(init);
-        values.push(("plant.seed".into(), "1".into()));
-        let over = values
-            .iter()
-            .map(|(k, v)| Ok((k.clone(), spec(v)?)))
-            .collect::<Result<Vec<_>, String>>()?;
+        values.push(("plant.seed".into(), toml::Value::Integer(1)));
+        let over = overrides(&values)?;
         let dir = o.out.join(format!("footprint-{d:03.0}"));
         dp_master::run::run_scenario(&sc, &over, &dir)?;
         let _ = write!(

@@ -9,7 +9,7 @@
 //! scenario has it (not wind-driven); wave and current directions keep
 //! their angles to the wind. The heading stays the scenario's.
 
-use crate::level3::{blocks, run_round, Level3Data, Limits, Options};
+use crate::level3::{run_round, Level3Data, Limits, Options};
 
 /// One direction's bisection on the wind speed: the largest speed held
 /// and the smallest not held so far (m/s).
@@ -53,8 +53,7 @@ impl Bisection {
             Some(hi) if hi - self.held <= self.tol => None,
             // On the resolution's grid, so runs are reproducible numbers.
             Some(hi) => Some(((self.held + hi) / 2.0 / self.tol).round() * self.tol)
-                .filter(|u| *u > self.held && *u < hi)
-                .or(None),
+                .filter(|u| *u > self.held && *u < hi),
         }
     }
 
@@ -78,7 +77,7 @@ impl Bisection {
 
 /// The weather of speed `u` with the wind from `dir_deg` off the bow, by
 /// the stated rule from the scenario's own.
-pub fn weather(p: &dp_plant::plant::Params, u: f64, dir_deg: f64) -> Vec<(String, String)> {
+pub fn weather(p: &dp_plant::plant::Params, u: f64, dir_deg: f64) -> crate::level3::RunValues {
     let psi = p.init[2].to_degrees();
     let wind_to = psi + dir_deg + 180.0;
     let wave_to = wind_to + (p.wave_dir - p.wind_dir).to_degrees();
@@ -88,14 +87,14 @@ pub fn weather(p: &dp_plant::plant::Params, u: f64, dir_deg: f64) -> Vec<(String
     } else {
         1.0
     };
-    let deg = |x: f64| format!("\"{} deg\"", x.rem_euclid(360.0));
+    let deg = |x: f64| toml::Value::String(format!("{} deg", x.rem_euclid(360.0)));
     vec![
-        ("plant.env.wind_speed".into(), format!("{u}")),
+        ("plant.env.wind_speed".into(), toml::Value::Float(u)),
         ("plant.env.wind_dir".into(), deg(wind_to)),
-        ("plant.env.hs".into(), format!("{}", p.hs * r * r)),
+        ("plant.env.hs".into(), toml::Value::Float(p.hs * r * r)),
         (
             "plant.env.t_mean".into(),
-            format!("{}", (p.t_mean * r).max(1.0)),
+            toml::Value::Float((p.t_mean * r).max(1.0)),
         ),
         ("plant.env.wave_dir".into(), deg(wave_to)),
         ("plant.env.current_dir".into(), deg(current_to)),
@@ -130,18 +129,27 @@ pub fn run(o: &Options, data: &Level3Data, top: f64, tol: f64) -> Result<Site, S
         .collect();
     let (mut runs, mut rounds) = (0, 0);
     loop {
-        let mut asked = Vec::new();
-        for (k, b) in bis.iter().enumerate() {
-            let Some(u) = b.next() else { continue };
+        // Each open direction's next speed with its equilibrium start (None:
+        // no equilibrium, not held without runs), on `o.jobs` threads.
+        let next: Vec<(usize, f64)> = bis
+            .iter()
+            .enumerate()
+            .filter_map(|(k, b)| b.next().map(|u| (k, u)))
+            .collect();
+        let asked = crate::parallel_map(next, o.jobs, |(k, u)| {
             let mut values = weather(&p, u, o.directions[k]);
-            match crate::level3::equilibrium_start(&scenario, &values)? {
-                None => asked.push((k, u, None)),
-                Some(init) => {
-                    values.extend(init);
-                    asked.push((k, u, Some(values)));
-                }
-            }
-        }
+            let init = crate::level3::equilibrium_start(&scenario, &values)?;
+            Ok((
+                k,
+                u,
+                init.map(|i| {
+                    values.extend(i);
+                    values
+                }),
+            ))
+        })
+        .into_iter()
+        .collect::<Result<Vec<_>, String>>()?;
         if asked.is_empty() {
             break;
         }
@@ -150,7 +158,7 @@ pub fn run(o: &Options, data: &Level3Data, top: f64, tol: f64) -> Result<Site, S
             if let Some(values) = v {
                 for seed in 1..=limits.seeds {
                     let mut v = values.clone();
-                    v.push(("plant.seed".into(), seed.to_string()));
+                    v.push(("plant.seed".into(), toml::Value::Integer(seed as i64)));
                     cases.push(v);
                 }
             }
@@ -166,12 +174,6 @@ pub fn run(o: &Options, data: &Level3Data, top: f64, tol: f64) -> Result<Site, S
             );
             let dir = o.out.join(format!("round-{rounds:02}"));
             summaries = run_round(o, &scenario, &dir, &cases)?.0;
-            for idx in 0..summaries.len() {
-                blocks(
-                    &dir.join("cases").join(format!("case-{idx:04}")),
-                    limits.data.discard,
-                )?;
-            }
             runs += summaries.len();
         }
         let mut next = 0;
