@@ -1418,6 +1418,40 @@ mod tests {
         s
     }
 
+    /// The block maxima a resumed study reads back from `blocks.json` are
+    /// the bits the first run computed from the table: a fresh and a
+    /// resumed study give the same extremes to the last digit (the
+    /// study's table is compared byte for byte). 3000 values that need all
+    /// 17 digits.
+    #[test]
+    fn kept_block_maxima_come_back_bit_for_bit() {
+        let d = tempfile::tempdir().unwrap();
+        let mut t = String::from("\"time\",\"plant.ship.radial_error\"\n");
+        let n = 3000;
+        for i in 0..n {
+            // 1200-s blocks of one sample each: every value is a block maximum.
+            let x = 1.0 + (i as f64 * 0.618_033_988_749_894_9).fract() / 3.0;
+            t.push_str(&format!("{},{x:?}\n", i as f64 * 1200.0));
+        }
+        std::fs::write(d.path().join("results.csv"), t).unwrap();
+        let first = blocks(d.path(), 0.0).unwrap();
+        assert_eq!(first.len(), n - 1, "the last block is incomplete");
+        assert!(!d.path().join("results.csv").exists());
+        let again = blocks(d.path(), 0.0).unwrap();
+        assert_eq!(first.len(), again.len());
+        let differ = first
+            .iter()
+            .zip(&again)
+            .filter(|(a, b)| a.to_bits() != b.to_bits())
+            .count();
+        assert_eq!(
+            differ,
+            0,
+            "{differ} of {} values came back with other bits",
+            first.len()
+        );
+    }
+
     /// A monotone oracle (held up to 6): the number is 6 from any start,
     /// above or below it, and nothing is flagged.
     #[test]
