@@ -3,16 +3,16 @@
 //! allocation with heading priority, pitch commands. Plain Rust: no FMI.
 
 use crate::alloc::{allocate, pitch_for, Allocation};
+use crate::data::ControllerData;
 use crate::data::UNITS;
-use crate::data::{interp, ControllerData};
 use crate::filter::{FilterState, ZFilter};
 use crate::pid::{Gains, Pid};
 use serde::{Deserialize, Serialize};
 
 /// The units as the allocation sees them: rated thrust reduced by the
 /// group's loss allowance (a thrust t then needs the pitch that gives
-/// t / (1 − loss) nominally).
-fn effective_units(units: &[crate::data::Unit], loss: [f64; 3]) -> [crate::data::Unit; UNITS] {
+/// t / (1 − loss) nominally). Shared with dp_controller_modern.
+pub fn effective_units(units: &[crate::data::Unit], loss: [f64; 3]) -> [crate::data::Unit; UNITS] {
     use crate::data::Group;
     std::array::from_fn(|i| {
         let u = &units[i];
@@ -181,6 +181,22 @@ impl State {
     }
 }
 
+/// The position and heading errors (reference minus actual; x and y in
+/// ship axes) from an acoustic fix `pos` relative to a transponder at
+/// `transponder` (north, east of the well-head), the heading and the
+/// reference (north, east, heading). Shared with dp_controller_modern.
+pub fn errors(transponder: [f64; 2], pos: [f64; 2], heading: f64, reference: [f64; 3]) -> [f64; 3] {
+    let (s, c) = heading.sin_cos();
+    let (tn, te) = (transponder[0], transponder[1]);
+    // Ship position relative to the well-head, ship axes.
+    let px = pos[0] + c * tn + s * te;
+    let py = pos[1] - s * tn + c * te;
+    let (rn, re) = (reference[0], reference[1]);
+    let rx = c * rn + s * re;
+    let ry = -s * rn + c * re;
+    [rx - px, ry - py, wrap(reference[2] - heading)]
+}
+
 /// The controller: its data and filters.
 pub struct Controller {
     /// Data set.
@@ -224,32 +240,13 @@ impl Controller {
     /// Wind force and moment from the controller's coefficient tables, for
     /// a relative wind of speed `v` travelling at `dir` off the bow.
     pub fn wind_estimate(&self, v: f64, dir: f64) -> [f64; 3] {
-        let w = &self.data.wind_loads;
-        // Ship velocity relative to the air is −v(cos dir, sin dir);
-        // Fossen's angle γ = −atan2(v_rw, u_rw).
-        let gamma = -((-v * dir.sin()).atan2(-v * dir.cos())).to_degrees();
-        let s = gamma.signum();
-        let g = gamma.abs();
-        let q = 0.5 * w.rho_air * v * v;
-        [
-            q * w.frontal_area * interp(&w.gamma_deg, &w.cx, g),
-            q * w.lateral_area * s * interp(&w.gamma_deg, &w.cy, g),
-            q * w.lateral_area * w.length * s * interp(&w.gamma_deg, &w.cn, g),
-        ]
+        self.data.wind_loads.estimate(v, dir)
     }
 
     /// The position and heading errors (reference minus actual), x and y in
     /// ship axes.
     pub fn errors(&self, p: &Params, i: &Inputs) -> [f64; 3] {
-        let (s, c) = i.heading.sin_cos();
-        let (tn, te) = (p.transponder[0], p.transponder[1]);
-        // Ship position relative to the well-head, ship axes.
-        let px = i.pos[0] + c * tn + s * te;
-        let py = i.pos[1] - s * tn + c * te;
-        let (rn, re) = (i.reference[0], i.reference[1]);
-        let rx = c * rn + s * re;
-        let ry = -s * rn + c * re;
-        [rx - px, ry - py, wrap(i.reference[2] - i.heading)]
+        errors(p.transponder, i.pos, i.heading, i.reference)
     }
 
     /// One sample: inputs in, held outputs updated.

@@ -37,6 +37,25 @@ pub struct WindLoads {
     pub cn: Vec<f64>,
 }
 
+impl WindLoads {
+    /// Wind force and moment (X, Y, N) from these coefficient tables, for a
+    /// relative wind of speed `v` travelling at `dir` off the bow (the
+    /// feed-forward's load estimate; both controllers use it).
+    pub fn estimate(&self, v: f64, dir: f64) -> [f64; 3] {
+        // Ship velocity relative to the air is −v(cos dir, sin dir);
+        // Fossen's angle γ = −atan2(v_rw, u_rw).
+        let gamma = -((-v * dir.sin()).atan2(-v * dir.cos())).to_degrees();
+        let s = gamma.signum();
+        let g = gamma.abs();
+        let q = 0.5 * self.rho_air * v * v;
+        [
+            q * self.frontal_area * interp(&self.gamma_deg, &self.cx, g),
+            q * self.lateral_area * s * interp(&self.gamma_deg, &self.cy, g),
+            q * self.lateral_area * self.length * s * interp(&self.gamma_deg, &self.cn, g),
+        ]
+    }
+}
+
 /// Thrust–pitch relation.
 #[derive(Clone, Debug, Deserialize)]
 pub struct ThrustPitch {
