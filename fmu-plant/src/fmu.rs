@@ -97,6 +97,7 @@ pub fn params(v: &Values) -> Result<Params, String> {
         acoustic_period: v.get(V::AcousticPeriod),
         acoustic_noise: v.get(V::AcousticNoise),
         acoustic_noise_depth: v.get(V::AcousticNoiseDepth),
+        acoustic_available: v.get_bool(V::AcousticAvailable),
         gyro_noise: v.get(V::GyroNoise),
         wind_speed_noise: v.get(V::WindSpeedNoise),
         wind_dir_noise: v.get(V::WindDirNoise),
@@ -112,6 +113,7 @@ pub fn write_outputs(o: &plant::Outputs, v: &mut Values) {
     let pairs = [
         (V::SensorPosX, o.sensor_pos[0]),
         (V::SensorPosY, o.sensor_pos[1]),
+        (V::SensorPosValid, if o.sensor_pos_valid { 1.0 } else { 0.0 }),
         (V::SensorHeading, o.sensor_heading),
         (V::SensorWindSpeed, o.sensor_wind_speed),
         (V::SensorWindDir, o.sensor_wind_dir),

@@ -48,6 +48,14 @@ const FMUS: &[Fmu] = &[
         about: "fmu-controller/doc/about.html",
     },
     Fmu {
+        package: "fmu-controller-modern",
+        info: dp_controller_modern::model_info,
+        resources: "fmu-controller-modern/resources",
+        osp: "fmu-controller-modern/osp/dp_controller_modern_OspModelDescription.xml.in",
+        units: &dp_controller_modern::data::UNIT_NAMES,
+        about: "fmu-controller-modern/doc/about.html",
+    },
+    Fmu {
         package: "fmi2-oscillator",
         info: oscillator::model_info,
         resources: "",
@@ -154,16 +162,18 @@ fn package(native: bool) -> Result<()> {
             .arg(format!("{LINUX64}.{GLIBC_BASELINE}"));
         target_dir().join(LINUX64).join("release")
     };
+    // One build per FMU: the export feature of one FMU crate must not reach
+    // another that links it as a library (dp_controller_modern links
+    // dp_controller; cargo unifies the features of one invocation).
     for f in FMUS {
-        cmd.args([
-            "-p",
-            f.package,
-            "--features",
-            &format!("{}/export", f.package),
-        ]);
-    }
-    if !cmd.status().context("running cargo build")?.success() {
-        bail!("cargo build --release of the FMU crates failed");
+        let mut c = Command::new(cmd.get_program());
+        c.current_dir(root())
+            .args(cmd.get_args())
+            .envs(cmd.get_envs().filter_map(|(k, v)| v.map(|v| (k, v))))
+            .args(["-p", f.package, "--features", &format!("{}/export", f.package)]);
+        if !c.status().context("running cargo build")?.success() {
+            bail!("cargo build --release of {} failed", f.package);
+        }
     }
     let out = target_dir().join("fmu");
     std::fs::create_dir_all(&out)?;

@@ -442,7 +442,9 @@ impl Plant {
                 self.rk4(s, p, cmd, next - s.t);
                 s.k += 1;
                 s.t = next;
-                if s.k.is_multiple_of(self.acoustic_every) {
+                // A dropout holds the last fix (the noise stream keeps its
+                // place: the fixes after it are the ones without it).
+                if s.k.is_multiple_of(self.acoustic_every) && p.acoustic_available {
                     self.acoustic_fix(s, p);
                 }
                 // The on-off valves switch at grid points only, whatever the
@@ -474,6 +476,7 @@ impl Plant {
         let pr = &self.vessel.propulsion;
         let mut o = Outputs {
             sensor_pos: s.held_pos,
+            sensor_pos_valid: p.acoustic_available,
             pos: [north, east, heading],
             pos_lf: [x[ix::NORTH], x[ix::EAST], wrap(x[ix::PSI])],
             wf,

@@ -64,6 +64,9 @@ pub struct Params {
     /// The water depth at which `acoustic_noise` holds, m: the noise grows
     /// in proportion to depth (the slant range); 0: the same at every depth.
     pub acoustic_noise_depth: f64,
+    /// The acoustic reference delivers fixes (false: it holds the last
+    /// fix and reports itself invalid, a dropout).
+    pub acoustic_available: bool,
     /// Gyro noise σ, rad.
     pub gyro_noise: f64,
     /// Wind speed sensor noise σ, m/s.
@@ -99,6 +102,8 @@ impl Params {
 pub struct Outputs {
     /// Acoustic position relative to the transponder, ship axes, m.
     pub sensor_pos: [f64; 2],
+    /// The acoustic reference's validity flag (false during a dropout).
+    pub sensor_pos_valid: bool,
     /// Gyro heading, rad in (−π, π].
     pub sensor_heading: f64,
     /// Measured relative wind speed, m/s.
