@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{54b18b6c-11b1-9842-338c-2bc3950cf7a5}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_plant" guid="{f6f68e57-2479-af19-4cec-e3317d0aa724}" description="The drilling vessel Pelican in wind, waves and current with seven controllable-pitch propulsors and its sensors (low- and wave-frequency motions)" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -168,250 +168,252 @@
     <ScalarVariable name="sensor.acoustic_available" valueReference="39" description="The acoustic position reference delivers fixes (false: a dropout; sensor.pos_x/y hold the last fix and sensor.pos_valid is false)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.gyro_noise" valueReference="40" description="Gyro-compass noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.wind_available" valueReference="40" description="The anemometer works (false: it has failed and reads no wind, 0 m/s at 0 rad)" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.gyro_noise" valueReference="41" description="Gyro-compass noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0008726646259971648" unit="rad" displayUnit="deg" min="0.0" max="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_speed_noise" valueReference="41" description="Anemometer speed noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.wind_speed_noise" valueReference="42" description="Anemometer speed noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3" unit="m/s" displayUnit="kt" min="0.0" max="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_dir_noise" valueReference="42" description="Anemometer direction noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.wind_dir_noise" valueReference="43" description="Anemometer direction noise, standard deviation" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.03490658503988659" unit="rad" displayUnit="deg" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.prop_1" valueReference="43" description="Unit prop_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.prop_1" valueReference="44" description="Unit prop_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.prop_2" valueReference="44" description="Unit prop_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.prop_2" valueReference="45" description="Unit prop_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_1" valueReference="45" description="Unit bow_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_1" valueReference="46" description="Unit bow_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_2" valueReference="46" description="Unit bow_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_2" valueReference="47" description="Unit bow_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.bow_3" valueReference="47" description="Unit bow_3 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.bow_3" valueReference="48" description="Unit bow_3 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.stern_1" valueReference="48" description="Unit stern_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.stern_1" valueReference="49" description="Unit stern_1 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="avail.stern_2" valueReference="49" description="Unit stern_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="avail.stern_2" valueReference="50" description="Unit stern_2 available (false: failed or stopped, no thrust, no power)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.prop_1" valueReference="50" description="Thrust limit of prop_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.prop_1" valueReference="51" description="Thrust limit of prop_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.prop_2" valueReference="51" description="Thrust limit of prop_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.prop_2" valueReference="52" description="Thrust limit of prop_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.bow_1" valueReference="52" description="Thrust limit of bow_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.bow_1" valueReference="53" description="Thrust limit of bow_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.bow_2" valueReference="53" description="Thrust limit of bow_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.bow_2" valueReference="54" description="Thrust limit of bow_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.bow_3" valueReference="54" description="Thrust limit of bow_3, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.bow_3" valueReference="55" description="Thrust limit of bow_3, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.stern_1" valueReference="55" description="Thrust limit of stern_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.stern_1" valueReference="56" description="Thrust limit of stern_1, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit.stern_2" valueReference="56" description="Thrust limit of stern_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="limit.stern_2" valueReference="57" description="Thrust limit of stern_2, fraction of its rated thrust" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_prop_1" valueReference="57" description="Pitch-diameter ratio command of prop_1" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_prop_1" valueReference="58" description="Pitch-diameter ratio command of prop_1" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_prop_2" valueReference="58" description="Pitch-diameter ratio command of prop_2" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_prop_2" valueReference="59" description="Pitch-diameter ratio command of prop_2" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_1" valueReference="59" description="Pitch-diameter ratio command of bow_1" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_bow_1" valueReference="60" description="Pitch-diameter ratio command of bow_1" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_2" valueReference="60" description="Pitch-diameter ratio command of bow_2" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_bow_2" valueReference="61" description="Pitch-diameter ratio command of bow_2" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_bow_3" valueReference="61" description="Pitch-diameter ratio command of bow_3" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_bow_3" valueReference="62" description="Pitch-diameter ratio command of bow_3" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_stern_1" valueReference="62" description="Pitch-diameter ratio command of stern_1" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_stern_1" valueReference="63" description="Pitch-diameter ratio command of stern_1" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cmd.pd_stern_2" valueReference="63" description="Pitch-diameter ratio command of stern_2" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.pd_stern_2" valueReference="64" description="Pitch-diameter ratio command of stern_2" causality="input" variability="continuous">
       <Real start="0.0" unit="1" min="-2.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_x" valueReference="64" description="Acoustic position of the CoG relative to the transponder, ship x axis (2 Hz, held)" causality="output" variability="discrete">
+    <ScalarVariable name="sensor.pos_x" valueReference="65" description="Acoustic position of the CoG relative to the transponder, ship x axis (2 Hz, held)" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_y" valueReference="65" description="Acoustic position of the CoG relative to the transponder, ship y axis (2 Hz, held)" causality="output" variability="discrete">
+    <ScalarVariable name="sensor.pos_y" valueReference="66" description="Acoustic position of the CoG relative to the transponder, ship y axis (2 Hz, held)" causality="output" variability="discrete">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.pos_valid" valueReference="66" description="The acoustic reference's own validity flag (false during a dropout)" causality="output" variability="discrete">
+    <ScalarVariable name="sensor.pos_valid" valueReference="67" description="The acoustic reference's own validity flag (false during a dropout)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.heading" valueReference="67" description="Gyro-compass heading, -180..180 deg" causality="output" variability="continuous">
+    <ScalarVariable name="sensor.heading" valueReference="68" description="Gyro-compass heading, -180..180 deg" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_speed" valueReference="68" description="Measured relative wind speed" causality="output" variability="continuous">
+    <ScalarVariable name="sensor.wind_speed" valueReference="69" description="Measured relative wind speed" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor.wind_dir" valueReference="69" description="Measured relative wind direction: where the wind travels relative to the bow, clockwise (head wind 180 deg)" causality="output" variability="continuous">
+    <ScalarVariable name="sensor.wind_dir" valueReference="70" description="Measured relative wind direction: where the wind travels relative to the bow, clockwise (head wind 180 deg)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.north" valueReference="70" description="CoG north of the well-head, low plus wave frequency" causality="output" variability="continuous">
+    <ScalarVariable name="ship.north" valueReference="71" description="CoG north of the well-head, low plus wave frequency" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.east" valueReference="71" description="CoG east of the well-head, low plus wave frequency" causality="output" variability="continuous">
+    <ScalarVariable name="ship.east" valueReference="72" description="CoG east of the well-head, low plus wave frequency" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.heading" valueReference="72" description="Heading, low plus wave frequency, -180..180 deg" causality="output" variability="continuous">
+    <ScalarVariable name="ship.heading" valueReference="73" description="Heading, low plus wave frequency, -180..180 deg" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.north_lf" valueReference="73" description="Low-frequency CoG north" causality="output" variability="continuous">
+    <ScalarVariable name="ship.north_lf" valueReference="74" description="Low-frequency CoG north" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.east_lf" valueReference="74" description="Low-frequency CoG east" causality="output" variability="continuous">
+    <ScalarVariable name="ship.east_lf" valueReference="75" description="Low-frequency CoG east" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.heading_lf" valueReference="75" description="Low-frequency heading" causality="output" variability="continuous">
+    <ScalarVariable name="ship.heading_lf" valueReference="76" description="Low-frequency heading" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.surge_wf" valueReference="76" description="Wave-frequency surge motion" causality="output" variability="continuous">
+    <ScalarVariable name="ship.surge_wf" valueReference="77" description="Wave-frequency surge motion" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.sway_wf" valueReference="77" description="Wave-frequency sway motion" causality="output" variability="continuous">
+    <ScalarVariable name="ship.sway_wf" valueReference="78" description="Wave-frequency sway motion" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.yaw_wf" valueReference="78" description="Wave-frequency yaw motion" causality="output" variability="continuous">
+    <ScalarVariable name="ship.yaw_wf" valueReference="79" description="Wave-frequency yaw motion" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.u" valueReference="79" description="Surge velocity over ground (low frequency)" causality="output" variability="continuous">
+    <ScalarVariable name="ship.u" valueReference="80" description="Surge velocity over ground (low frequency)" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.v" valueReference="80" description="Sway velocity over ground (low frequency)" causality="output" variability="continuous">
+    <ScalarVariable name="ship.v" valueReference="81" description="Sway velocity over ground (low frequency)" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.r" valueReference="81" description="Yaw rate (low frequency)" causality="output" variability="continuous">
+    <ScalarVariable name="ship.r" valueReference="82" description="Yaw rate (low frequency)" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <ScalarVariable name="ship.radial_error" valueReference="82" description="Horizontal distance of the CoG from the well-head" causality="output" variability="continuous">
+    <ScalarVariable name="ship.radial_error" valueReference="83" description="Horizontal distance of the CoG from the well-head" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.prop_1" valueReference="83" description="Actual pitch-diameter ratio of prop_1" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.prop_1" valueReference="84" description="Actual pitch-diameter ratio of prop_1" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.prop_2" valueReference="84" description="Actual pitch-diameter ratio of prop_2" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.prop_2" valueReference="85" description="Actual pitch-diameter ratio of prop_2" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.bow_1" valueReference="85" description="Actual pitch-diameter ratio of bow_1" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.bow_1" valueReference="86" description="Actual pitch-diameter ratio of bow_1" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.bow_2" valueReference="86" description="Actual pitch-diameter ratio of bow_2" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.bow_2" valueReference="87" description="Actual pitch-diameter ratio of bow_2" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.bow_3" valueReference="87" description="Actual pitch-diameter ratio of bow_3" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.bow_3" valueReference="88" description="Actual pitch-diameter ratio of bow_3" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.stern_1" valueReference="88" description="Actual pitch-diameter ratio of stern_1" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.stern_1" valueReference="89" description="Actual pitch-diameter ratio of stern_1" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch.stern_2" valueReference="89" description="Actual pitch-diameter ratio of stern_2" causality="output" variability="continuous">
+    <ScalarVariable name="pitch.stern_2" valueReference="90" description="Actual pitch-diameter ratio of stern_2" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.prop_1" valueReference="90" description="Thrust of prop_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.prop_1" valueReference="91" description="Thrust of prop_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.prop_2" valueReference="91" description="Thrust of prop_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.prop_2" valueReference="92" description="Thrust of prop_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.bow_1" valueReference="92" description="Thrust of bow_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.bow_1" valueReference="93" description="Thrust of bow_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.bow_2" valueReference="93" description="Thrust of bow_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.bow_2" valueReference="94" description="Thrust of bow_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.bow_3" valueReference="94" description="Thrust of bow_3 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.bow_3" valueReference="95" description="Thrust of bow_3 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.stern_1" valueReference="95" description="Thrust of stern_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.stern_1" valueReference="96" description="Thrust of stern_1 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="thrust.stern_2" valueReference="96" description="Thrust of stern_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
+    <ScalarVariable name="thrust.stern_2" valueReference="97" description="Thrust of stern_2 along its axis (x for propellers, y for tunnels)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="power.prop_1" valueReference="97" description="Shaft power of prop_1" causality="output" variability="continuous">
+    <ScalarVariable name="power.prop_1" valueReference="98" description="Shaft power of prop_1" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.prop_2" valueReference="98" description="Shaft power of prop_2" causality="output" variability="continuous">
+    <ScalarVariable name="power.prop_2" valueReference="99" description="Shaft power of prop_2" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.bow_1" valueReference="99" description="Shaft power of bow_1" causality="output" variability="continuous">
+    <ScalarVariable name="power.bow_1" valueReference="100" description="Shaft power of bow_1" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.bow_2" valueReference="100" description="Shaft power of bow_2" causality="output" variability="continuous">
+    <ScalarVariable name="power.bow_2" valueReference="101" description="Shaft power of bow_2" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.bow_3" valueReference="101" description="Shaft power of bow_3" causality="output" variability="continuous">
+    <ScalarVariable name="power.bow_3" valueReference="102" description="Shaft power of bow_3" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.stern_1" valueReference="102" description="Shaft power of stern_1" causality="output" variability="continuous">
+    <ScalarVariable name="power.stern_1" valueReference="103" description="Shaft power of stern_1" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.stern_2" valueReference="103" description="Shaft power of stern_2" causality="output" variability="continuous">
+    <ScalarVariable name="power.stern_2" valueReference="104" description="Shaft power of stern_2" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="power.total" valueReference="104" description="Total shaft power of all propulsors (the paper's channel 8)" causality="output" variability="continuous">
+    <ScalarVariable name="power.total" valueReference="105" description="Total shaft power of all propulsors (the paper's channel 8)" causality="output" variability="continuous">
       <Real unit="W" displayUnit="kW"/>
     </ScalarVariable>
-    <ScalarVariable name="load.thrust_x" valueReference="105" description="Propulsor force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.thrust_x" valueReference="106" description="Propulsor force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.thrust_y" valueReference="106" description="Propulsor force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.thrust_y" valueReference="107" description="Propulsor force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.thrust_n" valueReference="107" description="Propulsor moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.thrust_n" valueReference="108" description="Propulsor moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.wind_x" valueReference="108" description="Wind force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.wind_x" valueReference="109" description="Wind force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.wind_y" valueReference="109" description="Wind force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.wind_y" valueReference="110" description="Wind force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.wind_n" valueReference="110" description="Wind moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.wind_n" valueReference="111" description="Wind moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_x" valueReference="111" description="Hydrodynamic force of the flow relative to the hull (current tables, cross flow, damping, added-mass Coriolis), ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_x" valueReference="112" description="Hydrodynamic force of the flow relative to the hull (current tables, cross flow, damping, added-mass Coriolis), ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_y" valueReference="112" description="Hydrodynamic force of the flow relative to the hull (current tables, cross flow, damping, added-mass Coriolis), ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_y" valueReference="113" description="Hydrodynamic force of the flow relative to the hull (current tables, cross flow, damping, added-mass Coriolis), ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.current_n" valueReference="113" description="Hydrodynamic moment of the flow relative to the hull, including the Munk moment -(a22 - a11) u_r v_r" causality="output" variability="continuous">
+    <ScalarVariable name="load.current_n" valueReference="114" description="Hydrodynamic moment of the flow relative to the hull, including the Munk moment -(a22 - a11) u_r v_r" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="load.drift_x" valueReference="114" description="Slowly varying wave drift force, ship x" causality="output" variability="continuous">
+    <ScalarVariable name="load.drift_x" valueReference="115" description="Slowly varying wave drift force, ship x" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.drift_y" valueReference="115" description="Slowly varying wave drift force, ship y" causality="output" variability="continuous">
+    <ScalarVariable name="load.drift_y" valueReference="116" description="Slowly varying wave drift force, ship y" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
-    <ScalarVariable name="load.drift_n" valueReference="116" description="Slowly varying wave drift moment about z" causality="output" variability="continuous">
+    <ScalarVariable name="load.drift_n" valueReference="117" description="Slowly varying wave drift moment about z" causality="output" variability="continuous">
       <Real unit="N.m" displayUnit="kN.m"/>
     </ScalarVariable>
-    <ScalarVariable name="wave.elevation" valueReference="117" description="Wave elevation at the CoG" causality="output" variability="continuous">
+    <ScalarVariable name="wave.elevation" valueReference="118" description="Wave elevation at the CoG" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="wind.speed" valueReference="118" description="True wind speed at the ship, with gusts" causality="output" variability="continuous">
+    <ScalarVariable name="wind.speed" valueReference="119" description="True wind speed at the ship, with gusts" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="kt"/>
     </ScalarVariable>
-    <ScalarVariable name="wind.dir" valueReference="119" description="True wind direction (where it travels), clockwise from north" causality="output" variability="continuous">
+    <ScalarVariable name="wind.dir" valueReference="120" description="True wind direction (where it travels), clockwise from north" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="65" dependencies=""/>
       <Unknown index="66" dependencies=""/>
       <Unknown index="67" dependencies=""/>
       <Unknown index="68" dependencies=""/>
@@ -467,64 +469,65 @@
       <Unknown index="118" dependencies=""/>
       <Unknown index="119" dependencies=""/>
       <Unknown index="120" dependencies=""/>
+      <Unknown index="121" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

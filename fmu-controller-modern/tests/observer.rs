@@ -14,7 +14,10 @@ fn params() -> Params {
 }
 
 fn observer() -> PassiveObserver {
-    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/resources/controller_modern.toml");
+    let p = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/resources/controller_modern.toml"
+    );
     let d = dp_controller_modern::data::ModernData::load(std::path::Path::new(p)).unwrap();
     dp_controller_modern::controller::Controller::new(d).observer(&params())
 }
@@ -116,7 +119,10 @@ fn zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, t: f64) -> (DMatrix<f64>, DMatrix<f64
     big.view_mut((0, 0), (n, n)).copy_from(&(a * t));
     big.view_mut((0, n), (n, m)).copy_from(&(b * t));
     let e = big.exp();
-    (e.view((0, 0), (n, n)).into_owned(), e.view((0, n), (n, m)).into_owned())
+    (
+        e.view((0, 0), (n, n)).into_owned(),
+        e.view((0, n), (n, m)).into_owned(),
+    )
 }
 
 /// y_i → η̂_i of x⁺ = Φx + Γy at z = e^{jωT}: (I − Φz⁻¹)⁻¹ Γ.

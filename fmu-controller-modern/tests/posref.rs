@@ -7,11 +7,16 @@ use dp_controller_modern::controller::{Controller, Inputs, Params, State};
 use dp_controller_modern::data::ModernData;
 
 fn root() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn ctrl() -> (Controller, Params) {
-    let d = ModernData::load(&root().join("fmu-controller-modern/resources/controller_modern.toml")).unwrap();
+    let d =
+        ModernData::load(&root().join("fmu-controller-modern/resources/controller_modern.toml"))
+            .unwrap();
     let v = fmi2_export::Values::from_table(dp_controller_modern::fmu::VARS);
     (Controller::new(d), dp_controller_modern::fmu::params(&v))
 }
@@ -66,7 +71,10 @@ fn a_frozen_fix_is_caught_and_a_held_one_of_a_slow_reference_is_not() {
     assert_eq!(first, None, "a 1.5 s fix period tripped the freeze test");
     // A ship at rest with noise-free fixes: the same fix for ever.
     let (first, _, _) = run(800, |_| ([0.0, 0.0], true));
-    assert_eq!(first, None, "noise-free fixes at rest tripped the freeze test");
+    assert_eq!(
+        first, None,
+        "noise-free fixes at rest tripped the freeze test"
+    );
 }
 
 #[test]
@@ -108,25 +116,38 @@ fn the_validity_flag_switches_dead_reckoning_within_a_sample_and_the_return_ramp
     }
     let first = on.iter().position(|x| *x).unwrap();
     let last = on.iter().rposition(|x| *x).unwrap();
-    assert_eq!((first, last), (400, 519), "dead reckoning exactly while invalid");
+    assert_eq!(
+        (first, last),
+        (400, 519),
+        "dead reckoning exactly while invalid"
+    );
     // The return: no step in the sway demand beyond 20 % of the tunnels'
     // 735 kN from one sample to the next.
     let jump = demand[518..560]
         .windows(2)
         .map(|w| (w[1] - w[0]).abs())
         .fold(0.0, f64::max);
-    assert!(jump < 0.2 * 735e3, "sway demand jumps {jump} N on re-acquisition");
+    assert!(
+        jump < 0.2 * 735e3,
+        "sway demand jumps {jump} N on re-acquisition"
+    );
 }
 
 #[test]
 fn the_vessel_data_are_dp_controller_s_and_the_plant_s() {
     let read = |p: &str| -> toml::Table {
-        std::fs::read_to_string(root().join(p)).unwrap().parse().unwrap()
+        std::fs::read_to_string(root().join(p))
+            .unwrap()
+            .parse()
+            .unwrap()
     };
     let modern = read("fmu-controller-modern/resources/controller_modern.toml");
     let paper = read("fmu-controller/resources/controller.toml");
     for key in ["wind_loads", "thrust_pitch", "unit"] {
-        assert_eq!(modern[key], paper[key], "[{key}] differs from controller.toml");
+        assert_eq!(
+            modern[key], paper[key],
+            "[{key}] differs from controller.toml"
+        );
     }
     assert_eq!(modern["filters"]["wind"], paper["filters"]["wind"]);
     let vessel = read("fmu-plant/resources/vessels/pelican/vessel.toml");
@@ -144,6 +165,9 @@ fn the_vessel_data_are_dp_controller_s_and_the_plant_s() {
         .map(|x| x.as_float().unwrap())
         .collect();
     for (g, w) in got.iter().zip(want) {
-        assert!((g - w).abs() <= 1e-9 * w, "model.mass {got:?} against the vessel's {want:?}");
+        assert!(
+            (g - w).abs() <= 1e-9 * w,
+            "model.mass {got:?} against the vessel's {want:?}"
+        );
     }
 }

@@ -51,6 +51,8 @@ fn read_tunables(p: &mut Params, v: &Values) {
     p.current_dir = v.get(V::CurrentDir);
     p.wind_speed = v.get(V::WindSpeed);
     p.wind_dir = v.get(V::WindDir);
+    p.acoustic_available = v.get_bool(V::AcousticAvailable);
+    p.wind_available = v.get_bool(V::WindAvailable);
     for i in 0..UNITS {
         p.avail[i] = v.get_bool(AVAIL[i]);
         p.limit[i] = v.get(LIMIT[i]);
@@ -98,6 +100,7 @@ pub fn params(v: &Values) -> Result<Params, String> {
         acoustic_noise: v.get(V::AcousticNoise),
         acoustic_noise_depth: v.get(V::AcousticNoiseDepth),
         acoustic_available: v.get_bool(V::AcousticAvailable),
+        wind_available: v.get_bool(V::WindAvailable),
         gyro_noise: v.get(V::GyroNoise),
         wind_speed_noise: v.get(V::WindSpeedNoise),
         wind_dir_noise: v.get(V::WindDirNoise),
@@ -113,7 +116,10 @@ pub fn write_outputs(o: &plant::Outputs, v: &mut Values) {
     let pairs = [
         (V::SensorPosX, o.sensor_pos[0]),
         (V::SensorPosY, o.sensor_pos[1]),
-        (V::SensorPosValid, if o.sensor_pos_valid { 1.0 } else { 0.0 }),
+        (
+            V::SensorPosValid,
+            if o.sensor_pos_valid { 1.0 } else { 0.0 },
+        ),
         (V::SensorHeading, o.sensor_heading),
         (V::SensorWindSpeed, o.sensor_wind_speed),
         (V::SensorWindDir, o.sensor_wind_dir),
@@ -288,13 +294,20 @@ mod tests {
             })
             .map(|v| v.name)
             .collect();
-        // What read_tunables reads: the environment's four, then the
-        // units' availability and limit.
-        let tunables: Vec<V> = [V::CurrentSpeed, V::CurrentDir, V::WindSpeed, V::WindDir]
-            .into_iter()
-            .chain(AVAIL)
-            .chain(LIMIT)
-            .collect();
+        // What read_tunables reads: the environment's four, the sensors'
+        // two failures, then the units' availability and limit.
+        let tunables: Vec<V> = [
+            V::CurrentSpeed,
+            V::CurrentDir,
+            V::WindSpeed,
+            V::WindDir,
+            V::AcousticAvailable,
+            V::WindAvailable,
+        ]
+        .into_iter()
+        .chain(AVAIL)
+        .chain(LIMIT)
+        .collect();
         let read: Vec<&str> = tunables.iter().map(|&t| VARS[t as usize].name).collect();
         assert_eq!(tunable, read);
         // And read_tunables reads each: a changed value reaches the params.

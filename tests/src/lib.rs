@@ -169,6 +169,10 @@ pub fn try_run_toml(toml: &str) -> Result<Series, String> {
     let text = toml
         .replace("{plant}", &fmu("dp_plant").display().to_string())
         .replace("{controller}", &fmu("dp_controller").display().to_string())
+        .replace(
+            "{modern}",
+            &fmu("dp_controller_modern").display().to_string(),
+        )
         .replace("{oscillator}", &fmu("oscillator").display().to_string());
     let sc = dp_master::scenario::Scenario::parse(&text, &root().join("tests/inline.toml"))?;
     let mut b = dp_master::scenario::build(&sc, &[])?;

@@ -170,7 +170,12 @@ fn package(native: bool) -> Result<()> {
         c.current_dir(root())
             .args(cmd.get_args())
             .envs(cmd.get_envs().filter_map(|(k, v)| v.map(|v| (k, v))))
-            .args(["-p", f.package, "--features", &format!("{}/export", f.package)]);
+            .args([
+                "-p",
+                f.package,
+                "--features",
+                &format!("{}/export", f.package),
+            ]);
         if !c.status().context("running cargo build")?.success() {
             bail!("cargo build --release of {} failed", f.package);
         }

@@ -518,6 +518,10 @@ impl Plant {
             (wind_rel[0] + p.wind_speed_noise * self.noise(p, stream::WIND_SPEED, k)).max(0.0);
         o.sensor_wind_dir =
             wrap(wind_rel[1] + p.wind_dir_noise * self.noise(p, stream::WIND_DIR, k));
+        if !p.wind_available {
+            o.sensor_wind_speed = 0.0;
+            o.sensor_wind_dir = 0.0;
+        }
         o
     }
 }

@@ -67,6 +67,9 @@ pub struct Params {
     /// The acoustic reference delivers fixes (false: it holds the last
     /// fix and reports itself invalid, a dropout).
     pub acoustic_available: bool,
+    /// The anemometer works (false: it has failed and reads no wind, 0 m/s
+    /// at 0 rad: a lost signal).
+    pub wind_available: bool,
     /// Gyro noise σ, rad.
     pub gyro_noise: f64,
     /// Wind speed sensor noise σ, m/s.
