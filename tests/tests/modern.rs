@@ -4,6 +4,8 @@
 //! observer, dead reckoning through a dropout, the warm start, the wave
 //! frequencies kept out of the demand.
 
+#![allow(clippy::needless_range_loop)]
+
 use dp_tests::{root, run_toml, Series};
 
 /// Plant and modern controller connected by name, base step 0.1 s.
