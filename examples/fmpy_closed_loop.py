@@ -2,7 +2,11 @@
 controller every 0.5 s, in exactly dp-master's order, so that it gives the
 master's bits (tests/python/test_examples.py checks it).
 
-    python examples/fmpy_closed_loop.py [seconds] [out.csv]
+    python examples/fmpy_closed_loop.py [seconds] [out.csv] [controller]
+
+`controller` is the controller FMU's model identifier: dp_controller (the
+paper's, the default) or dp_controller_modern (the model-based one; the same
+connections, plus the plant's sensor.pos_valid, a Boolean).
 
 Per base tick m (t = m * 0.1 s): publish the outputs of the FMUs whose step
 ended, record every 0.5 s, feed the inputs of the FMUs due, step them.
@@ -17,13 +21,18 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = Path(__file__).resolve().parents[1]
 FMUS = {"plant": ROOT / "target/fmu/dp_plant.fmu", "controller": ROOT / "target/fmu/dp_controller.fmu"}
+
+
+def fmus_with(controller):
+    """The FMUs of the loop with the controller FMU `controller` (a model identifier)."""
+    return dict(FMUS, controller=ROOT / f"target/fmu/{controller}.fmu")
 RATIO = {"plant": 1, "controller": 5}
 
 
-def start_values(instance, scenario=ROOT / "scenarios/storm.toml"):
+def start_values(instance, scenario=ROOT / "scenarios/storm.toml", fmus=FMUS):
     """The instance's values of the scenario in SI ("45 kt" by the model
     description's display-unit factors, as the master converts them)."""
-    md = read_model_description(str(FMUS[instance]))
+    md = read_model_description(str(fmus[instance]))
     factor = {(u.name, d.name): d.factor for u in md.unitDefinitions for d in u.displayUnits}
     unit = {v.name: v.unit for v in md.modelVariables}
     values = next(i for i in tomllib.loads(scenario.read_text())["instance"] if i["name"] == instance)["values"]
@@ -37,10 +46,11 @@ def start_values(instance, scenario=ROOT / "scenarios/storm.toml"):
     return out
 
 
-def closed_loop(stop, record, seed=None):
+def closed_loop(stop, record, seed=None, controller="dp_controller"):
     """Run `stop` seconds; rows of t and the `record` ("plant.x") every 0.5 s."""
+    paths = fmus_with(controller)
     fmus = {}
-    for name, path in FMUS.items():
+    for name, path in paths.items():
         md = read_model_description(str(path))
         s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
@@ -53,7 +63,7 @@ def closed_loop(stop, record, seed=None):
     ticks = int(round(stop / 0.1))
     for name, (s, var) in fmus.items():
         s.setupExperiment(startTime=0.0, stopTime=ticks * 1e8 / 1e9)
-        for k, v in start_values(name).items():
+        for k, v in start_values(name, fmus=paths).items():
             v = seed if (seed is not None and k == "seed") else v
             if var[k].type == "Integer":
                 s.setInteger([var[k].valueReference], [int(v)])
@@ -65,12 +75,16 @@ def closed_loop(stop, record, seed=None):
     def publish(name):
         for a, n, b in conns:
             if a == name:
-                cache[(a, n)] = fmus[a][0].getReal([fmus[a][1][n].valueReference])[0]
+                v = fmus[a][1][n]
+                get = fmus[a][0].getBoolean if v.type == "Boolean" else fmus[a][0].getReal
+                cache[(a, n)] = get([v.valueReference])[0]
 
     def feed(name):
         for a, n, b in conns:
             if b == name:
-                fmus[b][0].setReal([fmus[b][1][n].valueReference], [cache[(a, n)]])
+                v = fmus[b][1][n]
+                put = fmus[b][0].setBoolean if v.type == "Boolean" else fmus[b][0].setReal
+                put([v.valueReference], [cache[(a, n)]])
 
     for _ in range(2):  # the initial exchange, repeated so that chains settle
         for name in fmus:
@@ -106,7 +120,8 @@ if __name__ == "__main__":
     stop = float(sys.argv[1]) if len(sys.argv) > 1 else 600.0
     out = sys.argv[2] if len(sys.argv) > 2 else "closed_loop.csv"
     record = ["plant.ship.radial_error", "plant.ship.north", "plant.ship.east", "controller.cmd.pd_prop_1"]
-    rows = closed_loop(stop, record)
+    controller = sys.argv[3] if len(sys.argv) > 3 else "dp_controller"
+    rows = closed_loop(stop, record, controller=controller)
     with open(out, "w") as f:
         f.write(",".join(f'"{n}"' for n in ["time"] + record) + "\n")
         for r in rows:

@@ -97,18 +97,24 @@ def test_plant_alone_in_fmpy_equals_the_master(pitch_csv, tmp_path):
     assert max(max_rel_diff(mdata[:, k + 1], ref2[n]) for k, n in enumerate(STORM_OUTPUTS)) > 1e-3
 
 
-def python_master_loop(stop, seed=None):
+# The scenario of each controller FMU: the storm, and the same storm with the
+# modern controller swapped in (the file differs only in the fmu line).
+STORM_OF = {"dp_controller": "storm.toml", "dp_controller_modern": "storm-modern.toml"}
+
+
+def python_master_loop(stop, seed=None, controller="dp_controller"):
     """The storm's closed loop over fmpy's FMU2Slave in dp-master's order:
     the project's example (examples/fmpy_closed_loop.py), recording the
     plant's and the controller's outputs of the comparison."""
     sys.path.insert(0, str(ROOT / "examples"))
     from fmpy_closed_loop import closed_loop
-    return closed_loop(stop, [f"plant.{n}" for n in STORM_OUTPUTS] + [f"controller.{n}" for n in CTRL_OUTPUTS], seed=seed)
+    return closed_loop(stop, [f"plant.{n}" for n in STORM_OUTPUTS] + [f"controller.{n}" for n in CTRL_OUTPUTS], seed=seed,
+                       controller=controller)
 
 
-def rust_master_storm(tmp_path, stop, system=None):
+def rust_master_storm(tmp_path, stop, system=None, controller="dp_controller"):
     sc = tmp_path / "loop.toml"
-    text = (SCENARIOS / "storm.toml").read_text().replace("statistics_from = 600.0", "statistics_from = 0.0").replace("stop = 3600.0", f"stop = {stop}").replace('fmu = "../target/', f'fmu = "{ROOT}/target/')
+    text = (SCENARIOS / STORM_OF[controller]).read_text().replace("statistics_from = 600.0", "statistics_from = 0.0").replace("stop = 3600.0", f"stop = {stop}").replace('fmu = "../target/', f'fmu = "{ROOT}/target/')
     variables = [f'"plant.{n}"' for n in STORM_OUTPUTS] + [f'"controller.{n}"' for n in CTRL_OUTPUTS]
     text = text.replace("interval = 0.5", "interval = 0.5\nvariables = [" + ", ".join(variables) + "]")
     if system is not None:
@@ -119,15 +125,17 @@ def rust_master_storm(tmp_path, stop, system=None):
     return read_csv(tmp_path / "out" / "results.csv")[1]
 
 
-def test_closed_loop_in_a_python_master_over_fmpy_equals_the_rust_master(tmp_path):
-    py = python_master_loop(3600.0)
-    rs = rust_master_storm(tmp_path, 3600.0)
-    assert py.shape == rs.shape == (7201, 1 + len(STORM_OUTPUTS) + len(CTRL_OUTPUTS))
+@pytest.mark.parametrize("controller", ["dp_controller", "dp_controller_modern"])
+def test_closed_loop_in_a_python_master_over_fmpy_equals_the_rust_master(controller, tmp_path):
+    stop = 3600.0 if controller == "dp_controller" else 1200.0
+    py = python_master_loop(stop, controller=controller)
+    rs = rust_master_storm(tmp_path, stop, controller=controller)
+    assert py.shape == rs.shape == (int(stop / 0.5) + 1, 1 + len(STORM_OUTPUTS) + len(CTRL_OUTPUTS))
     worst = max_rel_diff(rs[:, 1:], py[:, 1:])
-    print(f"one hour of the storm, Python loop over FMU2Slave vs dp-master: largest relative difference {worst:.2e}")
+    print(f"{stop:.0f} s of the storm with {controller}, Python loop over FMU2Slave vs dp-master: largest relative difference {worst:.2e}")
     assert worst <= 1e-12
     # Not vacuous: a different seed diverges.
-    py2 = python_master_loop(120.0, seed=2)
+    py2 = python_master_loop(120.0, seed=2, controller=controller)
     assert max_rel_diff(rs[: len(py2), 1:], py2[:, 1:]) > 1e-3
 
 
@@ -167,7 +175,7 @@ def test_libcosim_runs_the_ssp_like_the_rust_master(tmp_path):
     assert worst <= 1e-9
 
 
-@pytest.mark.parametrize("which", ["exported", "shipped"])
+@pytest.mark.parametrize("which", ["exported", "shipped", "exported-modern"])
 def test_libcosim_runs_the_osp_system_structure_like_the_rust_master(which, tmp_path):
     """OspSystemStructure.xml: the one `dp-master export-osp` writes (every
     connection explicit) and the shipped scenarios/osp one (connected by the
@@ -175,14 +183,15 @@ def test_libcosim_runs_the_osp_system_structure_like_the_rust_master(which, tmp_
     in the master."""
     from libcosimpy.CosimExecution import CosimExecution
     stop = 600.0
-    if which == "exported":
+    controller = "dp_controller_modern" if which.endswith("modern") else "dp_controller"
+    if which.startswith("exported"):
         sc = tmp_path / "storm.toml"
-        sc.write_text((SCENARIOS / "storm.toml").read_text().replace('fmu = "../target/', f'fmu = "{ROOT}/target/'))
+        sc.write_text((SCENARIOS / STORM_OF[controller]).read_text().replace('fmu = "../target/', f'fmu = "{ROOT}/target/'))
         osp = tmp_path / "OspSystemStructure.xml"
         master("export-osp", sc, osp)
     else:
         osp = SCENARIOS / "osp" / "OspSystemStructure.xml"
-    rs = rust_master_storm(tmp_path, stop, system=osp)
+    rs = rust_master_storm(tmp_path, stop, system=osp, controller=controller)
     lc = libcosim_storm(CosimExecution.from_osp_config_file(str(osp)), stop)
     assert lc.shape == rs.shape == (1201, 1 + len(STORM_OUTPUTS) + len(CTRL_OUTPUTS))
     worst = max_rel_diff(rs[1:, 1:], lc[1:, 1:])

@@ -7,7 +7,7 @@ from fmpy.validation import validate_fmu
 from conftest import fmu_path
 
 
-@pytest.mark.parametrize("name", ["dp_plant", "dp_controller", "oscillator"])
+@pytest.mark.parametrize("name", ["dp_plant", "dp_controller", "dp_controller_modern", "oscillator"])
 def test_fmpy_validate_reports_no_problems(name):
     problems = validate_fmu(fmu_path(name))
     assert problems == [], problems

@@ -50,7 +50,7 @@ def test_the_data_account_is_in_every_fmu():
     import zipfile
     from conftest import fmu_path
     doc = (ROOT / "docs" / "modelling-data.md").read_bytes()
-    for name in ["dp_plant", "dp_controller"]:
+    for name in ["dp_plant", "dp_controller", "dp_controller_modern"]:
         with zipfile.ZipFile(fmu_path(name)) as z:
             assert z.read("resources/modelling-data.md") == doc, name
             sources = z.read("resources/SOURCES.md").decode()
