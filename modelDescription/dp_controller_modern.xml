@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dp_controller_modern" guid="{4ec8f290-c647-edc9-c6b9-9bfcd0f005ec}" description="Model-based DP controller for the drilling vessel Pelican: passive nonlinear observer, PD with bias and wind feed-forward, QP thrust allocation with rate limits and heading priority, dead reckoning; interchangeable with dp_controller" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dp_controller_modern" guid="{4652456e-5531-0ff0-f727-53aff70e4d29}" description="Model-based DP controller for the drilling vessel Pelican: passive nonlinear observer, PD with bias and wind feed-forward, QP thrust allocation with rate limits and heading priority, dead reckoning; interchangeable with dp_controller" author="dp-sim developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dp_controller_modern" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -78,13 +78,13 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="ctrl.wn_x" valueReference="11" description="Surge closed-loop natural frequency (Kp = mass wn^2, Kd = 2 zeta wn mass)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.06" unit="rad/s" min="0.0" max="1.0"/>
+      <Real start="0.1" unit="rad/s" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="ctrl.wn_y" valueReference="12" description="Sway closed-loop natural frequency" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.06" unit="rad/s" min="0.0" max="1.0"/>
+      <Real start="0.05" unit="rad/s" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="ctrl.wn_psi" valueReference="13" description="Yaw closed-loop natural frequency" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.06" unit="rad/s" min="0.0" max="1.0"/>
+      <Real start="0.1" unit="rad/s" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="ctrl.zeta_x" valueReference="14" description="Surge relative damping" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0" unit="1" min="0.0" max="5.0"/>

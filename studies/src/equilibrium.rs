@@ -15,7 +15,6 @@
 //! scales the thrust at every pitch alike.
 
 use crate::models::Models;
-use dp_controller::alloc::{allocate, pitch_for};
 use dp_plant::plant::Params;
 
 /// The paper's criterion: 80 % of maximum pitch.
@@ -72,14 +71,11 @@ pub fn solve_with(m: &Models, p: &Params, psi: f64, drift: [f64; 3]) -> Equilibr
 fn solve_parts(
     plant: &dp_plant::plant::Plant,
     s: &dp_plant::plant::State,
-    controller: &dp_controller::controller::Controller,
+    controller: &crate::models::ControllerModel,
     p: &Params,
     psi: f64,
     drift: [f64; 3],
 ) -> Equilibrium {
-    let data = controller.data();
-    let units = &data.unit;
-    let tp = &data.thrust_pitch;
     let avail = p.avail;
     let scale = [1e3, 1e3, 1e5];
     let mut demand = [0.0f64; 3];
@@ -88,14 +84,8 @@ fn solve_parts(
     let mut balanced = false;
     let mut stuck = 0;
     for _ in 0..400 {
-        let a = allocate(units, &avail, demand, true);
-        for (k, u) in units.iter().enumerate() {
-            pitch[k] = if avail[k] {
-                pitch_for(u, &tp.pd, &tp.thrust_fraction, a.thrust[k])
-            } else {
-                0.0
-            };
-        }
+        let a = controller.allocate(&avail, demand);
+        pitch = a.pitch;
         residual = plant.force_at_rest(s, p, psi, &pitch, drift);
         if (0..3).all(|q| residual[q].abs() < 1e-3 * scale[q]) {
             balanced = !a.saturated.iter().any(|x| *x);

@@ -350,14 +350,7 @@ pub fn equilibrium_start(
     if !e.balanced {
         return Ok(None);
     }
-    let cp = &m.controller_params;
-    let ff = if cp.ff_on {
-        m.controller
-            .wind_estimate(p.wind_speed, p.wind_dir - psi)
-            .map(|f| cp.ff_gain * f)
-    } else {
-        [0.0; 3]
-    };
+    let ff = m.controller.feed_forward(p.wind_speed, p.wind_dir - psi);
     let mut out = Vec::new();
     for (i, u) in m.plant.vessel.propulsor.iter().enumerate() {
         out.push((

@@ -16,6 +16,7 @@ pub mod level3;
 pub mod level3_site;
 pub mod loop_analysis;
 pub mod models;
+pub mod observer_design;
 pub mod report;
 pub mod sensitivity;
 pub mod stats;

@@ -62,6 +62,11 @@ pub struct Loop {
     pub mass: f64,
     /// Linear damping, N·s/m (N·m·s/rad).
     pub damping: f64,
+    /// Another controller in place of the filter and PID: u = (num/den) e
+    /// in powers of z⁻¹ (e = reference − position), the one-sample delay
+    /// not included (dp_controller_modern's observer and law,
+    /// `observer_design`); with K scaled by the factor on num.
+    pub custom: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Stability margins of a loop.
@@ -117,6 +122,11 @@ impl Loop {
     /// The controller C(z⁻¹) = z⁻¹·F·PID as (numerator, denominator) in
     /// powers of z⁻¹, with the gain K scaled by `kf`.
     pub fn controller(&self, kf: f64) -> (Vec<f64>, Vec<f64>) {
+        if let Some((n, d)) = &self.custom {
+            let mut num = vec![0.0];
+            num.extend(n.iter().map(|x| x * kf));
+            return (num, d.clone());
+        }
         let k = self.k * kf;
         let c = self.period / (2.0 * self.ti);
         let d = self.td / self.period;
@@ -388,7 +398,26 @@ fn delivered_share(m: &crate::models::Models) -> [f64; 2] {
 }
 
 /// The loops of a scenario's models: x and y in zones A, B, C, heading.
-pub fn analyse(m: &crate::models::Models) -> Vec<Case> {
+/// The plant side of one channel's loop: mass with added mass, damping
+/// linearised at the operating point, the slowest servo of the group that
+/// acts on it, and the thrust delivered per thrust asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantAxis {
+    /// Mass with added mass (kg, kg·m²).
+    pub mass: f64,
+    /// Linearised damping.
+    pub damping: f64,
+    /// Servo natural frequency, rad/s.
+    pub servo_wn: f64,
+    /// Servo damping ratio.
+    pub servo_zeta: f64,
+    /// Thrust delivered per thrust asked for.
+    pub thrust_gain: f64,
+}
+
+/// The plant side of the surge, sway and yaw loops of a scenario's models
+/// (at its warm start, in its mean weather), whichever the controller.
+pub fn plant_axes(m: &crate::models::Models) -> [PlantAxis; 3] {
     let plant = &m.plant;
     let v = &plant.vessel;
     let p = &plant.params;
@@ -396,7 +425,6 @@ pub fn analyse(m: &crate::models::Models) -> Vec<Case> {
     let mass = plant.mass_matrix();
     let damp = plant.damping_matrix(&m.plant_state, p, &cmd);
     let share = delivered_share(m);
-    let cp = &m.controller_params;
     let servo = |tunnel: bool| {
         v.propulsor
             .iter()
@@ -406,6 +434,29 @@ pub fn analyse(m: &crate::models::Models) -> Vec<Case> {
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap_or((1.0, 1.0))
     };
+    // Allowance per channel: surge by the propellers, sway and yaw by
+    // both tunnel groups (their mean).
+    let loss = m.controller.thrust_loss();
+    let g_x = share[0] / (1.0 - loss[0]);
+    let g_t = share[1] / (1.0 - 0.5 * (loss[1] + loss[2]));
+    std::array::from_fn(|k| {
+        let (wn, zeta) = servo(k > 0);
+        PlantAxis {
+            mass: mass[k][k],
+            damping: damp[k][k],
+            servo_wn: wn,
+            servo_zeta: zeta,
+            thrust_gain: if k == 0 { g_x } else { g_t },
+        }
+    })
+}
+
+/// The loops of a scenario's models: x and y in zones A, B, C, heading
+/// (the paper's controller).
+pub fn analyse(m: &crate::models::Models) -> Result<Vec<Case>, String> {
+    let paper = m.paper()?;
+    let axes = plant_axes(m);
+    let cp = &paper.params;
     let identity = (vec![1.0], vec![1.0]);
     let filt = |f: &dp_controller::filter::ZFilter| {
         if cp.filter_bypass {
@@ -414,54 +465,45 @@ pub fn analyse(m: &crate::models::Models) -> Vec<Case> {
             (f.b.clone(), f.a.clone())
         }
     };
-    let pos_f = filt(m.controller.position_filter());
-    let head_f = filt(m.controller.heading_filter());
-    // Allowance per channel: surge by the propellers, sway and yaw by
-    // both tunnel groups (their mean).
-    let loss = cp.thrust_loss;
-    let g_x = share[0] / (1.0 - loss[0]);
-    let g_t = share[1] / (1.0 - 0.5 * (loss[1] + loss[2]));
+    let pos_f = filt(paper.controller.position_filter());
+    let head_f = filt(paper.controller.heading_filter());
     let mut out = vec![];
-    let mut push = |channel,
-                    zone,
-                    g: dp_controller::pid::Gains,
-                    k: usize,
-                    f: &(Vec<f64>, Vec<f64>),
-                    tunnel: bool,
-                    gain: f64| {
-        let (wn, zeta) = servo(tunnel);
-        let lp = Loop {
-            period: cp.period,
-            filter: f.clone(),
-            k: g.k,
-            ti: g.ti,
-            td: g.td,
-            servo_wn: wn,
-            servo_zeta: zeta,
-            thrust_gain: gain,
-            mass: mass[k][k],
-            damping: damp[k][k],
+    let mut push =
+        |channel, zone, g: dp_controller::pid::Gains, k: usize, f: &(Vec<f64>, Vec<f64>)| {
+            let a: PlantAxis = axes[k];
+            let lp = Loop {
+                period: cp.period,
+                filter: f.clone(),
+                k: g.k,
+                ti: g.ti,
+                td: g.td,
+                servo_wn: a.servo_wn,
+                servo_zeta: a.servo_zeta,
+                thrust_gain: a.thrust_gain,
+                mass: a.mass,
+                damping: a.damping,
+                custom: None,
+            };
+            let undamped = Loop {
+                damping: 0.0,
+                ..lp.clone()
+            };
+            out.push(Case {
+                channel,
+                zone,
+                margins: lp.margins(),
+                phase_margin_undamped: undamped.margins().phase_margin,
+                lp,
+            });
         };
-        let undamped = Loop {
-            damping: 0.0,
-            ..lp.clone()
-        };
-        out.push(Case {
-            channel,
-            zone,
-            margins: lp.margins(),
-            phase_margin_undamped: undamped.margins().phase_margin,
-            lp,
-        });
-    };
     for (z, zc) in [(1u8, 'A'), (2, 'B'), (3, 'C')] {
-        push(Channel::X, zc, cp.x.gains(z), 0, &pos_f, false, g_x);
+        push(Channel::X, zc, cp.x.gains(z), 0, &pos_f);
     }
     for (z, zc) in [(1u8, 'A'), (2, 'B'), (3, 'C')] {
-        push(Channel::Y, zc, cp.y.gains(z), 1, &pos_f, true, g_t);
+        push(Channel::Y, zc, cp.y.gains(z), 1, &pos_f);
     }
-    push(Channel::Psi, 'A', cp.psi, 2, &head_f, true, g_t);
-    out
+    push(Channel::Psi, 'A', cp.psi, 2, &head_f);
+    Ok(out)
 }
 
 /// The least damped closed-loop root of the loop itself: up to twice the
@@ -745,6 +787,7 @@ mod tests {
             thrust_gain: 1.0,
             mass: 1e6,
             damping: 0.0,
+            custom: None,
         }
     }
 

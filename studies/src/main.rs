@@ -119,6 +119,26 @@ enum Cmd {
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
     },
+    /// The modern controller's observer and loop per axis (as loop-analysis
+    /// for the paper's PID): estimator responses, margins with the plant's
+    /// linearised damping, robustness to damping and mass, and the default
+    /// tuning chosen from the admissible candidates on storms.
+    ObserverDesign {
+        #[arg(default_value = "scenarios/storm-modern.toml", value_parser = scenario_path)]
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/observer-design")]
+        out: PathBuf,
+        /// Seeds of the storm check, FIRST-LAST (others than the report's 1-N).
+        #[arg(long, default_value = "41-60")]
+        seeds: String,
+        /// Length of each storm, h.
+        #[arg(long, default_value_t = 3.0)]
+        hours: f64,
+        /// Parallel runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Warm-start values (pitch per unit, controller integral terms) at the
     /// equilibrium of a scenario's mean loads, as TOML lines.
     WarmStart {
@@ -376,6 +396,13 @@ fn real_main() -> Result<()> {
             println!("wrote {}", out.join("wave-motions.md").display());
         }
         Cmd::LoopAnalysis { scenario, out, set } => loop_analysis_cmd(&scenario, &out, &set)?,
+        Cmd::ObserverDesign {
+            scenario,
+            out,
+            seeds,
+            hours,
+            jobs,
+        } => observer_design_cmd(scenario, &out, &seeds, hours, jobs)?,
         Cmd::WarmStart {
             scenario,
             settle,
@@ -402,6 +429,36 @@ fn real_main() -> Result<()> {
 
 /// `dp-studies loop-analysis`: margins and roots per channel and zone, the
 /// Nyquist and sensitivity plots, loop.md and loop.csv.
+fn observer_design_cmd(
+    scenario: PathBuf,
+    out: &std::path::Path,
+    seeds: &str,
+    hours: f64,
+    jobs: Option<usize>,
+) -> Result<()> {
+    let (a, b) = seeds
+        .split_once('-')
+        .and_then(|(a, b)| Some((a.parse::<u64>().ok()?, b.parse::<u64>().ok()?)))
+        .filter(|(a, b)| a <= b && *a >= 1)
+        .ok_or_else(|| {
+            anyhow::anyhow!("--seeds {seeds}: expected FIRST-LAST, 1 <= FIRST <= LAST")
+        })?;
+    if !(hours.is_finite() && hours > 0.0) {
+        anyhow::bail!("--hours {hours}: expected a positive number");
+    }
+    let o = dp_studies::observer_design::Options {
+        scenario,
+        out: out.to_path_buf(),
+        seeds: a..=b,
+        duration: hours * 3600.0,
+        jobs: jobs.unwrap_or_else(dp_studies::all_cores),
+    };
+    let md = dp_studies::observer_design::study(&o).map_err(anyhow::Error::msg)?;
+    print!("{md}");
+    println!("wrote {}", out.join("observer.md").display());
+    Ok(())
+}
+
 fn loop_analysis_cmd(
     scenario: &std::path::Path,
     out: &std::path::Path,
@@ -420,7 +477,7 @@ fn loop_analysis_cmd(
     ));
     let m = dp_studies::models::from_scenario(scenario, &over, "plant", "controller")
         .map_err(anyhow::Error::msg)?;
-    let cases = dp_studies::loop_analysis::analyse(&m);
+    let cases = dp_studies::loop_analysis::analyse(&m).map_err(anyhow::Error::msg)?;
     let table = dp_studies::loop_analysis::markdown(&cases);
     std::fs::create_dir_all(out)?;
     use dp_studies::loop_analysis::Channel;

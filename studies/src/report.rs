@@ -454,7 +454,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         "plant",
         "controller",
     )?;
-    let loops = crate::loop_analysis::analyse(&models);
+    let loops = crate::loop_analysis::analyse(&models)?;
     for ch in [
         crate::loop_analysis::Channel::X,
         crate::loop_analysis::Channel::Y,
@@ -1006,7 +1006,7 @@ fn answer(r: &mut String, o: &ReportOptions, f: &Findings, sets: &Sets) -> Resul
                 .position(|x| x == n)
                 .map_or(0.0, |i| st.pitch(i))
         });
-        let loss = models.controller_params.thrust_loss;
+        let loss = models.controller.thrust_loss();
         let groups = ["propellers", "bow group", "stern group"];
         let k = (0..3).max_by(|a, b| u[*a].total_cmp(&u[*b])).unwrap_or(0);
         let _ = writeln!(

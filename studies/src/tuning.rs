@@ -143,7 +143,7 @@ pub fn candidates(scenario: &Path, req: Required) -> Result<Vec<Candidate>, Stri
         .map(|(wx, wy, c)| {
             let set = gains(mx, my, wx, wy, c);
             let m = crate::models::from_scenario(scenario, &over(&set), "plant", "controller")?;
-            let loops: Vec<_> = crate::loop_analysis::analyse(&m)
+            let loops: Vec<_> = crate::loop_analysis::analyse(&m)?
                 .into_iter()
                 .filter(|k| k.channel != Channel::Psi)
                 .collect();

@@ -20,7 +20,7 @@ fn gusts_off() -> Vec<(String, ValueSpec)> {
 fn the_defaults_are_stable_with_margins() {
     let m =
         dp_studies::models::from_scenario(&storm(), &gusts_off(), "plant", "controller").unwrap();
-    let cases = analyse(&m);
+    let cases = analyse(&m).unwrap();
     assert_eq!(cases.len(), 7);
     print!("{}", dp_studies::loop_analysis::markdown(&cases));
     for c in &cases {
@@ -55,7 +55,7 @@ fn the_defaults_are_stable_with_margins() {
 fn a_gain_beyond_the_margin_makes_the_loop_oscillate_as_predicted() {
     let m =
         dp_studies::models::from_scenario(&storm(), &gusts_off(), "plant", "controller").unwrap();
-    let cases = analyse(&m);
+    let cases = analyse(&m).unwrap();
     let xa = cases
         .iter()
         .find(|c| c.channel == Channel::X && c.zone == 'A')

@@ -71,17 +71,15 @@ fn the_search_keeps_only_candidates_within_the_margins() {
     let storm = root().join("scenarios/storm.toml");
     let c = candidates(&storm, Required::default()).unwrap();
     let defaults = dp_studies::models::from_scenario(&storm, &[], "plant", "controller").unwrap();
-    let (kx, ky) = (
-        defaults.controller_params.x.k_a,
-        defaults.controller_params.y.k_a,
-    );
+    let cp = &defaults.paper().unwrap().params;
+    let (kx, ky) = (cp.x.k_a, cp.y.k_a);
     let mm = defaults.plant.mass_matrix();
     let at_default = c
         .iter()
         .find(|k| {
             (mm[0][0] * k.wx * k.wx / kx - 1.0).abs() < 1e-4
                 && (mm[1][1] * k.wy * k.wy / ky - 1.0).abs() < 1e-4
-                && k.zone_c == defaults.controller_params.x.k_c / kx
+                && k.zone_c == cp.x.k_c / kx
         })
         .expect("the FMU's default tuning is a point of the grid");
     assert!(at_default.feasible, "{:?}", at_default.phase);

@@ -184,14 +184,11 @@ fn in_process(
             let m =
                 dp_studies::models::from_scenario(&scenario, &[], "plant", "controller").unwrap();
             let t0 = if setup { t_setup } else { Instant::now() };
-            let (plant, p, ctrl, cp) = (
-                &m.plant,
-                &m.plant.params,
-                &m.controller,
-                &m.controller_params,
-            );
+            let paper = m.paper().unwrap();
+            let (plant, p, ctrl, cp) =
+                (&m.plant, &m.plant.params, &paper.controller, &paper.params);
             let mut s = plant.init(0.0);
-            let mut cs = m.controller_state.clone();
+            let mut cs = paper.state.clone();
             let mut o = plant.outputs(&s, p);
             let mut rec = record.map(|f| CsvRecorder::create(f, signals()).unwrap());
             let (mut pv, mut cv) = (
