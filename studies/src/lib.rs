@@ -11,6 +11,7 @@
 //! units lose in that weather, as the allocation's loss allowances.
 
 pub mod capability;
+pub mod compare;
 pub mod equilibrium;
 pub mod level3;
 pub mod level3_site;

@@ -72,6 +72,18 @@ enum Cmd {
         /// tuning is confirmed on seeds N+1..2N.
         #[arg(long, default_value_t = 20)]
         tuning_seeds: u64,
+        /// A second controller FMU run on the same storms and compared
+        /// with the scenario's (the modern one; "none": no comparison).
+        #[arg(long, default_value = "target/fmu/dp_controller_modern.fmu")]
+        compare: PathBuf,
+        /// Event scenarios run with both controllers on the failure
+        /// study's seeds (comma-separated).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "scenarios/storm-dropout.toml,scenarios/storm-wind-failure.toml"
+        )]
+        events: Vec<PathBuf>,
     },
     /// Where equilibrium is possible (paper 4.2, figures 26-27): maps of
     /// wind against wave direction and of current against wind and waves,
@@ -342,6 +354,8 @@ fn real_main() -> Result<()> {
             design_seeds,
             sensitivity_seeds,
             tuning_seeds,
+            compare,
+            events,
         } => {
             let o = dp_studies::report::ReportOptions {
                 scenario,
@@ -357,6 +371,8 @@ fn real_main() -> Result<()> {
                 design_seeds,
                 sensitivity_seeds,
                 tuning_seeds,
+                compare: (compare.to_str() != Some("none")).then_some(compare),
+                events,
                 jobs: jobs.unwrap_or_else(dp_studies::all_cores),
             };
             let p = dp_studies::report::report(&o).map_err(anyhow::Error::msg)?;

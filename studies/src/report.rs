@@ -44,6 +44,14 @@ pub struct ReportOptions {
     /// Seeds per candidate of the tuning search (0: none); the chosen
     /// tuning is confirmed on seeds N+1..2N.
     pub tuning_seeds: u64,
+    /// A second controller FMU (the modern one) run on the same storms
+    /// (situation A, the depths, the headings, the failures, the events)
+    /// in the controller instance's place, and compared (none: no
+    /// comparison).
+    pub compare: Option<PathBuf>,
+    /// Scenarios of events (an acoustic dropout, a wind-sensor failure)
+    /// run with both controllers on the failure study's seeds.
+    pub events: Vec<PathBuf>,
 }
 
 impl ReportOptions {
@@ -73,7 +81,11 @@ impl ReportOptions {
         // Per seed at most: situation A, depths, convergence and failures,
         // headings, design variants and the sensitivity's two ends of its
         // estimates (the data set has 17).
-        let per_seed = 1 + self.depths.len() as u64 + 7 + self.headings.len() as u64 + 64 + 40 + 40;
+        let per_seed = (1 + self.depths.len() as u64 + 7 + self.headings.len() as u64) * 2
+            + 64
+            + 40
+            + 40
+            + 2 * self.events.len() as u64;
         if self.seeds.saturating_mul(per_seed) > dp_master::campaign::MAX_CASES as u64 {
             return Err(format!(
                 "report: --seeds {} gives more than {} runs (the campaign limit)",
@@ -236,6 +248,8 @@ struct Case {
     failure: Option<(f64, Vec<String>)>,
     /// Instance steps to change (instance, multiple of the base step).
     steps: Vec<(String, u64)>,
+    /// Another controller FMU in the controller instance's place.
+    controller: Option<PathBuf>,
 }
 
 impl Case {
@@ -250,6 +264,7 @@ impl Case {
             set: vec![],
             failure: None,
             steps: vec![],
+            controller: None,
         }
     }
 }
@@ -278,6 +293,44 @@ fn run_case(c: &Case, o: &ReportOptions) -> Result<Summary, String> {
     for (inst, step) in &c.steps {
         for i in sc.system.instances.iter_mut().filter(|i| &i.name == inst) {
             i.step = *step;
+        }
+    }
+    if let Some(f) = &c.controller {
+        for i in sc
+            .system
+            .instances
+            .iter_mut()
+            .filter(|i| i.name == "controller")
+        {
+            i.fmu = f.clone();
+        }
+    }
+    // A headline the swapped-in controller has no variable for (an event
+    // scenario's dead-reckoning share with the paper's) is left out.
+    if c.controller.is_some() {
+        let md = dp_master::scenario::load_fmus(&sc)?;
+        if let Some(k) = sc
+            .system
+            .instances
+            .iter()
+            .position(|i| i.name == "controller")
+        {
+            let vars = &md[k].md.variables;
+            sc.headlines.retain(|h| {
+                h.variable
+                    .strip_prefix("controller.")
+                    .is_none_or(|v| vars.iter().any(|x| x.name == v))
+            });
+        }
+    }
+    // An event scenario's events keep their spacing, moved so that the
+    // first falls at mid-storm (where the failure study fails its units).
+    if c.name.contains("ev-") {
+        if let Some(t0) = sc.events.iter().map(|e| e.0).reduce(f64::min) {
+            let mid = sc.system.start + (o.duration / 2.0 / 0.5).round() * 0.5;
+            for e in sc.events.iter_mut() {
+                e.0 += mid - t0;
+            }
         }
     }
     if let Some((t, units)) = &c.failure {
@@ -379,6 +432,54 @@ fn storm_cases(o: &ReportOptions, depth0: f64, base: &Scenario) -> Vec<Case> {
     cases
 }
 
+/// The compared controller's twins of the storms (situation A's seeds, the
+/// depths, the literal heading, the heading sweep, the failures: the same
+/// case with the other FMU, named "m-…"), and the event scenarios with
+/// both controllers ("ev-…" the paper's, "m-ev-…" the other).
+fn compared_cases(o: &ReportOptions, base: &Scenario, cases: &mut Vec<Case>) -> Result<(), String> {
+    let Some(other) = &o.compare else {
+        return Ok(());
+    };
+    let twin = |c: &Case| {
+        (c.name.starts_with("a-") && c.seed <= o.seeds)
+            || c.name.starts_with("depth")
+            || c.name.starts_with("heading")
+            || c.name.starts_with("fail-")
+    };
+    let twins: Vec<Case> = cases
+        .iter()
+        .filter(|c| twin(c))
+        .map(|c| Case {
+            name: format!("m-{}", c.name),
+            controller: Some(other.clone()),
+            plots: c.plots && c.name.starts_with("a-"),
+            ..c.clone()
+        })
+        .collect();
+    cases.extend(twins);
+    let paper = base
+        .system
+        .instances
+        .iter()
+        .find(|i| i.name == "controller")
+        .map(|i| i.fmu.clone())
+        .ok_or_else(|| format!("{}: no instance \"controller\"", o.scenario.display()))?;
+    for e in &o.events {
+        let stem = e.file_stem().map_or("event".into(), |s| {
+            s.to_string_lossy().replace("storm-", "")
+        });
+        for seed in 1..=o.failure_seeds.min(o.seeds) {
+            for (prefix, fmu) in [("ev", &paper), ("m-ev", other)] {
+                cases.push(Case {
+                    controller: Some(fmu.clone()),
+                    ..Case::new(format!("{prefix}-{stem}-seed{seed:02}"), e, seed)
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Run the cases on `o.jobs` threads; every case's summary, or the failures.
 fn run_cases(cases: &[Case], o: &ReportOptions) -> Result<Vec<Done>, String> {
     let results = crate::parallel_map(cases.to_vec(), o.jobs, |c| {
@@ -446,6 +547,7 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
         }
         equilibria.push((h, w));
     }
+    compared_cases(o, &base, &mut cases)?;
     // The in-process models of situation A: its equilibrium's utilisation
     // and the loop analysis (mean weather: gusts off).
     let models = crate::models::from_scenario(
@@ -490,14 +592,20 @@ pub fn report(o: &ReportOptions) -> Result<PathBuf, String> {
             });
         }
     }
-    let mut done = run_cases(&cases, o)?;
+    let done = run_cases(&cases, o)?;
+    // The compared controller's runs (and both controllers' event runs)
+    // apart: every other section reads the scenario's controller only.
+    let (mut compared, mut done): (Vec<Done>, Vec<Done>) =
+        done.into_iter().partition(|d| d.case.controller.is_some());
     let (chosen, fast) = tuning_confirmation(o, &candidates, &mut done)?;
     done.sort_by(|a, b| a.case.name.cmp(&b.case.name));
+    compared.sort_by(|a, b| a.case.name.cmp(&b.case.name));
     write_report(
         o,
         &Findings {
             depth0,
             done: &done,
+            compared: &compared,
             wall: t0.elapsed().as_secs_f64(),
             guids: &guids,
             equilibria: &equilibria,
@@ -912,6 +1020,8 @@ fn git_commit_in(dir: &Path) -> String {
 struct Findings<'a> {
     depth0: f64,
     done: &'a [Done],
+    /// The compared controller's runs and the event runs.
+    compared: &'a [Done],
     wall: f64,
     guids: &'a [String],
     equilibria: &'a [(f64, crate::WarmStart)],
@@ -964,6 +1074,7 @@ fn write_report(o: &ReportOptions, f: &Findings) -> Result<PathBuf, String> {
         tuning,
         numerical_convergence,
         failure_consequence,
+        modern_comparison,
         loop_analysis,
         sources,
     ] {
@@ -2050,6 +2161,115 @@ fn failure_consequence(
     Ok(())
 }
 
+/// A run as the comparison reads it.
+fn storm_of(d: &Done, o: &ReportOptions) -> crate::compare::Storm {
+    crate::compare::Storm {
+        seed: d.case.seed,
+        pass: verdict(&d.summary) == "pass",
+        figures: d.summary.headline.clone(),
+        excursion: excursion(d, &o.out.join("cases").join(&d.case.name))
+            .map(|e| ([e.x, e.y], e.sat)),
+    }
+}
+
+/// The compared controller beside the paper's on the same storms: the
+/// side-by-side table of situation A with the goal, then the depths, the
+/// headings, the failures and the events.
+fn modern_comparison(
+    r: &mut String,
+    o: &ReportOptions,
+    f: &Findings,
+    _sets: &Sets,
+) -> Result<(), String> {
+    let Some(other) = &o.compare else {
+        return Ok(());
+    };
+    let b_name = other
+        .file_stem()
+        .map_or("the other controller".into(), |s| {
+            s.to_string_lossy().to_string()
+        });
+    let names = crate::compare::Names {
+        a: "dp_controller",
+        b: &b_name,
+    };
+    let pick = |prefix: &str, n: u64| -> Vec<crate::compare::Storm> {
+        f.done
+            .iter()
+            .chain(f.compared)
+            .filter(|d| d.case.name.starts_with(prefix) && d.case.seed <= n)
+            .map(|d| storm_of(d, o))
+            .collect()
+    };
+    let both = |p: &str, n: u64| (pick(p, n), pick(&format!("m-{p}"), n));
+    let _ = writeln!(r, "\n## The modern controller beside the paper's\n");
+    let _ = writeln!(r, "Runs: `cases/m-<case>/` (the compared controller's twin of each case of the sections above), `cases/ev-<event>-seedNN/` and `cases/m-ev-<event>-seedNN/` (the event scenarios with each controller).\n");
+    let _ = writeln!(
+        r,
+        "The same storms (the same seed: the same sea, wind and current) with `{}` in the controller instance's place: an observer-based controller (the passive observer of Fossen & Strand 1999, PD on the estimates with bias and wind feed-forward, the thrust allocation as a quadratic program), tuned by `dp-studies observer-design` on other seeds ([observer design](../studies/observer-design/observer.md)); the scenario, the warm start and the thrust-loss allowances unchanged. Situation A at {:.0} m, seeds 1–{}:\n",
+        other.display(),
+        f.depth0,
+        o.seeds
+    );
+    let (a, b) = both("a-seed", o.seeds);
+    crate::compare::situation(r, &names, &a, &b, (0.9, 0.05));
+    let mut rows = vec![];
+    for &d in &o.depths {
+        let (x, y) = if (d - f.depth0).abs() < 1e-9 {
+            (a.clone(), b.clone())
+        } else {
+            both(&format!("depth{d:.0}-"), o.seeds)
+        };
+        rows.push((format!("{d:.0} m"), x, y));
+    }
+    let _ = writeln!(r, "Water depth (limit 6 % of it; seeds 1–{}):\n", o.seeds);
+    crate::compare::rows_table(r, &names, "depth", &rows);
+    let smallest = |k: usize| {
+        rows.iter()
+            .find(|row| {
+                let s = if k == 0 { &row.1 } else { &row.2 };
+                !s.is_empty() && s.iter().all(|x| x.pass)
+            })
+            .map_or("none of these".to_string(), |row| row.0.clone())
+    };
+    let _ = writeln!(
+        r,
+        "\nThe smallest depth of these at which every storm keeps within the limit: {} with dp_controller, {} with {b_name}.\n",
+        smallest(0),
+        smallest(1)
+    );
+    let mut rows = vec![];
+    let (x, y) = both("heading0-", o.seeds);
+    if !x.is_empty() {
+        rows.push(("the paper's literal 0°".to_string(), x, y));
+    }
+    for &h in &o.headings {
+        let (x, y) = both(&format!("heading{h:+04.0}-"), o.heading_seeds);
+        rows.push((format!("{h:+.0}° (own equilibrium)"), x, y));
+    }
+    let _ = writeln!(
+        r,
+        "Heading (each at its own warm start; the sweep's seeds 1–{}):\n",
+        o.heading_seeds
+    );
+    crate::compare::rows_table(r, &names, "heading", &rows);
+    let mut rows = vec![];
+    for (tag, units) in FAILURES {
+        let (x, y) = both(&format!("fail-{tag}-"), o.failure_seeds);
+        rows.push((format!("{} lost mid-storm", units.join(", ")), x, y));
+    }
+    for e in &o.events {
+        let stem = e.file_stem().map_or("event".into(), |s| {
+            s.to_string_lossy().replace("storm-", "")
+        });
+        let (x, y) = both(&format!("ev-{stem}-"), o.failure_seeds);
+        rows.push((format!("`{}`", e.display()), x, y));
+    }
+    let _ = writeln!(r, "\nFailures and events (seeds 1–{}; the events: an acoustic dropout of 60 s at mid-storm, dead-reckoned by {b_name}, a frozen fix for dp_controller; the anemometer lost at mid-storm with the feed-forward left on):\n", o.failure_seeds.min(o.seeds));
+    crate::compare::rows_table(r, &names, "case", &rows);
+    Ok(())
+}
+
 /// Loop analysis (section 2.5.1): margins per channel and zone.
 fn loop_analysis(
     r: &mut String,
@@ -2074,7 +2294,11 @@ fn loop_analysis(
 /// Where the numbers come from: command, commit, FMUs, case folders.
 fn sources(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Result<(), String> {
     let &Findings {
-        done, wall, guids, ..
+        done,
+        compared,
+        wall,
+        guids,
+        ..
     } = f;
     let _ = writeln!(r, "\n## Where the numbers come from\n");
     let mut flags = String::new();
@@ -2099,6 +2323,20 @@ fn sources(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Res
         " --design-seeds {} --sensitivity-seeds {} --tuning-seeds {}",
         o.design_seeds, o.sensitivity_seeds, o.tuning_seeds
     ));
+    flags.push_str(&match &o.compare {
+        Some(c) => format!(" --compare {}", c.display()),
+        None => " --compare none".into(),
+    });
+    if !o.events.is_empty() {
+        flags.push_str(&format!(
+            " --events {}",
+            o.events
+                .iter()
+                .map(|e| e.display().to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        ));
+    }
     let _ = writeln!(r, "- Counts: each with its 95 % Wilson score interval (`studies/src/stats.rs`), the share of storms of that configuration that keep station.");
     let _ = writeln!(r, "- Command: `dp-studies report {}{} --seeds {} --hours {} --depths {}{flags}` ({} runs, {:.0} s wall time).",
         o.scenario.display(),
@@ -2106,7 +2344,7 @@ fn sources(r: &mut String, o: &ReportOptions, f: &Findings, _sets: &Sets) -> Res
         o.seeds,
         o.duration / 3600.0,
         o.depths.iter().map(|d| format!("{d:.0}")).collect::<Vec<_>>().join(","),
-        done.len(),
+        done.len() + compared.len(),
         wall
     );
     let _ = writeln!(

@@ -27,6 +27,8 @@ fn a_short_report_traces_every_number_to_a_case() {
         design_seeds: 1,
         sensitivity_seeds: 1,
         tuning_seeds: 1,
+        compare: Some(root().join("target/fmu/dp_controller_modern.fmu")),
+        events: vec![root().join("scenarios/storm-dropout.toml")],
     };
     let p = dp_studies::report::report(&o).unwrap();
     let md = std::fs::read_to_string(&p).unwrap();
@@ -159,4 +161,33 @@ fn a_short_report_traces_every_number_to_a_case() {
         md.contains("## Failure consequence") && md.contains("| bow_1, bow_2, bow_3 |"),
         "{md}"
     );
+    // The comparison: both controllers' counts are the case summaries'
+    // verdicts (m- the modern twins), and the goal is stated.
+    let cmp = &md[md
+        .find("## The modern controller beside the paper's")
+        .expect("comparison section")..];
+    let passes = |prefix: &str| {
+        (1..=2)
+            .filter(|s| {
+                let f = out.join(format!("cases/{prefix}a-seed{s:02}/summary.json"));
+                let j: serde_json::Value =
+                    serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+                j["verdict"]["result"] == "pass"
+            })
+            .count()
+    };
+    let row = cmp
+        .lines()
+        .find(|l| l.starts_with("| storms within the limit |"))
+        .unwrap();
+    assert!(row.contains(&format!("| {} of 2 (", passes(""))), "{row}");
+    assert!(
+        row.contains(&format!("| {} of 2 (", passes("m-"))) && row.matches(" of 2 (").count() == 2,
+        "{row}"
+    );
+    assert!(cmp.contains("**The goal**"), "{cmp}");
+    // The event ran with both controllers, the paper's without the
+    // modern-only headline.
+    assert!(out.join("cases/ev-dropout-seed01/summary.json").is_file());
+    assert!(out.join("cases/m-ev-dropout-seed01/summary.json").is_file());
 }

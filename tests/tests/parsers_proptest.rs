@@ -244,6 +244,8 @@ proptest! {
             design_seeds: 0,
             sensitivity_seeds: 0,
             tuning_seeds: 0,
+            compare: None,
+            events: vec![],
         };
         let ok = std::panic::catch_unwind(|| o.check().is_ok()).map_err(|_| "panicked").unwrap();
         let valid = (hours * 3600.0).is_finite() && hours > 0.0
