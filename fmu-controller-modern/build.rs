@@ -12,29 +12,8 @@ fn main() {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let doc: toml::Table = text.parse().unwrap_or_else(|e| panic!("{path}: {e}"));
     // A number at a key path; `[i]` at the end picks an array element.
-    let get = |keys: &[&str], index: Option<usize>| -> f64 {
-        let mut v = toml::Value::Table(doc.clone());
-        for k in keys {
-            v = v
-                .get(k)
-                .cloned()
-                .unwrap_or_else(|| panic!("{path}: missing {}", keys.join(".")));
-        }
-        if let Some(i) = index {
-            v = v
-                .get(i)
-                .cloned()
-                .unwrap_or_else(|| panic!("{path}: {}[{i}] missing", keys.join(".")));
-        }
-        match v {
-            toml::Value::Float(f) => f,
-            toml::Value::Integer(i) => i as f64,
-            toml::Value::Boolean(b) => b as i32 as f64,
-            other => panic!(
-                "{path}: {} = {other}; expected a number or boolean",
-                keys.join(".")
-            ),
-        }
+    let get = |keys: &[&str], index: Option<usize>| {
+        fmi2_export::codegen::number_at(&doc, path, keys, index)
     };
     let items: &[(&str, &[&str], Option<usize>)] = &[
         ("PERIOD", &["sampling", "period"], None),

@@ -11,24 +11,7 @@ fn main() {
     println!("cargo:rerun-if-changed={path}");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let doc: toml::Table = text.parse().unwrap_or_else(|e| panic!("{path}: {e}"));
-    let get = |keys: &[&str]| -> f64 {
-        let mut v = toml::Value::Table(doc.clone());
-        for k in keys {
-            v = v
-                .get(k)
-                .cloned()
-                .unwrap_or_else(|| panic!("{path}: missing {}", keys.join(".")));
-        }
-        match v {
-            toml::Value::Float(f) => f,
-            toml::Value::Integer(i) => i as f64,
-            toml::Value::Boolean(b) => b as i32 as f64,
-            other => panic!(
-                "{path}: {} = {other}; expected a number or boolean",
-                keys.join(".")
-            ),
-        }
-    };
+    let get = |keys: &[&str]| fmi2_export::codegen::number_at(&doc, path, keys, None);
     let items: &[(&str, &[&str])] = &[
         ("PERIOD", &["sampling", "period"]),
         ("X_K_A", &["pid", "x", "k_a"]),

@@ -135,6 +135,35 @@ pub fn generate(data: &str, key: &str, template: &str, out_dir: &Path) -> Result
     write("variables.rs", &vars)
 }
 
+/// The number at `keys` (a table path, then an array index if `index`)
+/// of a data set read by a build script, for the start values it bakes
+/// into the variable table: a number, or a boolean as 0/1. Panics with
+/// the file and the key (a build script's way to fail).
+pub fn number_at(doc: &toml::Table, file: &str, keys: &[&str], index: Option<usize>) -> f64 {
+    let mut v = toml::Value::Table(doc.clone());
+    for k in keys {
+        v = v
+            .get(k)
+            .cloned()
+            .unwrap_or_else(|| panic!("{file}: missing {}", keys.join(".")));
+    }
+    if let Some(i) = index {
+        v = v
+            .get(i)
+            .cloned()
+            .unwrap_or_else(|| panic!("{file}: {}[{i}] missing", keys.join(".")));
+    }
+    match v {
+        toml::Value::Float(f) => f,
+        toml::Value::Integer(i) => i as f64,
+        toml::Value::Boolean(b) => b as i32 as f64,
+        other => panic!(
+            "{file}: {} = {other}; expected a number or boolean",
+            keys.join(".")
+        ),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -18,11 +18,13 @@ pub mod ffi;
 mod instance;
 pub mod log;
 pub mod resources;
+pub mod sampling;
 mod vars;
 pub mod xml;
 
 pub use instance::{Instance, Mode, STATE_FORMAT};
 pub use log::{Category, Logger, LOG_CATEGORIES};
+pub use sampling::SampleClock;
 pub use vars::*;
 
 use serde::de::DeserializeOwned;

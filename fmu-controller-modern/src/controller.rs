@@ -19,7 +19,7 @@ use crate::observer::{
 use crate::posref::{self, PosrefParams, PosrefState};
 use crate::qp::{self, Problem};
 use dp_controller::alloc::pitch_for;
-use dp_controller::controller::{effective_units, errors};
+use dp_controller::controller::{effective_units, errors, wind_vector};
 use dp_controller::data::Group;
 use dp_controller::filter::{FilterState, ZFilter};
 use serde::{Deserialize, Serialize};
@@ -125,6 +125,7 @@ pub struct State {
     /// Reference checks.
     pub posref: PosrefState,
     wind_filt: [FilterState; 2],
+    wind_started: bool,
     /// Started: the first sample has set the estimate.
     pub started: bool,
     /// Warm start: the force (body) the integral terms of dp_controller
@@ -186,22 +187,14 @@ impl Controller {
     /// The wind feed-forward's load estimate (body), from the (filtered)
     /// relative wind vector.
     fn wind_load(&self, st: &mut State, p: &Params, i: &Inputs) -> [f64; 3] {
-        let (wx, wy) = (
-            i.wind_speed * i.wind_dir.cos(),
-            i.wind_speed * i.wind_dir.sin(),
+        let (fx, fy) = wind_vector(
+            &mut st.wind_filt,
+            &mut st.wind_started,
+            &self.wind_filter,
+            i.wind_speed,
+            i.wind_dir,
+            p.ff_filter,
         );
-        let (fx, fy) = if p.ff_filter {
-            if !st.started {
-                st.wind_filt[0].settle(&self.wind_filter, wx);
-                st.wind_filt[1].settle(&self.wind_filter, wy);
-            }
-            (
-                st.wind_filt[0].step(&self.wind_filter, wx),
-                st.wind_filt[1].step(&self.wind_filter, wy),
-            )
-        } else {
-            (wx, wy)
-        };
         self.data
             .wind_loads
             .estimate((fx * fx + fy * fy).sqrt(), fy.atan2(fx))

@@ -3,7 +3,7 @@
 //! controller shares with dp_controller (wind filter, wind table,
 //! thrust–pitch relation, units), read with dp_controller's own types.
 
-use dp_controller::data::{FilterSpec, Group, ThrustPitch, Unit, WindLoads};
+use dp_controller::data::{FilterSpec, ThrustPitch, Unit, WindLoads};
 use dp_controller::filter::ZFilter;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -53,27 +53,13 @@ impl ModernData {
         let f = path.display().to_string();
         let text = fmi2_export::read_data_file(path, "controller data")?;
         let d: ModernData = toml::from_str(&text).map_err(|e| format!("{f}: {e}"))?;
-        let names: Vec<&str> = d.unit.iter().map(|u| &*u.name).collect();
-        if names != UNIT_NAMES {
-            return Err(format!(
-                "{f}: [[unit]] names are {names:?}; expected {UNIT_NAMES:?} in that order (the units this FMU was built with: its model description has their variables)"
-            ));
-        }
-        for u in &d.unit {
-            let want = match u.name.split('_').next() {
-                Some("prop") => Group::Main,
-                Some("bow") => Group::Bow,
-                _ => Group::Stern,
-            };
-            let positive = |x: f64| x > 0.0 && x.is_finite();
-            if u.group != want
-                || !positive(u.max_thrust)
-                || !positive(u.pd_max)
-                || !positive(u.reverse_ratio)
-            {
-                return Err(format!("{f}: unit {}: group must be {want:?} and max_thrust, pd_max, reverse_ratio positive", u.name));
-            }
-        }
+        dp_controller::data::check_common(
+            &f,
+            &d.unit,
+            &UNIT_NAMES,
+            &d.thrust_pitch,
+            &d.wind_loads,
+        )?;
         for (key, vals) in [
             ("model.mass", d.model.mass),
             ("allocation.scale", d.allocation.scale),
@@ -100,23 +86,6 @@ impl ModernData {
             .ok_or_else(|| format!("{f}: [filters.wind] is missing"))?;
         ZFilter::new(s.gain, &s.zeros, &s.poles)
             .map_err(|e| format!("{f}: [filters.wind]: {e}"))?;
-        let tp = &d.thrust_pitch;
-        if tp.pd.len() != tp.thrust_fraction.len()
-            || tp.pd.len() < 2
-            || tp.thrust_fraction.windows(2).any(|w| w[1] <= w[0])
-        {
-            return Err(format!("{f}: thrust_pitch: pd and thrust_fraction must have the same length and thrust_fraction must increase strictly (it is inverted)"));
-        }
-        let w = &d.wind_loads;
-        if [w.cx.len(), w.cy.len(), w.cn.len()]
-            .iter()
-            .any(|n| *n != w.gamma_deg.len())
-        {
-            return Err(format!(
-                "{f}: wind_loads: cx, cy, cn must have as many values as gamma_deg ({})",
-                w.gamma_deg.len()
-            ));
-        }
         Ok(d)
     }
 

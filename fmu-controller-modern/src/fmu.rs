@@ -164,12 +164,8 @@ pub struct State {
     /// Controller state (observer, reference filter, checks, allocation
     /// memory) and held outputs.
     pub ctrl: controller::State,
-    /// Index of the next sample instant t0 + j·T.
-    pub next: u64,
-    /// Start time.
-    pub t0: f64,
-    /// Degraded timing already logged.
-    pub degraded_logged: bool,
+    /// The sample clock.
+    pub clock: fmi2_export::SampleClock,
 }
 
 /// dp_controller_modern as an FMU model.
@@ -209,9 +205,7 @@ impl Model for ModernFmu {
         self.ctrl = Some(Controller::new(data));
         let s = State {
             ctrl: start_state(v),
-            next: 0,
-            t0,
-            degraded_logged: false,
+            clock: fmi2_export::SampleClock::new(t0),
         };
         write_outputs(&s.ctrl, v);
         Ok(s)
@@ -230,18 +224,8 @@ impl Model for ModernFmu {
                 "dp_controller_modern: step before initialization",
             ));
         };
-        let period = p.period;
-        let eps = 1e-9 * period;
-        let tj = s.t0 + s.next as f64 * period;
-        if t >= tj - eps {
-            if (t > tj + eps || h > period + eps) && !s.degraded_logged {
-                ctx.log.warning(&format!(
-                    "dp_controller_modern: communication points do not meet the sampling instants (T = {period} s, step {h} s at t = {t} s): samples are taken at the first communication point at or after each instant; timing is degraded"
-                ));
-                s.degraded_logged = true;
-            }
+        if s.clock.due(t, h, p.period, ctx, "dp_controller_modern") {
             ctrl.sample(&mut s.ctrl, p, &inputs(v));
-            s.next = (((t - s.t0) / period + 1e-9).floor() as u64) + 1;
         }
         write_outputs(&s.ctrl, v);
         Ok(())

@@ -197,6 +197,31 @@ pub fn errors(transponder: [f64; 2], pos: [f64; 2], heading: f64, reference: [f6
     [rx - px, ry - py, wrap(reference[2] - heading)]
 }
 
+/// The relative wind vector (m/s, ship x and y) of a wind of `speed`
+/// travelling at `dir` off the bow, through the wind filter `f` when
+/// `filtered`; the filter settles on its first sample (`started` false),
+/// so that a run starts without a transient. Shared with
+/// dp_controller_modern.
+pub fn wind_vector(
+    filt: &mut [FilterState; 2],
+    started: &mut bool,
+    f: &ZFilter,
+    speed: f64,
+    dir: f64,
+    filtered: bool,
+) -> (f64, f64) {
+    let (wx, wy) = (speed * dir.cos(), speed * dir.sin());
+    if !filtered {
+        return (wx, wy);
+    }
+    if !*started {
+        filt[0].settle(f, wx);
+        filt[1].settle(f, wy);
+        *started = true;
+    }
+    (filt[0].step(f, wx), filt[1].step(f, wy))
+}
+
 /// The controller: its data and filters.
 pub struct Controller {
     /// Data set.
@@ -275,23 +300,14 @@ impl Controller {
         ];
 
         // Wind feed-forward on the (optionally filtered) relative wind vector.
-        let (wx, wy) = (
-            i.wind_speed * i.wind_dir.cos(),
-            i.wind_speed * i.wind_dir.sin(),
+        let (fx, fy) = wind_vector(
+            &mut st.wind_filt,
+            &mut st.wind_started,
+            &self.wind_filter,
+            i.wind_speed,
+            i.wind_dir,
+            p.ff_filter,
         );
-        let (fx, fy) = if p.ff_filter {
-            if !st.wind_started {
-                st.wind_filt[0].settle(&self.wind_filter, wx);
-                st.wind_filt[1].settle(&self.wind_filter, wy);
-                st.wind_started = true;
-            }
-            (
-                st.wind_filt[0].step(&self.wind_filter, wx),
-                st.wind_filt[1].step(&self.wind_filter, wy),
-            )
-        } else {
-            (wx, wy)
-        };
         let ff = if p.ff_on {
             let est = self.wind_estimate((fx * fx + fy * fy).sqrt(), fy.atan2(fx));
             est.map(|f| p.ff_gain * f)

@@ -122,29 +122,7 @@ impl ControllerData {
         let f = path.display().to_string();
         let text = fmi2_export::read_data_file(path, "controller data")?;
         let d: ControllerData = toml::from_str(&text).map_err(|e| format!("{f}: {e}"))?;
-        let names: Vec<&str> = d.unit.iter().map(|u| &*u.name).collect();
-        if names != UNIT_NAMES {
-            return Err(format!(
-                "{f}: [[unit]] names are {names:?}; expected {UNIT_NAMES:?} in that order (the units this FMU was built with: its model description has their variables)"
-            ));
-        }
-        for u in &d.unit {
-            // The group a unit's name gives it, as the plant's data set
-            // names its propulsors (prop_*, bow_*, stern_*).
-            let want = match u.name.split('_').next() {
-                Some("prop") => Group::Main,
-                Some("bow") => Group::Bow,
-                _ => Group::Stern,
-            };
-            let positive = |x: f64| x > 0.0 && x.is_finite();
-            if u.group != want
-                || !positive(u.max_thrust)
-                || !positive(u.pd_max)
-                || !positive(u.reverse_ratio)
-            {
-                return Err(format!("{f}: unit {}: group must be {want:?} and max_thrust, pd_max, reverse_ratio positive", u.name));
-            }
-        }
+        check_common(&f, &d.unit, &UNIT_NAMES, &d.thrust_pitch, &d.wind_loads)?;
         for name in ["position", "heading", "wind"] {
             let s = d
                 .filters
@@ -152,23 +130,6 @@ impl ControllerData {
                 .ok_or_else(|| format!("{f}: [filters.{name}] is missing"))?;
             ZFilter::new(s.gain, &s.zeros, &s.poles)
                 .map_err(|e| format!("{f}: [filters.{name}]: {e}"))?;
-        }
-        let tp = &d.thrust_pitch;
-        if tp.pd.len() != tp.thrust_fraction.len()
-            || tp.pd.len() < 2
-            || tp.thrust_fraction.windows(2).any(|w| w[1] <= w[0])
-        {
-            return Err(format!("{f}: thrust_pitch: pd and thrust_fraction must have the same length and thrust_fraction must increase strictly (it is inverted)"));
-        }
-        let w = &d.wind_loads;
-        if [w.cx.len(), w.cy.len(), w.cn.len()]
-            .iter()
-            .any(|n| *n != w.gamma_deg.len())
-        {
-            return Err(format!(
-                "{f}: wind_loads: cx, cy, cn must have as many values as gamma_deg ({})",
-                w.gamma_deg.len()
-            ));
         }
         Ok(d)
     }
@@ -178,6 +139,57 @@ impl ControllerData {
         let s = &self.filters[name];
         ZFilter::new(s.gain, &s.zeros, &s.poles).expect("checked at load")
     }
+}
+
+/// The checks of the parts both controllers' data sets share: the units
+/// (the names `names` in order, the group each name gives, positive
+/// ratings) and the thrust–pitch and wind tables (file `f` in messages).
+pub fn check_common(
+    f: &str,
+    units: &[Unit],
+    names_want: &[&str],
+    tp: &ThrustPitch,
+    w: &WindLoads,
+) -> Result<(), String> {
+    let names: Vec<&str> = units.iter().map(|u| &*u.name).collect();
+    if names != names_want {
+        return Err(format!(
+                "{f}: [[unit]] names are {names:?}; expected {names_want:?} in that order (the units this FMU was built with: its model description has their variables)"
+            ));
+    }
+    for u in units {
+        // The group a unit's name gives it, as the plant's data set
+        // names its propulsors (prop_*, bow_*, stern_*).
+        let want = match u.name.split('_').next() {
+            Some("prop") => Group::Main,
+            Some("bow") => Group::Bow,
+            _ => Group::Stern,
+        };
+        let positive = |x: f64| x > 0.0 && x.is_finite();
+        if u.group != want
+            || !positive(u.max_thrust)
+            || !positive(u.pd_max)
+            || !positive(u.reverse_ratio)
+        {
+            return Err(format!("{f}: unit {}: group must be {want:?} and max_thrust, pd_max, reverse_ratio positive", u.name));
+        }
+    }
+    if tp.pd.len() != tp.thrust_fraction.len()
+        || tp.pd.len() < 2
+        || tp.thrust_fraction.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err(format!("{f}: thrust_pitch: pd and thrust_fraction must have the same length and thrust_fraction must increase strictly (it is inverted)"));
+    }
+    if [w.cx.len(), w.cy.len(), w.cn.len()]
+        .iter()
+        .any(|n| *n != w.gamma_deg.len())
+    {
+        return Err(format!(
+            "{f}: wind_loads: cx, cy, cn must have as many values as gamma_deg ({})",
+            w.gamma_deg.len()
+        ));
+    }
+    Ok(())
 }
 
 pub use dp_math::interp;

@@ -155,12 +155,8 @@ pub fn write_outputs(c: &controller::State, v: &mut Values) {
 pub struct State {
     /// Controller state and held outputs.
     pub ctrl: controller::State,
-    /// Index of the next sample instant t0 + j·T.
-    pub next: u64,
-    /// Start time.
-    pub t0: f64,
-    /// Degraded timing already logged.
-    pub degraded_logged: bool,
+    /// The sample clock.
+    pub clock: fmi2_export::SampleClock,
 }
 
 /// dp_controller as an FMU model.
@@ -205,9 +201,7 @@ impl Model for ControllerFmu {
         let ctrl = start_state(v);
         let s = State {
             ctrl,
-            next: 0,
-            t0,
-            degraded_logged: false,
+            clock: fmi2_export::SampleClock::new(t0),
         };
         write_outputs(&s.ctrl, v);
         Ok(s)
@@ -226,19 +220,8 @@ impl Model for ControllerFmu {
                 "dp_controller: step before initialization",
             ));
         };
-        let period = p.period;
-        let eps = 1e-9 * period;
-        let tj = s.t0 + s.next as f64 * period;
-        if t >= tj - eps {
-            if (t > tj + eps || h > period + eps) && !s.degraded_logged {
-                ctx.log.warning(&format!(
-                    "dp_controller: communication points do not meet the sampling instants (T = {period} s, step {h} s at t = {t} s): samples are taken at the first communication point at or after each instant; timing is degraded"
-                ));
-                s.degraded_logged = true;
-            }
+        if s.clock.due(t, h, p.period, ctx, "dp_controller") {
             ctrl.sample(&mut s.ctrl, p, &inputs(v));
-            // Next instant strictly after t.
-            s.next = (((t - s.t0) / period + 1e-9).floor() as u64) + 1;
         }
         // A step that ends before the next instant holds the outputs.
         write_outputs(&s.ctrl, v);

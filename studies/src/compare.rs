@@ -22,10 +22,23 @@ pub struct Storm {
     pub pass: bool,
     /// Headline figures by name ("largest radial error [m]", …).
     pub figures: std::collections::BTreeMap<String, f64>,
-    /// The largest excursion: where it went in ship axes (x, y, m) and the
-    /// share of the 120 s before it each group (props, bow, stern) was
-    /// saturated.
-    pub excursion: Option<([f64; 2], [f64; 3])>,
+    /// The largest excursion.
+    pub excursion: Option<Excursion>,
+}
+
+/// A storm's largest excursion as the comparison reads it.
+#[derive(Clone, Copy, Debug)]
+pub struct Excursion {
+    /// Where it went, ship axes (x forward, y starboard), m.
+    pub at: [f64; 2],
+    /// Share of the 120 s before the peak each group (props, bow, stern)
+    /// was saturated.
+    pub before: [f64; 3],
+    /// Share of the final rise (from the last sample under half the limit
+    /// to the peak) each group was saturated, and the rise's length, s.
+    pub rise: [f64; 3],
+    /// Length of the rise, s.
+    pub rise_s: f64,
 }
 
 impl Storm {
@@ -204,51 +217,62 @@ pub fn situation(r: &mut String, n: &Names, a: &[Storm], b: &[Storm], goal: (f64
     capacity_or_control(r, n, b);
 }
 
-/// Why the lost storms were lost: the largest excursion's axis and the
-/// share of the two minutes before it each group spent saturated. A storm
-/// whose excursion runs along the axis of a group saturated at least half
-/// that time is lost to capacity (the units gave all they had); the others
-/// to control.
+/// Why the lost storms were lost: the largest excursion's axis, the share
+/// of its final rise (from half the limit to the peak) and of the two
+/// minutes before the peak each group spent saturated. A storm whose final
+/// rise runs at least half the time with the group that acts along it at
+/// its limit is lost at full thrust (capacity); the others to control.
 fn capacity_or_control(r: &mut String, n: &Names, b: &[Storm]) {
-    let lost: Vec<&Storm> = b
+    let lost: Vec<(&Storm, Excursion)> = b
         .iter()
-        .filter(|s| !s.pass && s.excursion.is_some())
+        .filter(|s| !s.pass)
+        .filter_map(|s| s.excursion.map(|e| (s, e)))
         .collect();
     if lost.is_empty() {
         return;
     }
     let _ = writeln!(
         r,
-        "Why {} loses the storms it loses — each lost storm's largest excursion (ship axes) and the share of the 120 s before it each group spent at its limit:\n\n| seed | largest R [m] | x [m] | y [m] | propellers | bow | stern | lost to |\n|---|---|---|---|---|---|---|---|",
+        "Why {} loses the storms it loses — each lost storm's largest excursion (ship axes), the share of its final rise (from half the limit to the peak) and of the 120 s before the peak each group spent at its limit:\n\n| seed | largest R [m] | x [m] | y [m] | rise [s] | propellers in the rise | bow | stern | propellers in the 120 s before | lost |\n|---|---|---|---|---|---|---|---|---|---|",
         n.b
     );
-    let mut capacity = 0;
-    for s in &lost {
-        let ([x, y], sat) = s.excursion.unwrap();
+    let (mut capacity, mut before) = (0, vec![]);
+    for (s, e) in &lost {
+        let [x, y] = e.at;
         // Surge: the propellers; sway: the tunnel group more saturated.
-        let group = if x.abs() >= y.abs() {
-            sat[0]
+        let g = if x.abs() >= y.abs() {
+            0
+        } else if e.rise[1] >= e.rise[2] {
+            1
         } else {
-            sat[1].max(sat[2])
+            2
         };
-        let cap = group >= 0.5;
+        let cap = e.rise[g] >= 0.5;
         capacity += usize::from(cap);
-        let _ = writeln!(
+        before.push(e.before[g]);
+        let _ =
+            writeln!(
             r,
-            "| {} | {:.2} | {x:.2} | {y:.2} | {:.0} % | {:.0} % | {:.0} % | {} |",
+            "| {} | {:.2} | {x:.2} | {y:.2} | {:.0} | {:.0} % | {:.0} % | {:.0} % | {:.0} % | {} |",
             s.seed,
             s.fig(R_MAX),
-            100.0 * sat[0],
-            100.0 * sat[1],
-            100.0 * sat[2],
-            if cap { "capacity" } else { "control" }
+            e.rise_s,
+            100.0 * e.rise[0],
+            100.0 * e.rise[1],
+            100.0 * e.rise[2],
+            100.0 * e.before[0],
+            if cap { "at full thrust (capacity)" } else { "with thrust to spare (control)" }
         );
     }
+    let lo = before.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = before.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let _ = writeln!(
         r,
-        "\nRead off this table: {capacity} of the {} lost storms are lost to capacity (the group that acts along the excursion saturated for at least half of the two minutes before it), {} to control.\n",
+        "\nRead off this table: {capacity} of the {} lost storms make their final rise with the group acting along it at its limit for at least half of it (capacity: the last metres are made at full thrust); {} with thrust to spare (control). In the two minutes before the peak that group was at its limit {:.0}–{:.0} % of the time.\n",
         lost.len(),
-        lost.len() - capacity
+        lost.len() - capacity,
+        100.0 * lo,
+        100.0 * hi
     );
 }
 

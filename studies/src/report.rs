@@ -844,9 +844,13 @@ struct Excursion {
     wind_max: f64,
     /// Share of the 120 s before with each group saturated.
     sat: [f64; 3],
+    /// Share of the final rise (from the last sample under `half` to the
+    /// peak) with each group saturated, and its length, s.
+    sat_rise: [f64; 3],
+    rise_s: f64,
 }
 
-fn excursion(d: &Done, dir: &Path) -> Option<Excursion> {
+fn excursion(d: &Done, dir: &Path, half: f64) -> Option<Excursion> {
     let c = columns(dir)?;
     let (t, r) = (c.get("time")?, c.get("plant.ship.radial_error")?);
     let k = (0..r.len()).max_by(|a, b| r[*a].total_cmp(&r[*b]))?;
@@ -861,6 +865,8 @@ fn excursion(d: &Done, dir: &Path) -> Option<Excursion> {
         Some(idx.iter().map(|&i| v[i]).sum::<f64>() / idx.len().max(1) as f64)
     };
     let all: Vec<usize> = (0..t.len()).collect();
+    let start = (0..=k).rev().find(|&i| r[i] < half).unwrap_or(0);
+    let rise: Vec<usize> = (start..=k).collect();
     let wind = c.get("plant.wind.speed")?;
     Some(Excursion {
         seed: d.case.seed,
@@ -879,6 +885,12 @@ fn excursion(d: &Done, dir: &Path) -> Option<Excursion> {
             mean_of("controller.sat.bow", &before)?,
             mean_of("controller.sat.stern", &before)?,
         ],
+        sat_rise: [
+            mean_of("controller.sat.prop", &rise)?,
+            mean_of("controller.sat.bow", &rise)?,
+            mean_of("controller.sat.stern", &rise)?,
+        ],
+        rise_s: t[k] - t[start],
     })
 }
 
@@ -888,7 +900,13 @@ fn excursion(d: &Done, dir: &Path) -> Option<Excursion> {
 fn excursions(r: &mut String, rows: &[&Done], o: &ReportOptions) -> Result<(), String> {
     let ex: Vec<Excursion> = rows
         .iter()
-        .filter_map(|d| excursion(d, &o.out.join("cases").join(&d.case.name)))
+        .filter_map(|d| {
+            excursion(
+                d,
+                &o.out.join("cases").join(&d.case.name),
+                f64::NEG_INFINITY,
+            )
+        })
         .collect();
     if ex.is_empty() {
         return Ok(());
@@ -2162,13 +2180,19 @@ fn failure_consequence(
 }
 
 /// A run as the comparison reads it.
-fn storm_of(d: &Done, o: &ReportOptions) -> crate::compare::Storm {
+fn storm_of(d: &Done, o: &ReportOptions, limit: f64) -> crate::compare::Storm {
     crate::compare::Storm {
         seed: d.case.seed,
         pass: verdict(&d.summary) == "pass",
         figures: d.summary.headline.clone(),
-        excursion: excursion(d, &o.out.join("cases").join(&d.case.name))
-            .map(|e| ([e.x, e.y], e.sat)),
+        excursion: excursion(d, &o.out.join("cases").join(&d.case.name), 0.5 * limit).map(|e| {
+            crate::compare::Excursion {
+                at: [e.x, e.y],
+                before: e.sat,
+                rise: e.sat_rise,
+                rise_s: e.rise_s,
+            }
+        }),
     }
 }
 
@@ -2198,7 +2222,7 @@ fn modern_comparison(
             .iter()
             .chain(f.compared)
             .filter(|d| d.case.name.starts_with(prefix) && d.case.seed <= n)
-            .map(|d| storm_of(d, o))
+            .map(|d| storm_of(d, o, 0.06 * d.case.depth.unwrap_or(f.depth0)))
             .collect()
     };
     let both = |p: &str, n: u64| (pick(p, n), pick(&format!("m-{p}"), n));

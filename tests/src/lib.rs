@@ -194,6 +194,41 @@ pub fn try_run_toml(toml: &str) -> Result<Series, String> {
     Ok(s)
 }
 
+/// Plant and controller (`controller`: a placeholder, "{controller}" or
+/// "{modern}") connected by name, stepped every 0.5 s, for `stop` s with
+/// the `values` and `events` (TOML lines), recording `record` every 0.5 s.
+pub fn closed_loop(
+    controller: &str,
+    stop: f64,
+    values: &str,
+    events: &str,
+    record: &[&str],
+) -> Series {
+    run_toml(&format!(
+        r#"stop = {stop}
+base_step = 0.5
+connect_by_name = true
+[[instance]]
+name = "plant"
+fmu = "{{plant}}"
+[[instance]]
+name = "controller"
+fmu = "{controller}"
+[values]
+{values}
+{events}
+[record]
+interval = 0.5
+variables = [{}]
+"#,
+        record
+            .iter()
+            .map(|v| format!("\"{v}\""))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
 /// Mean of a slice.
 pub fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len() as f64

@@ -253,29 +253,7 @@ set = { "c.sensor.pos_x" = -8.0 }"#,
 
 /// Closed loop of dp_plant and dp_controller at 0.5 s.
 fn closed(stop: f64, values: &str, events: &str, record: &[&str]) -> Series {
-    run_toml(&format!(
-        r#"stop = {stop}
-base_step = 0.5
-connect_by_name = true
-[[instance]]
-name = "plant"
-fmu = "{{plant}}"
-[[instance]]
-name = "controller"
-fmu = "{{controller}}"
-[values]
-{values}
-{events}
-[record]
-interval = 0.5
-variables = [{}]
-"#,
-        record
-            .iter()
-            .map(|v| format!("\"{v}\""))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ))
+    dp_tests::closed_loop("{controller}", stop, values, events, record)
 }
 
 const CALM: &str = "\"plant.env.hs\" = 0.0\n\"plant.env.wind_gusts\" = false\n\"plant.sensor.acoustic_noise\" = 0.0\n\"plant.sensor.gyro_noise\" = 0.0\n\"plant.sensor.wind_speed_noise\" = 0.0\n\"plant.sensor.wind_dir_noise\" = 0.0";

@@ -8,37 +8,9 @@
 
 use dp_tests::{root, run_toml, Series};
 
-/// Plant and modern controller connected by name, base step 0.1 s.
+/// Plant and modern controller connected by name, stepped every 0.5 s.
 fn closed(stop: f64, values: &str, events: &str, record: &[&str]) -> Series {
-    closed_with("{modern}", stop, values, events, record)
-}
-
-fn closed_with(ctrl: &str, stop: f64, values: &str, events: &str, record: &[&str]) -> Series {
-    run_toml(&format!(
-        r#"stop = {stop}
-base_step = 0.1
-connect_by_name = true
-[[instance]]
-name = "plant"
-fmu = "{{plant}}"
-step = 1
-[[instance]]
-name = "controller"
-fmu = "{ctrl}"
-step = 5
-[values]
-{values}
-{events}
-[record]
-interval = 0.5
-variables = [{}]
-"#,
-        record
-            .iter()
-            .map(|v| format!("\"{v}\""))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ))
+    dp_tests::closed_loop("{modern}", stop, values, events, record)
 }
 
 const CALM: &str = "\"plant.env.hs\" = 0.0\n\"plant.env.wind_gusts\" = false\n\"plant.env.wind_dir_var\" = 0.0\n\"plant.sensor.acoustic_noise\" = 0.0\n\"plant.sensor.gyro_noise\" = 0.0\n\"plant.sensor.wind_speed_noise\" = 0.0\n\"plant.sensor.wind_dir_noise\" = 0.0";
