@@ -22,7 +22,12 @@ impl Lcg {
 
 #[test]
 fn random_call_sequences_never_crash_and_reset_recovers() {
-    for id in ["oscillator", "dp_controller", "dp_plant"] {
+    for id in [
+        "oscillator",
+        "dp_controller",
+        "dp_controller_modern",
+        "dp_plant",
+    ] {
         let f = Fmu::load(fmu(id)).unwrap();
         let reals: Vec<u32> =
             f.md.variables

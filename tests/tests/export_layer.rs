@@ -145,12 +145,25 @@ fn fmu_state_round_trips_bit_exactly() {
             ],
         ),
         ("dp_controller", 0.5, vec!["cmd.pd_bow_1", "demand.fy"]),
+        // The observer, the reference filter, the checks and the
+        // allocation's memory (the previous thrust of the rate limits).
+        (
+            "dp_controller_modern",
+            0.5,
+            vec![
+                "cmd.pd_bow_1",
+                "demand.fy",
+                "est.east",
+                "bias.east",
+                "thrust_req.prop_1",
+            ],
+        ),
     ] {
         let f = Fmu::load(fmu(id)).unwrap();
         let vrs: Vec<u32> = outputs.iter().map(|n| vr(&f, n)).collect();
         let mut i = ready(&f, "s");
         // For the controller, give it an error to work on.
-        if id == "dp_controller" {
+        if id.starts_with("dp_controller") {
             i.set_real(&[vr(&f, "sensor.pos_y")], &[2.0]).unwrap();
         }
         let mut t = 0.0;

@@ -223,7 +223,12 @@ fn the_per_unit_variables_are_those_of_the_packaged_data_sets() {
 #[test]
 fn outputs_do_not_depend_directly_on_inputs() {
     use fmi2_import::{Fmu, VarType};
-    for id in ["oscillator", "dp_plant", "dp_controller"] {
+    for id in [
+        "oscillator",
+        "dp_plant",
+        "dp_controller",
+        "dp_controller_modern",
+    ] {
         let f = Fmu::load(dp_tests::fmu(id)).unwrap();
         let xml = std::fs::read_to_string(f.dir.join("modelDescription.xml")).unwrap();
         let outs = xml
@@ -295,7 +300,7 @@ fn outputs_do_not_depend_directly_on_inputs() {
 /// GUID: the packaged and the checked-in description have the same GUID.
 #[test]
 fn packaged_descriptions_carry_date_and_licence_outside_the_guid() {
-    for id in ["dp_plant", "dp_controller"] {
+    for id in ["dp_plant", "dp_controller", "dp_controller_modern"] {
         let f = fmi2_import::Fmu::load(fmu(id)).unwrap();
         let xml = std::fs::read_to_string(f.dir.join("modelDescription.xml")).unwrap();
         assert!(xml.contains("license=\"MIT OR Apache-2.0\""), "{id}");
@@ -325,7 +330,12 @@ fn packaged_descriptions_carry_date_and_licence_outside_the_guid() {
 #[test]
 fn every_fmu_documents_its_variables() {
     use std::io::Read;
-    for id in ["dp_plant", "dp_controller", "oscillator"] {
+    for id in [
+        "dp_plant",
+        "dp_controller",
+        "dp_controller_modern",
+        "oscillator",
+    ] {
         let path = fmu(id);
         let mut z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
         let mut html = String::new();

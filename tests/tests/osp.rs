@@ -122,7 +122,7 @@ system = "OspSystemStructure.xml"
 
 #[test]
 fn each_fmu_ships_variable_groups_that_name_its_variables() {
-    for id in ["dp_plant", "dp_controller"] {
+    for id in ["dp_plant", "dp_controller", "dp_controller_modern"] {
         let fmu = dp_tests::fmu(id);
         let md = fmi2_import::Fmu::inspect(&fmu).unwrap().md;
         let file = osp::model_groups_file(&fmu, &md.model_name, &fmu).unwrap_or_else(|| {
@@ -301,7 +301,7 @@ fn a_group_name_used_twice_is_refused() {
     let e = osp::read_model_groups(&p).unwrap_err();
     assert!(e.contains("\"position\" is used twice"), "{e}");
     // The shipped files pass (each name once).
-    for id in ["dp_plant", "dp_controller"] {
+    for id in ["dp_plant", "dp_controller", "dp_controller_modern"] {
         let fmu = dp_tests::fmu(id);
         osp::read_model_groups(&osp::model_groups_file(&fmu, id, &fmu).unwrap()).unwrap();
     }

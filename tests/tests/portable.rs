@@ -40,7 +40,12 @@ fn glibc_versions(so: &[u8]) -> Vec<(u32, u32)> {
 
 #[test]
 fn packaged_binaries_need_at_most_glibc_2_17() {
-    for id in ["dp_plant", "dp_controller", "oscillator"] {
+    for id in [
+        "dp_plant",
+        "dp_controller",
+        "dp_controller_modern",
+        "oscillator",
+    ] {
         let path = dp_tests::fmu(id);
         let mut z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
         let mut so = Vec::new();
