@@ -508,3 +508,41 @@ fn the_modern_controller_keeps_the_wave_frequencies_out_of_the_demand() {
         }
     }
 }
+
+#[test]
+fn a_set_point_move_goes_through_the_reference_filter_without_a_kick() {
+    // The README's event: at 300 s the reference moves 10 m north (the
+    // ship heads north, so 10 m ahead).
+    let events = "[[event]]\ntime = 300.0\nset = { \"controller.ref.north\" = \"10 m\" }\n";
+    let values =
+        format!("{CALM}\n\"plant.env.wind_speed\" = 0.0\n\"plant.env.current_speed\" = 0.0");
+    let rec = ["controller.demand.fx", "plant.ship.north"];
+    let step = |filter: bool| {
+        let s = closed(
+            1500.0,
+            &format!("{values}\n\"controller.ctrl.ref_filter\" = {filter}"),
+            events,
+            &rec,
+        );
+        let i = at(&s, 300.0);
+        let fx = s.col(rec[0]);
+        let kick = fx[i - 1..i + 40]
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        let end = *s.col(rec[1]).last().unwrap();
+        (kick, end)
+    };
+    let (with, end) = step(true);
+    let (without, _) = step(false);
+    println!("largest step of the surge demand after the move: {:.0} kN with the reference filter, {:.0} kN without; north at the end {end:.2} m", with / 1e3, without / 1e3);
+    // Without the filter the step is Kp × 10 m (1.7 MN at ω_n 0.1 in
+    // surge); with it the demand moves by at most a tenth of the
+    // propellers' 550 kN per sample.
+    assert!(with < 55e3, "{with}");
+    assert!(without > 10.0 * with, "{without} against {with}");
+    assert!(
+        (end - 10.0).abs() < 0.5,
+        "the ship reaches the new reference: {end}"
+    );
+}
