@@ -171,3 +171,37 @@ fn the_vessel_data_are_dp_controller_s_and_the_plant_s() {
         );
     }
 }
+
+#[test]
+fn a_bad_data_set_is_refused_with_the_file_key_and_value() {
+    let src = std::fs::read_to_string(
+        root().join("fmu-controller-modern/resources/controller_modern.toml"),
+    )
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("modern-data-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("bad.toml");
+    let try_with = |text: &str| {
+        std::fs::write(&f, text).unwrap();
+        ModernData::load(&f).unwrap_err()
+    };
+    // A negative mass: the key, the values, what was expected.
+    let e = try_with(&src.replace("mass = [1.698e7,", "mass = [-1.698e7,"));
+    assert!(
+        e.contains("bad.toml")
+            && e.contains("model.mass")
+            && e.contains("-16980000")
+            && e.contains("positive"),
+        "{e}"
+    );
+    // The wind filter missing.
+    let e = try_with(&src.replace("[filters.wind]", "[filters.other]"));
+    assert!(
+        e.contains("bad.toml") && e.contains("[filters.wind] is missing"),
+        "{e}"
+    );
+    // A unit renamed: the names found and expected.
+    let e = try_with(&src.replace("name = \"bow_2\"", "name = \"bow_9\""));
+    assert!(e.contains("bow_9") && e.contains("expected"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

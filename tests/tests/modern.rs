@@ -546,3 +546,29 @@ fn a_set_point_move_goes_through_the_reference_filter_without_a_kick() {
         "the ship reaches the new reference: {end}"
     );
 }
+
+#[test]
+fn a_notch_that_would_not_attenuate_is_refused_by_name() {
+    let out = root().join("target/test-scratch/modern-bad-notch");
+    let (ok, msg) = dp_tests::master_output(
+        &root().join("scenarios"),
+        &[
+            "run",
+            "storm-modern.toml",
+            "--duration",
+            "10",
+            "--set",
+            "controller.obs.zeta_n=0.15",
+            "--set",
+            "controller.obs.lambda=0.2",
+            "--out",
+            &out.display().to_string(),
+        ],
+        &[],
+    );
+    assert!(!ok, "{msg}");
+    assert!(
+        msg.contains("obs.zeta_n") && msg.contains("obs.lambda"),
+        "{msg}"
+    );
+}
