@@ -396,6 +396,25 @@ const LOADS: [&str; 12] = [
 /// Column means of a results CSV over the rows from time `from` on; for
 /// the `thrust.` and `thrust_req.` columns also the mean absolute value,
 /// under `thrust_abs.` and `thrust_req_abs.`.
+/// A run folder's results.csv as columns by name (a value that does not
+/// parse reads NaN); None without a readable table.
+pub fn results_columns(dir: &Path) -> Option<BTreeMap<String, Vec<f64>>> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).ok()?;
+    let mut lines = text.lines();
+    let head: Vec<String> = lines
+        .next()?
+        .split(',')
+        .map(|h| h.trim_matches('"').to_string())
+        .collect();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); head.len()];
+    for l in lines {
+        for (c, x) in cols.iter_mut().zip(l.split(',')) {
+            c.push(x.parse().unwrap_or(f64::NAN));
+        }
+    }
+    Some(head.into_iter().zip(cols).collect())
+}
+
 fn means_after(csv: &Path, from: f64) -> Result<BTreeMap<String, f64>, String> {
     let f = csv.display();
     let text = std::fs::read_to_string(csv).map_err(|e| format!("{f}: {e}"))?;

@@ -207,6 +207,20 @@ pub struct Candidate {
 }
 
 impl Candidate {
+    /// The modern controller's parameters `p` with this candidate's tuning
+    /// (what [`Candidate::set`] gives the FMU).
+    pub fn applied(
+        &self,
+        p: &dp_controller_modern::controller::Params,
+    ) -> dp_controller_modern::controller::Params {
+        let mut p = p.clone();
+        p.law.wn = [self.wn, self.wn_y, self.wn];
+        p.observer.k4 *= self.speed;
+        p.observer.k3 *= self.speed;
+        p.observer.lambda = self.lambda;
+        p
+    }
+
     /// The FMU parameter values of this candidate (`controller.` prefixed).
     pub fn set(&self, k4: f64, k3: f64) -> Vec<(String, dp_master::scenario::ValueSpec)> {
         use dp_master::scenario::ValueSpec::Num;
@@ -255,11 +269,7 @@ pub fn analyse(m: &Models, cand: &Candidate) -> Result<Vec<Row>, String> {
             m.controller.name()
         ));
     };
-    let mut p = mc.params.clone();
-    p.law.wn = [cand.wn, cand.wn_y, cand.wn];
-    p.observer.k4 *= cand.speed;
-    p.observer.k3 *= cand.speed;
-    p.observer.lambda = cand.lambda;
+    let p = cand.applied(&mc.params);
     let axes = plant_axes(m);
     let mut rows = vec![];
     for (axis, a) in axes.iter().enumerate() {
@@ -420,11 +430,7 @@ pub fn estimator_curves(m: &Models, cand: &Candidate) -> Result<Vec<Curve>, Stri
     let ControllerModel::Modern(mc) = &m.controller else {
         return Err("observer-design: not the modern controller".into());
     };
-    let mut p = mc.params.clone();
-    p.law.wn = [cand.wn, cand.wn_y, cand.wn];
-    p.observer.k4 *= cand.speed;
-    p.observer.k3 *= cand.speed;
-    p.observer.lambda = cand.lambda;
+    let p = cand.applied(&mc.params);
     Ok((0..3)
         .map(|axis| {
             let c = axis_controller(&mc.controller, &p, axis);
@@ -553,7 +559,8 @@ pub fn storm_check(
         let dir = out.join(format!("cand{i:02}-seed{s:02}"));
         let scn = if c.is_some() { &sc } else { &sc_paper };
         let r = dp_master::run::run_scenario(scn, &over, &dir).map(|r| r.summary);
-        let wf = read_column(&dir.join("results.csv"), "controller.demand.fy")
+        let wf = crate::results_columns(&dir)
+            .and_then(|mut c| c.remove("controller.demand.fy"))
             .map(|y| band_std(&y, interval, 0.3, 1.0))
             .unwrap_or(f64::NAN);
         (i, r.map(|s| (s, wf)))
@@ -610,17 +617,6 @@ pub fn storm_check(
         c.wf_sway /= n;
     }
     Ok(checks)
-}
-
-/// A column of a results.csv by name.
-fn read_column(path: &std::path::Path, name: &str) -> Option<Vec<f64>> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let mut lines = text.lines();
-    let k = lines
-        .next()?
-        .split(',')
-        .position(|h| h.trim_matches('"') == name)?;
-    lines.map(|l| l.split(',').nth(k)?.parse().ok()).collect()
 }
 
 /// The choice (the one-standard-error rule of Breiman et al. 1984,

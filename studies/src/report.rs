@@ -810,24 +810,6 @@ const EXCURSION_SIGNALS: [&str; 9] = [
     "controller.sat.stern",
 ];
 
-/// A case's results.csv as columns by name.
-fn columns(dir: &Path) -> Option<std::collections::BTreeMap<String, Vec<f64>>> {
-    let text = std::fs::read_to_string(dir.join("results.csv")).ok()?;
-    let mut lines = text.lines();
-    let head: Vec<String> = lines
-        .next()?
-        .split(',')
-        .map(|h| h.trim_matches('"').to_string())
-        .collect();
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); head.len()];
-    for l in lines {
-        for (c, x) in cols.iter_mut().zip(l.split(',')) {
-            c.push(x.parse().unwrap_or(f64::NAN));
-        }
-    }
-    Some(head.into_iter().zip(cols).collect())
-}
-
 /// One storm's largest excursion and what came before it.
 struct Excursion {
     seed: u64,
@@ -851,7 +833,7 @@ struct Excursion {
 }
 
 fn excursion(d: &Done, dir: &Path, half: f64) -> Option<Excursion> {
-    let c = columns(dir)?;
+    let c = crate::results_columns(dir)?;
     let (t, r) = (c.get("time")?, c.get("plant.ship.radial_error")?);
     let k = (0..r.len()).max_by(|a, b| r[*a].total_cmp(&r[*b]))?;
     let (n, e, psi) = (
@@ -897,16 +879,10 @@ fn excursion(d: &Done, dir: &Path, half: f64) -> Option<Excursion> {
 /// The anatomy of each storm's largest excursion: where it went, what the
 /// drift and the wind did in the two minutes before, which groups
 /// saturated; the sentence on its axis counts the table's rows.
-fn excursions(r: &mut String, rows: &[&Done], o: &ReportOptions) -> Result<(), String> {
+fn excursions(r: &mut String, rows: &[&Done], o: &ReportOptions, limit: f64) -> Result<(), String> {
     let ex: Vec<Excursion> = rows
         .iter()
-        .filter_map(|d| {
-            excursion(
-                d,
-                &o.out.join("cases").join(&d.case.name),
-                f64::NEG_INFINITY,
-            )
-        })
+        .filter_map(|d| excursion(d, &o.out.join("cases").join(&d.case.name), 0.5 * limit))
         .collect();
     if ex.is_empty() {
         return Ok(());
@@ -947,7 +923,7 @@ fn excursions(r: &mut String, rows: &[&Done], o: &ReportOptions) -> Result<(), S
     // The worst storm's excursion with its drivers.
     let worst = ex.iter().max_by(|a, b| a.r.total_cmp(&b.r)).unwrap();
     let d = rows.iter().find(|d| d.case.seed == worst.seed).unwrap();
-    if let Some(c) = columns(&o.out.join("cases").join(&d.case.name)) {
+    if let Some(c) = crate::results_columns(&o.out.join("cases").join(&d.case.name)) {
         let t = &c["time"];
         let idx: Vec<usize> = (0..t.len())
             .filter(|&i| t[i] >= worst.t - 300.0 && t[i] <= worst.t + 60.0)
@@ -1247,7 +1223,7 @@ fn situation_a(r: &mut String, o: &ReportOptions, f: &Findings, sets: &Sets) -> 
         r,
         "\nRecording of seed 1 in the layout of the paper's figure 31: [figure31.svg](cases/a-seed01/figure31.svg); footprint: [footprint.svg](cases/a-seed01/footprint.svg).\n"
     );
-    excursions(r, a, o)?;
+    excursions(r, a, o, 0.06 * f.depth0)?;
     Ok(())
 }
 
