@@ -250,6 +250,8 @@ struct Case {
     steps: Vec<(String, u64)>,
     /// Another controller FMU in the controller instance's place.
     controller: Option<PathBuf>,
+    /// The scenario's headlines kept (None: all of them).
+    headlines: Option<Vec<String>>,
 }
 
 impl Case {
@@ -265,6 +267,7 @@ impl Case {
             failure: None,
             steps: vec![],
             controller: None,
+            headlines: None,
         }
     }
 }
@@ -305,23 +308,8 @@ fn run_case(c: &Case, o: &ReportOptions) -> Result<Summary, String> {
             i.fmu = f.clone();
         }
     }
-    // A headline the swapped-in controller has no variable for (an event
-    // scenario's dead-reckoning share with the paper's) is left out.
-    if c.controller.is_some() {
-        let md = dp_master::scenario::load_fmus(&sc)?;
-        if let Some(k) = sc
-            .system
-            .instances
-            .iter()
-            .position(|i| i.name == "controller")
-        {
-            let vars = &md[k].md.variables;
-            sc.headlines.retain(|h| {
-                h.variable
-                    .strip_prefix("controller.")
-                    .is_none_or(|v| vars.iter().any(|x| x.name == v))
-            });
-        }
+    if let Some(keep) = &c.headlines {
+        sc.headlines.retain(|h| keep.contains(&h.name));
     }
     // An event scenario's events keep their spacing, moved so that the
     // first falls at mid-storm (where the failure study fails its units).
@@ -468,16 +456,44 @@ fn compared_cases(o: &ReportOptions, base: &Scenario, cases: &mut Vec<Case>) -> 
         let stem = e.file_stem().map_or("event".into(), |s| {
             s.to_string_lossy().replace("storm-", "")
         });
-        for seed in 1..=o.failure_seeds.min(o.seeds) {
-            for (prefix, fmu) in [("ev", &paper), ("m-ev", other)] {
+        for (prefix, fmu) in [("ev", &paper), ("m-ev", other)] {
+            let keep = headlines_of(e, fmu)?;
+            for seed in 1..=o.failure_seeds.min(o.seeds) {
                 cases.push(Case {
                     controller: Some(fmu.clone()),
+                    headlines: Some(keep.clone()),
                     ..Case::new(format!("{prefix}-{stem}-seed{seed:02}"), e, seed)
                 });
             }
         }
     }
     Ok(())
+}
+
+/// The headlines of `scenario` that resolve with `fmu` as its controller:
+/// an event scenario's dead-reckoning share has no variable in the paper's
+/// controller (read once per scenario and FMU, not per run).
+fn headlines_of(scenario: &Path, fmu: &Path) -> Result<Vec<String>, String> {
+    let mut sc = Scenario::load(scenario)?;
+    let k = sc
+        .system
+        .instances
+        .iter()
+        .position(|i| i.name == "controller")
+        .ok_or_else(|| format!("{}: no instance \"controller\"", scenario.display()))?;
+    sc.system.instances[k].fmu = fmu.to_path_buf();
+    let md = dp_master::scenario::load_fmus(&sc)?;
+    let vars = &md[k].md.variables;
+    Ok(sc
+        .headlines
+        .iter()
+        .filter(|h| {
+            h.variable
+                .strip_prefix("controller.")
+                .is_none_or(|v| vars.iter().any(|x| x.name == v))
+        })
+        .map(|h| h.name.clone())
+        .collect())
 }
 
 /// Run the cases on `o.jobs` threads; every case's summary, or the failures.
