@@ -97,10 +97,6 @@ pub struct Outputs {
     pub saturated: [bool; 3],
     /// Heading priority shaping the solution.
     pub hp_active: bool,
-    /// Estimate (observer state after the sample).
-    pub est: Estimate,
-    /// Desired state (reference filter).
-    pub desired: [f64; 3],
     /// Dead reckoning on.
     pub dr_active: bool,
     /// Time in dead reckoning, s.
@@ -126,8 +122,6 @@ pub struct State {
     pub posref: PosrefState,
     wind_filt: [FilterState; 2],
     wind_started: bool,
-    /// Started: the first sample has set the estimate.
-    pub started: bool,
     /// Warm start: the force (body) the integral terms of dp_controller
     /// would hold; the first sample maps it to the bias.
     pub init_force: [f64; 3],
@@ -205,7 +199,7 @@ impl Controller {
         let t = p.period;
         let y = Self::measured(p, i);
         let wind = self.wind_load(st, p, i);
-        if !st.started {
+        if st.samples == 0 {
             // Start on the first fix, with the warm start's force as bias.
             st.est = Estimate {
                 eta: y,
@@ -213,7 +207,6 @@ impl Controller {
                 ..Estimate::default()
             };
             st.refs = RefState::at(i.reference);
-            st.started = true;
         }
         let obs = self.observer(p);
         // Reference checks on this fix against the estimate before it.
@@ -304,8 +297,6 @@ impl Controller {
             achieved,
             saturated,
             hp_active,
-            est: st.est,
-            desired: st.refs.pos,
             dr_active: st.posref.dead_reckoning,
             dr_elapsed: if st.posref.dead_reckoning {
                 st.posref.dr_elapsed

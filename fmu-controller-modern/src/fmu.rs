@@ -114,7 +114,7 @@ pub fn write_outputs(c: &controller::State, v: &mut Values) {
         v.set(THR[k], o.thrust[k]);
     }
     let b = |x: bool| if x { 1.0 } else { 0.0 };
-    let wave = o.est.wave();
+    let wave = c.est.wave();
     let pairs = [
         (V::DemandFx, o.demand[0]),
         (V::DemandFy, o.demand[1]),
@@ -128,18 +128,18 @@ pub fn write_outputs(c: &controller::State, v: &mut Values) {
         (V::ErrX, o.err[0]),
         (V::ErrY, o.err[1]),
         (V::ErrHeading, o.err[2]),
-        (V::EstNorth, o.est.eta[0]),
-        (V::EstEast, o.est.eta[1]),
-        (V::EstHeading, o.est.eta[2]),
-        (V::EstU, o.est.nu[0]),
-        (V::EstV, o.est.nu[1]),
-        (V::EstR, o.est.nu[2]),
+        (V::EstNorth, c.est.eta[0]),
+        (V::EstEast, c.est.eta[1]),
+        (V::EstHeading, c.est.eta[2]),
+        (V::EstU, c.est.nu[0]),
+        (V::EstV, c.est.nu[1]),
+        (V::EstR, c.est.nu[2]),
         (V::EstWfN, wave[0]),
         (V::EstWfE, wave[1]),
         (V::EstWfPsi, wave[2]),
-        (V::BiasN, o.est.bias[0]),
-        (V::BiasE, o.est.bias[1]),
-        (V::BiasMz, o.est.bias[2]),
+        (V::BiasN, c.est.bias[0]),
+        (V::BiasE, c.est.bias[1]),
+        (V::BiasMz, c.est.bias[2]),
         (V::DrActive, b(o.dr_active)),
         (V::DrElapsed, o.dr_elapsed),
         (V::Rejected, o.rejected as f64),
